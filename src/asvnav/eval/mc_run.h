@@ -1,12 +1,20 @@
 #pragma once
 // One Monte Carlo run of `asvnav montecarlo` (docs/evaluation.md, "One run"): truth ->
-// sensor models -> raw bytes -> decoding and conversion -> EKF and complementary filter, plus
-// the raw sensors; returns the run's errors at the evaluation epochs. In memory only.
+// sensor models -> raw bytes -> eval::Pipeline (the live decoding, conversion, EKF and
+// complementary filter, exactly as `asvnav filter` runs it on a recording) plus the raw
+// sensors; returns the run's errors at the evaluation epochs. In memory only.
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
 
+#include "asvnav/eval/pipeline.h"
+#include "asvnav/eval/run_evaluator.h"
 #include "asvnav/eval/study.h"
 #include "asvnav/filter/options.h"
+#include "asvnav/geo/local_ned.h"
 #include "asvnav/sensors/gnss_driver.h"
 #include "asvnav/sensors/stim300_driver.h"
 #include "asvnav/sim/emulator_options.h"
@@ -31,8 +39,43 @@ struct MonteCarloSetup {
 /// Evaluation epochs of the scenario: t_k = k / rate for t_k <= duration.
 std::size_t montecarlo_epochs(const MonteCarloSetup& s);
 
+/// The raw byte streams of one simulated run, per device (sim::RawDevice order), each a
+/// sequence of chunks with their host receive times, in receive order.
+struct RawStreams {
+  struct Device {
+    std::vector<std::uint8_t> bytes;
+    std::vector<TimeNs> t;
+    std::vector<std::uint32_t> end; ///< end offset of each chunk in `bytes`
+    std::span<const std::uint8_t> chunk(std::size_t i) const {
+      const std::uint32_t b = i ? end[i - 1] : 0;
+      return {bytes.data() + b, end[i] - b};
+    }
+  };
+  std::array<Device, 3> device;
+  geo::GeodeticPoint origin; ///< geodetic origin of the simulation's {n}
+
+  /// Calls f(device, t_ns, bytes) for every chunk of all devices merged in receive order,
+  /// ties in device order (as io::RecordingReader::next delivers a recording).
+  void for_each_chunk(
+      const std::function<void(PipelineDevice, TimeNs, std::span<const std::uint8_t>)>& f) const;
+};
+
+/// The pipeline options of a run: the setup's drivers and estimators, the lever arms of the
+/// emulated sensors, the GNSS reference at the simulation's origin.
+PipelineOptions montecarlo_pipeline_options(const MonteCarloSetup& s,
+                                            const geo::GeodeticPoint& origin);
+
+/// Phase A of run `index`: the truth (2 kHz) and the sensor emulation to raw bytes. Every
+/// truth sample goes to `truth` (if set) with the IMU's true biases; the stage times are added
+/// to `timing` (if set).
+RawStreams montecarlo_simulate(const MonteCarloSetup& s, std::size_t index,
+                               const std::function<void(const TruthPoint&)>& truth = {},
+                               RunTiming* timing = nullptr);
+
 /// Run `index`: every random draw from core::RandomStream(s.seed, index). With
 /// `keep_residuals` the EKF's measurement residuals are returned for the whiteness tests.
-RunRecord montecarlo_run(const MonteCarloSetup& s, std::size_t index, bool keep_residuals);
+/// `tap`, if set, sees every pipeline epoch (tests).
+RunRecord montecarlo_run(const MonteCarloSetup& s, std::size_t index, bool keep_residuals,
+                         const std::function<void(const PipelineEpoch&)>& tap = {});
 
 } // namespace asvnav::eval

@@ -1,10 +1,12 @@
 #include "asvnav/eval/pipeline.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "asvnav/core/error.h"
 #include "asvnav/core/rotation.h"
+#include "asvnav/filter/measurement_models.h"
 
 namespace asvnav::eval {
 
@@ -90,34 +92,118 @@ Pipeline::Pipeline(const PipelineOptions& opt)
   enc_line_.reserve(128);
 }
 
+void Pipeline::set_residual_sink(ResidualSink sink) {
+  res_sink_ = std::move(sink);
+  // One second of 200 Hz outputs: GNSS fixes are at most the latency (tens of ms) old.
+  recent_.assign(res_sink_ ? 256 : 0, {TimeNs{0}, filter::StateVector::Zero()});
+  recent_head_ = recent_size_ = 0;
+}
+
+const filter::StateVector* Pipeline::prior_at(TimeNs t, bool strict) const {
+  // Newest first: the prior is almost always the newest output or one of the last few.
+  const std::size_t n = recent_.size();
+  for (std::size_t i = 0; i < recent_size_; ++i) {
+    const auto& [tt, x] = recent_[(recent_head_ + n - 1 - i) % n];
+    if (strict ? tt < t : tt <= t)
+      return &x;
+  }
+  return nullptr;
+}
+
+double Pipeline::clock() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 void Pipeline::on_imu(const sensors::ImuSample& imu, const sensors::InclinometerSample& incl) {
   ++stats_.imu_samples;
   if (!imu.valid())
     ++stats_.imu_samples_invalid;
   ++stats_.inclinometer_samples;
+  if (imu_sink_)
+    imu_sink_(imu, incl);
   const filter::ImuMeasurement mi = to_measurement(imu);
   const filter::InclinometerMeasurement mc = to_measurement(incl);
+  if (res_sink_ && ekf_.initialised()) {
+    if (imu.valid())
+      if (const auto* x = prior_at(mi.t_ns, true)) {
+        const auto h =
+            filter::h_imu(*x, opt_.ekf.imu_lever_arm_b_m, opt_.ekf.gravity_m_s2, nullptr);
+        const double g[3] = {mi.gyro_rad_s(0) - h(0), mi.gyro_rad_s(1) - h(1),
+                             mi.gyro_rad_s(2) - h(2)};
+        const double a[3] = {mi.accel_m_s2(0) - h(3), mi.accel_m_s2(1) - h(4),
+                             mi.accel_m_s2(2) - h(5)};
+        res_sink_(ResidualChannel::kGyro, mi.t_ns, g);
+        res_sink_(ResidualChannel::kAccel, mi.t_ns, a);
+      }
+    if (incl.n_valid > 0)
+      if (const auto* x = prior_at(mc.t_ns, false)) {
+        const auto h = filter::h_inclinometer(*x, opt_.ekf.inclinometer_colored, nullptr);
+        const double r[2] = {mc.roll_rad - h(0), mc.pitch_rad - h(1)};
+        res_sink_(ResidualChannel::kInclinometer, mc.t_ns, r);
+      }
+  }
+  const double t0 = opt_.time_estimators ? clock() : 0.0;
   ekf_.process(mi);
   ekf_.process(mc);
   if (opt_.run_complementary) {
     cf_.process(mi);
     cf_.process(mc);
   }
-  if (sink_ && ekf_.initialised()) {
-    PipelineEpoch e;
+  const bool init = ekf_.initialised();
+  const bool out = sink_ && (init || sink_all_);
+  PipelineEpoch e;
+  if (out) {
     e.ekf = ekf_.estimate();
     if (opt_.run_complementary)
       e.complementary = cf_.estimate();
-    sink_(e);
   }
+  if (opt_.time_estimators)
+    stats_.estimator_s += clock() - t0;
+  if (res_sink_ && init) {
+    const std::size_t n = recent_.size();
+    recent_[(recent_head_ + recent_size_) % n] = {ekf_.time_ns(), ekf_.x()};
+    if (recent_size_ < n)
+      ++recent_size_;
+    else
+      recent_head_ = (recent_head_ + 1) % n;
+  }
+  if (out)
+    sink_(e);
 }
 
 void Pipeline::on_gnss(const sensors::GnssSample& g) {
   ++stats_.gnss_epochs;
   const filter::GnssMeasurement m = to_measurement(g);
+  if (res_sink_ && ekf_.initialised())
+    if (const auto* x = prior_at(m.t_ns, false)) {
+      const Vector3d& lever = opt_.ekf.gnss_lever_arm_b_m;
+      if (m.has_position) {
+        const Vector3d h = filter::h_gnss_position(*x, lever, nullptr);
+        const double r[3] = {m.p_n_m(0) - h(0), m.p_n_m(1) - h(1), m.p_n_m(2) - h(2)};
+        res_sink_(ResidualChannel::kGnssPosition, m.t_ns, r);
+      }
+      if (m.has_heading) {
+        const double r[1] = {core::wrap_angle(m.heading_rad - filter::h_gnss_heading(*x, nullptr))};
+        res_sink_(ResidualChannel::kGnssHeading, m.t_ns, r);
+      }
+      if (m.has_velocity) {
+        const Vector2d h = filter::h_gnss_velocity(*x, lever, nullptr);
+        const double r[2] = {m.v_n_m_s(0) - h(0), m.v_n_m_s(1) - h(1)};
+        res_sink_(ResidualChannel::kGnssVelocity, m.t_ns, r);
+      }
+    }
+  const double t0 = opt_.time_estimators ? clock() : 0.0;
   ekf_.process(m);
   if (opt_.run_complementary)
     cf_.process(m);
+  if (gnss_sink_) {
+    const filter::Estimate e = ekf_.estimate();
+    if (opt_.time_estimators)
+      stats_.estimator_s += clock() - t0;
+    gnss_sink_(g, m, e);
+  } else if (opt_.time_estimators) {
+    stats_.estimator_s += clock() - t0;
+  }
 }
 
 void Pipeline::on_encoder_line(std::string_view line, TimeNs t_ns) {
@@ -129,9 +215,12 @@ void Pipeline::on_encoder_line(std::string_view line, TimeNs t_ns) {
   ++stats_.encoder_lines;
   const sensors::EncoderSample s = enc_.convert(t_ns, parsed->throttle_lever_rad, parsed->helm_rad);
   const filter::ThrusterMeasurement m{s.t_ns, s.force_N, s.thruster_angle_rad};
+  const double t0 = opt_.time_estimators ? clock() : 0.0;
   ekf_.process(m);
   if (opt_.run_complementary)
     cf_.process(m);
+  if (opt_.time_estimators)
+    stats_.estimator_s += clock() - t0;
 }
 
 void Pipeline::feed(PipelineDevice device, std::span<const std::uint8_t> bytes, TimeNs t_ns) {

@@ -8,6 +8,7 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "asvnav/filter/complementary.h"
@@ -31,6 +32,8 @@ struct PipelineOptions {
   filter::EkfOptions ekf;
   filter::ComplementaryOptions complementary;
   bool run_complementary = true;
+  /// Time the estimators (PipelineStats::estimator_s): a steady-clock read around each call.
+  bool time_estimators = false;
 };
 
 /// One output epoch (after each IMU sample that reached the estimators).
@@ -49,17 +52,53 @@ struct PipelineStats {
   std::uint64_t encoder_bytes_dropped = 0; ///< overlong lines discarded
   std::uint64_t bytes[3] = {0, 0, 0};      ///< per device
   TimeNs first_t_ns = 0, last_t_ns = 0;    ///< receive times of the first and last chunk
+  /// Steady-clock seconds inside the EKF and complementary filter (process() calls and the
+  /// epoch estimates), when PipelineOptions::time_estimators is set.
+  double estimator_s = 0.0;
+};
+
+/// Measurement channels whose residuals the pipeline reports (ResidualSink).
+enum class ResidualChannel : int {
+  kGnssPosition = 0, ///< north, east, down [m]
+  kGnssHeading,      ///< wrapped [rad]
+  kGnssVelocity,     ///< north, east [m/s]
+  kInclinometer,     ///< roll, pitch [rad]
+  kGyro,             ///< x, y, z [rad/s]
+  kAccel,            ///< x, y, z [m/s^2]
 };
 
 class Pipeline {
 public:
   using EpochSink = std::function<void(const PipelineEpoch&)>;
+  /// The drivers' 200 Hz IMU sample and its inclinometer sample, before the estimators see
+  /// them (e.g. the "raw sensors" baseline of the Monte Carlo evaluation).
+  using ImuSampleSink =
+      std::function<void(const sensors::ImuSample&, const sensors::InclinometerSample&)>;
+  /// One decoded GNSS epoch after the estimators processed it, with the measurement they got
+  /// and the EKF's estimate right after it (its GNSS NIS fields belong to this epoch, even when
+  /// the fix was applied late through the buffer).
+  using GnssSampleSink = std::function<void(
+      const sensors::GnssSample&, const filter::GnssMeasurement&, const filter::Estimate&)>;
+  /// Residual (measurement minus its prediction) of one measurement: the prediction is h(x)
+  /// at the EKF's last epoch output before the measurement (IMU, inclinometer: the previous
+  /// epoch; GNSS: the last epoch at or before the time of validity); thesis app. H. Only once
+  /// the EKF is initialised and such an output exists; the values are in the order of
+  /// ResidualChannel's comment.
+  using ResidualSink = std::function<void(ResidualChannel, TimeNs, std::span<const double>)>;
 
   /// Throws ConfigError for inconsistent options (e.g. an empty throttle table).
   explicit Pipeline(const PipelineOptions& opt);
 
-  /// Called after every IMU epoch with the estimates (optional).
-  void set_epoch_sink(EpochSink sink) { sink_ = std::move(sink); }
+  /// Called after every IMU epoch with the estimates, once the EKF is initialised (optional);
+  /// with `before_initialisation` also before (ekf.mode is then kUninitialised).
+  void set_epoch_sink(EpochSink sink, bool before_initialisation = false) {
+    sink_ = std::move(sink);
+    sink_all_ = before_initialisation;
+  }
+  void set_imu_sample_sink(ImuSampleSink sink) { imu_sink_ = std::move(sink); }
+  void set_gnss_sample_sink(GnssSampleSink sink) { gnss_sink_ = std::move(sink); }
+  /// Keeps the last second of EKF outputs to form the residuals (costs a little per epoch).
+  void set_residual_sink(ResidualSink sink);
 
   /// Feeds one chunk of `device` received at host time t_ns. Chunks must be fed in receive
   /// order across devices (as io::RecordingReader::next delivers them).
@@ -78,6 +117,9 @@ private:
   void on_imu(const sensors::ImuSample& imu, const sensors::InclinometerSample& incl);
   void on_gnss(const sensors::GnssSample& g);
   void on_encoder_line(std::string_view line, TimeNs t_ns);
+  /// Last kept EKF output with t < t_ns (strict) or t <= t_ns; nullptr if none.
+  const filter::StateVector* prior_at(TimeNs t_ns, bool strict) const;
+  double clock() const;
 
   PipelineOptions opt_;
   sensors::Stim300Driver stim_;
@@ -86,6 +128,13 @@ private:
   filter::Ekf ekf_;
   filter::ComplementaryFilter cf_;
   EpochSink sink_;
+  bool sink_all_ = false;
+  ImuSampleSink imu_sink_;
+  GnssSampleSink gnss_sink_;
+  ResidualSink res_sink_;
+  // Ring of recent EKF outputs for the residuals (only with a residual sink).
+  std::vector<std::pair<TimeNs, filter::StateVector>> recent_;
+  std::size_t recent_head_ = 0, recent_size_ = 0;
   PipelineStats stats_;
   std::string enc_line_;
   bool any_chunk_ = false;
