@@ -3,6 +3,7 @@
 // surge, sway velocity [m/s], yaw rate, or roll / pitch angle / heave displacement (any unit:
 // d and B do not depend on the amplitude's unit). Output: fit.csv, summary.json with standard
 // errors, vessel.yaml (the coefficients in config/vessels/*.yaml format), figures.
+// Or --recording DIR: the quantity decoded from a decay-test recording (sysid_recording.h).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,35 +17,53 @@
 #include "asvnav/io/output.h"
 #include "asvnav/io/vessel_config.h"
 #include "command.h"
+#include "sysid_recording.h"
 
 namespace asvnav::app {
 namespace {
 
 struct SysidArgs {
   std::string input, out, axis, column, vessel = "config/vessels/falcon360t.yaml";
+  std::string recording, stim300, gnss;
   double t_start = -1e300, t_end = 1e300;
   bool figures = true;
 };
 
 int run(const SysidArgs& a) {
   const auto model = analysis::model_for_axis(a.axis);
-  if (!std::filesystem::exists(a.input))
-    throw FileError("'" + a.input + "' does not exist");
-  const auto table = io::NumericTable::read(a.input);
-  const auto& t_all = table.column_any({"t_s", "time_s", "t"});
-  io::check_time_column(table, t_all, 0.0); // increasing; decay tests may have jitter
-  std::string col = a.column;
-  if (col.empty()) {
-    for (const auto& n : table.names())
-      if (n != "t_s" && n != "time_s" && n != "t") {
-        if (!col.empty())
-          throw UsageError(a.input + " has several value columns; choose one with --column");
-        col = n;
-      }
-    if (col.empty())
-      throw FileError(a.input + ": no value column besides the time column");
+  if (a.input.empty() == a.recording.empty())
+    throw UsageError("give either a CSV FILE or --recording DIR");
+  std::vector<double> t_all, y_all;
+  std::string col;
+  io::Json rec_report;
+  if (!a.recording.empty()) {
+    if (!a.column.empty())
+      throw UsageError("--column is for CSV input; a recording's channel follows from --axis");
+    auto ds = decay_series_from_recording(a.recording, a.axis, a.stim300, a.gnss);
+    t_all = std::move(ds.t_s);
+    y_all = std::move(ds.y);
+    col = ds.channel;
+    rec_report = std::move(ds.report);
+  } else {
+    if (!std::filesystem::exists(a.input))
+      throw FileError("'" + a.input + "' does not exist");
+    const auto table = io::NumericTable::read(a.input);
+    t_all = table.column_any({"t_s", "time_s", "t"});
+    io::check_time_column(table, t_all, 0.0); // increasing; decay tests may have jitter
+    col = a.column;
+    if (col.empty()) {
+      for (const auto& n : table.names())
+        if (n != "t_s" && n != "time_s" && n != "t") {
+          if (!col.empty())
+            throw UsageError(a.input + " has several value columns; choose one with --column");
+          col = n;
+        }
+      if (col.empty())
+        throw FileError(a.input + ": no value column besides the time column");
+    }
+    y_all = table.column(col);
   }
-  const auto& y_all = table.column(col);
+  const std::string source = a.recording.empty() ? a.input : a.recording;
   std::vector<double> t, y;
   for (std::size_t i = 0; i < t_all.size(); ++i)
     if (t_all[i] >= a.t_start && t_all[i] <= a.t_end) {
@@ -58,7 +77,7 @@ int run(const SysidArgs& a) {
   try {
     fit = analysis::fit_decay(model, t, y);
   } catch (const DomainError& e) {
-    throw FileError(a.input + ": " + e.what());
+    throw FileError(source + ": " + e.what());
   }
   const auto coefs = analysis::coefficients_for_axis(a.axis, fit);
   io::make_dir(a.out);
@@ -76,8 +95,11 @@ int run(const SysidArgs& a) {
   io::Json s;
   s["command"] = "sysid";
   s["axis"] = a.axis;
-  s["input"] = a.input;
+  s["input"] = source;
+  s["input_kind"] = a.recording.empty() ? "csv" : "recording";
   s["column"] = col;
+  if (!a.recording.empty())
+    s["recording"] = rec_report;
   s["n"] = fit.n;
   s["t_start_s"] = t.front();
   s["t_end_s"] = t.back();
@@ -94,7 +116,7 @@ int run(const SysidArgs& a) {
     cj[c.key] = {{"value", c.value}, {"stderr", c.stderr_}};
   // vessel.yaml fragment in the vessel file's layout.
   std::ostringstream y_out;
-  y_out << "# asvnav sysid --axis " << a.axis << " " << a.input << " (thesis app. B)\n";
+  y_out << "# asvnav sysid --axis " << a.axis << " " << source << " (thesis app. B)\n";
   auto line = [&](const analysis::Coefficient& c) {
     y_out << "  " << c.key << ": " << num(c.value) << "  # stderr " << num(c.stderr_) << "\n";
   };
@@ -126,7 +148,10 @@ int run(const SysidArgs& a) {
   io::write_json(a.out + "/summary.json", s);
   io::write_text(a.out + "/vessel.yaml", y_out.str());
   write_config_used(a.out, "sysid",
-                    {{"input", a.input, true},
+                    {{"input", source, true},
+                     {"input_kind", a.recording.empty() ? "csv" : "recording", true},
+                     {"stim300", a.stim300, true},
+                     {"gnss", a.gnss, true},
                      {"axis", a.axis, true},
                      {"column", col, true},
                      {"t_start_s", num(t.front())},
@@ -142,7 +167,11 @@ int run(const SysidArgs& a) {
 Registrar
     reg("sysid", "Hydrodynamic coefficients from a decay test (thesis app. B)", [](CLI::App& sub) {
       auto a = std::make_shared<SysidArgs>();
-      sub.add_option("file", a->input, "CSV with t_s and the decaying quantity")->required();
+      sub.add_option("file", a->input, "CSV with t_s and the decaying quantity");
+      sub.add_option("--recording", a->recording,
+                     "Decay-test recording instead of a CSV (channel per axis: docs/cli.md)");
+      sub.add_option("--stim300", a->stim300, "STIM300 sensor file for --recording");
+      sub.add_option("--gnss", a->gnss, "GNSS sensor file for --recording");
       sub.add_option("--axis", a->axis, "surge, sway, yaw, roll, pitch or heave")->required();
       sub.add_option("--out", a->out, "Output folder")->required();
       sub.add_option("--column", a->column, "Value column (default: the only one)");
