@@ -147,3 +147,22 @@ TEST(Waves, SeededAndHeadingDependent) {
   EXPECT_GT(t1(3), 0.0);
   EXPECT_NEAR(t1(4), 0.0, 1e-12);
 }
+
+TEST(Waves, StepperMatchesDirectEvaluation) {
+  WaveOptions o;
+  o.components = 6;
+  o.period_min_s = 1.5;
+  o.period_max_s = 4.0;
+  o.slope_amplitude_min_rad = 0.01;
+  o.slope_amplitude_max_rad = 0.04;
+  const WaveTorques w(o, core::RandomStream(9));
+  const double dt = 0.00025;
+  WaveStepper st(w, dt);
+  st.reset(1.0);
+  // 2000 rotations (one re-synchronisation interval of the simulator is 2000 half steps):
+  // rounding grows like n * eps ~ 1e-13 of the amplitude.
+  for (int k = 1; k <= 2000; ++k) {
+    st.advance();
+    ASSERT_LT((st.slope() - w.slope_n(1.0 + k * dt)).norm(), 1e-12) << k;
+  }
+}

@@ -42,6 +42,7 @@ TruthSimulator::TruthSimulator(const vessel::VesselParams& p, const Scenario& s,
   n_steps_ = s_to_ns(s.duration_s) / dt_ns_;
   core::RandomStream rng(seed);
   waves_ = vessel::WaveTorques(s.waves, rng.fork(kWaveStreamTag));
+  wave_steps_ = vessel::WaveStepper(waves_, 0.5 * h_);
   x_.head<6>() = s.eta0;
   x_.tail<6>() = s.nu0;
   refresh_input_and_derivative();
@@ -59,7 +60,10 @@ void TruthSimulator::refresh_input_and_derivative() {
     c.lever_rad = vessel::lever_from_thrust(p_, 0.0);
   }
   tau_ = vessel::thrust_tau(p_, c.u);
-  const Vector2d slope = waves_.slope_n(ns_to_s(t_ns));
+  // Exact re-synchronisation of the wave phasors every 1000 steps.
+  if (k_ % 1000 == 0)
+    wave_steps_.reset(ns_to_s(t_ns));
+  const Vector2d slope = wave_steps_.slope();
   k1_ = dyn_.derivative(x_, tau_, s_.current_n_m_per_s, slope);
   cur_.t_ns = t_ns;
   cur_.eta = x_.head<6>();
@@ -70,11 +74,12 @@ void TruthSimulator::refresh_input_and_derivative() {
 }
 
 const TruthSample& TruthSimulator::step() {
-  const double t = ns_to_s(k_ * dt_ns_);
   const double h = h_;
   const Vector3d& cur = s_.current_n_m_per_s;
-  const Vector2d s_mid = waves_.slope_n(t + 0.5 * h);
-  const Vector2d s_end = waves_.slope_n(t + h);
+  wave_steps_.advance();
+  const Vector2d s_mid = wave_steps_.slope();
+  wave_steps_.advance();
+  const Vector2d s_end = wave_steps_.slope();
   const vessel::Vector12d k2 = dyn_.derivative(x_ + (0.5 * h) * k1_, tau_, cur, s_mid);
   const vessel::Vector12d k3 = dyn_.derivative(x_ + (0.5 * h) * k2, tau_, cur, s_mid);
   const vessel::Vector12d k4 = dyn_.derivative(x_ + h * k3, tau_, cur, s_end);

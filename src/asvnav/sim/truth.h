@@ -27,6 +27,8 @@ class TruthSimulator {
 public:
   /// `seed` draws the waves (it replaces scenario.seed, e.g. from --seed or Monte Carlo run i).
   TruthSimulator(const vessel::VesselParams& p, const Scenario& s, std::uint64_t seed);
+  TruthSimulator(const TruthSimulator&) = delete; // wave_steps_ points into waves_
+  TruthSimulator& operator=(const TruthSimulator&) = delete;
 
   /// True when the scenario's duration is reached.
   bool done() const { return k_ >= n_steps_; }
@@ -49,6 +51,7 @@ private:
   Scenario s_;
   vessel::Dynamics dyn_;
   vessel::WaveTorques waves_;
+  vessel::WaveStepper wave_steps_; ///< waves on the half-step grid
   TimeNs dt_ns_;
   double h_;
   std::int64_t n_steps_;

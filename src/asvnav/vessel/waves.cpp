@@ -38,4 +38,39 @@ Vector2d WaveTorques::slope_n(double t_s) const {
   return s;
 }
 
+WaveStepper::WaveStepper(const WaveTorques& w, double dt_s) : w_(&w) {
+  for (const auto& c : w.components())
+    rot_.emplace_back(std::cos(c.omega_rad_per_s * dt_s), std::sin(c.omega_rad_per_s * dt_s));
+  cs_.resize(rot_.size());
+  reset(0.0);
+}
+
+void WaveStepper::reset(double t_s) {
+  if (!w_)
+    return;
+  const auto& c = w_->components();
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const double ph = c[i].omega_rad_per_s * t_s + c[i].phase_rad;
+    cs_[i] = Vector2d(std::cos(ph), std::sin(ph));
+  }
+}
+
+void WaveStepper::advance() {
+  for (std::size_t i = 0; i < cs_.size(); ++i) {
+    const double c = cs_[i](0), s = cs_[i](1), cr = rot_[i](0), sr = rot_[i](1);
+    cs_[i] = Vector2d(c * cr - s * sr, s * cr + c * sr);
+  }
+}
+
+Vector2d WaveStepper::slope() const {
+  Vector2d s = Vector2d::Zero();
+  if (!w_)
+    return s;
+  const auto& c = w_->components();
+  const auto& d = w_->directions();
+  for (std::size_t i = 0; i < cs_.size(); ++i)
+    s += (c[i].slope_amplitude_rad * cs_[i](1)) * d[i];
+  return s;
+}
+
 } // namespace asvnav::vessel

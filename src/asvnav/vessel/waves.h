@@ -40,11 +40,33 @@ public:
   const std::vector<WaveComponent>& components() const { return comp_; }
   /// Horizontal surface slope (north, east) [rad] at time t [s].
   Vector2d slope_n(double t_s) const;
+  /// (cos, sin) of each component's direction.
+  const std::vector<Vector2d>& directions() const { return dir_; }
 
 private:
   void precompute();
   std::vector<WaveComponent> comp_;
   std::vector<Vector2d> dir_; ///< (cos, sin) of each direction, precomputed
+};
+
+/// Evaluates WaveTorques::slope_n on the uniform grid t_0 + k dt by rotating each component's
+/// phasor (2 multiplications per component instead of a sine); reset() re-synchronises exactly.
+/// The truth simulator resets every 1000 steps so rounding cannot accumulate.
+class WaveStepper {
+public:
+  WaveStepper() = default;
+  WaveStepper(const WaveTorques& w, double dt_s);
+  /// Sets the time exactly (sine and cosine of each phase).
+  void reset(double t_s);
+  /// Advances by dt.
+  void advance();
+  /// Surface slope (north, east) [rad] at the current time.
+  Vector2d slope() const;
+
+private:
+  const WaveTorques* w_ = nullptr;
+  std::vector<Vector2d> cs_;  ///< (cos, sin) of omega t + phase
+  std::vector<Vector2d> rot_; ///< (cos, sin) of omega dt
 };
 
 } // namespace asvnav::vessel
