@@ -74,7 +74,10 @@ TEST(SysidRecordingCli, RollYawSwayAndHeaveDecaysFromEmulatedSensors) {
   expect_coefficient(sw, "d_y_per_s", p.d_y_per_s);
   // heave: accelerometer z (a damped oscillation about -g)
   const auto heave = simulate_decay(d, "heave", 4.0, "  position_n_m: [0.0, 0.0, 0.05]\n");
-  const auto sh = sysid(heave, "heave", d + "/heave_out");
+  // (M_33 from the vessel file; ctest runs in the build folder, so an absolute path)
+  const auto sh =
+      sysid(heave, "heave", d + "/heave_out",
+            "--vessel " + std::string(ASVNAV_SOURCE_DIR) + "/config/vessels/falcon360t.yaml");
   EXPECT_EQ(sh["column"], "accel_z_m_per_s2");
   expect_coefficient(sh, "heave_stiffness_N_per_m", p.heave_stiffness_N_per_m);
   EXPECT_NEAR(sh["coefficients"]["heave_damping_ratio"]["value"].get<double>(),
