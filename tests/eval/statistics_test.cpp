@@ -3,6 +3,7 @@
 
 #include <boost/math/distributions/normal.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -22,6 +23,28 @@ TEST(Percentile, Type7ByHand) {
   EXPECT_DOUBLE_EQ(percentile({7.0}, 0.99), 7.0);
   EXPECT_THROW(percentile({}, 0.5), DomainError);
   EXPECT_THROW(percentile(v, 1.5), DomainError);
+}
+
+TEST(Percentile, SelectionEqualsFullSort) {
+  // percentiles() selects only the order statistics it needs; the values must be those of the
+  // type-7 formula on the fully sorted set, with ties and every p from 0 to 1.
+  core::RandomStream rng(77);
+  for (const std::size_t n : {1u, 2u, 3u, 10u, 101u, 1000u}) {
+    std::vector<double> v(n);
+    for (auto& x : v)
+      x = std::round(rng.normal() * 4.0) / 4.0; // many ties
+    std::vector<double> s = v;
+    std::sort(s.begin(), s.end());
+    const std::vector<double> ps = {0.0, 0.01, 0.5, 0.95, 0.99, 0.999, 1.0};
+    const auto q = percentiles(v, ps);
+    for (std::size_t j = 0; j < ps.size(); ++j) {
+      const double h = static_cast<double>(n - 1) * ps[j];
+      const auto i = static_cast<std::size_t>(std::floor(h));
+      const double want =
+          i + 1 >= n ? s.back() : s[i] + (h - static_cast<double>(i)) * (s[i + 1] - s[i]);
+      EXPECT_EQ(q[j], want) << "n " << n << " p " << ps[j];
+    }
+  }
 }
 
 TEST(Percentile, AbsoluteNormalQuantiles) {

@@ -3,11 +3,14 @@
 #include <time.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "asvnav/core/error.h"
 #include "asvnav/eval/montecarlo.h"
 #include "asvnav/sim/sensor_emulator.h"
 #include "asvnav/sim/truth.h"
@@ -87,59 +90,152 @@ PipelineOptions montecarlo_pipeline_options(const MonteCarloSetup& s,
   return o;
 }
 
-RawStreams montecarlo_simulate(const MonteCarloSetup& S, std::size_t index,
-                               const std::function<void(const TruthPoint&)>& truth_sink,
-                               RunTiming* timing) {
-  auto rng = run_stream(S.seed, index);
-  const std::uint64_t truth_seed = rng.fork(1).next_u64();
-  const std::uint64_t sensor_seed = rng.fork(2).next_u64();
+namespace {
 
-  RawStreams out;
-  out.device[0].bytes.reserve(std::size_t(S.scenario.duration_s * 2000 * 40));
-  auto sink = [&](sim::RawDevice d, TimeNs t, std::span<const std::uint8_t> b) {
-    auto& s = out.device[static_cast<std::size_t>(d)];
-    s.bytes.insert(s.bytes.end(), b.begin(), b.end());
-    s.t.push_back(t);
-    s.end.push_back(static_cast<std::uint32_t>(s.bytes.size()));
-  };
-  sim::TruthSimulator truth(S.vessel, S.scenario, truth_seed);
-  sim::SensorEmulator emu(S.sensors, sensor_seed, sink);
-  out.origin = emu.origin();
-  auto add_truth = [&](const sim::TruthSample& s) {
-    if (!truth_sink)
+// Truth (2 kHz) and sensor emulation of one run, advanced in blocks of truth steps so the two
+// stages can be timed with few clock reads.
+class Simulation {
+public:
+  Simulation(const MonteCarloSetup& S, std::size_t index, sim::RawSink sink)
+      : truth_(S.vessel, S.scenario, seed_of(S, index, 1)),
+        emu_(S.sensors, seed_of(S, index, 2), std::move(sink)) {}
+
+  geo::GeodeticPoint origin() const { return emu_.origin(); }
+
+  /// Emulates the sensors for up to kBlock further truth samples (the first call starts with
+  /// t = 0); false when the scenario is done.
+  bool advance(const std::function<void(const TruthPoint&)>& truth_sink, RunTiming* timing) {
+    if (!started_) {
+      started_ = true;
+      emu_.on_truth(truth_.current());
+      add_truth(truth_sink, truth_.current());
+      return true;
+    }
+    if (truth_.done())
+      return false;
+    const double t0 = clock_now();
+    int n = 0;
+    while (n < kBlock && !truth_.done())
+      block_[n++] = truth_.step();
+    const double t1 = clock_now();
+    for (int j = 0; j < n; ++j) {
+      emu_.on_truth(block_[j]);
+      add_truth(truth_sink, block_[j]);
+    }
+    const double t2 = clock_now();
+    if (timing) {
+      timing->simulation_s += t1 - t0;
+      timing->sensors_s += t2 - t1;
+    }
+    return true;
+  }
+
+  /// No chunk emitted from now on has an earlier receive time than this: every later chunk
+  /// belongs to a later truth sample, and receive times never precede the sample's time.
+  TimeNs horizon() const { return truth_.current().t_ns + truth_.dt_ns(); }
+
+private:
+  static constexpr int kBlock = 100;
+  // Truth (tag 1) and sensor (tag 2) seeds, forked in this order from the run's stream.
+  static std::uint64_t seed_of(const MonteCarloSetup& S, std::size_t index, std::uint64_t tag) {
+    auto rng = run_stream(S.seed, index);
+    const std::uint64_t truth_seed = rng.fork(1).next_u64();
+    return tag == 1 ? truth_seed : rng.fork(2).next_u64();
+  }
+  void add_truth(const std::function<void(const TruthPoint&)>& sink, const sim::TruthSample& s) {
+    if (!sink)
       return;
     TruthPoint p;
     p.t_ns = s.t_ns;
     p.x.segment<6>(0) = s.eta;
     p.x.segment<6>(6) = s.nu;
     p.x.segment<6>(12) = s.nu_dot;
-    p.x.segment<3>(18) = emu.imu_model().gyro_bias();
-    p.x.segment<3>(21) = emu.imu_model().accel_bias();
-    truth_sink(p);
-  };
-  emu.on_truth(truth.current());
-  add_truth(truth.current());
-  // Blocks of truth steps, so the two stages can be timed with few clock reads.
-  constexpr int kBlock = 100;
-  std::vector<sim::TruthSample> block(kBlock);
-  double sim_s = 0.0, sensors_s = 0.0;
-  while (!truth.done()) {
-    const double t0 = clock_now();
-    int n = 0;
-    while (n < kBlock && !truth.done())
-      block[n++] = truth.step();
-    const double t1 = clock_now();
-    for (int j = 0; j < n; ++j) {
-      emu.on_truth(block[j]);
-      add_truth(block[j]);
-    }
-    const double t2 = clock_now();
-    sim_s += t1 - t0;
-    sensors_s += t2 - t1;
+    p.x.segment<3>(18) = emu_.imu_model().gyro_bias();
+    p.x.segment<3>(21) = emu_.imu_model().accel_bias();
+    sink(p);
   }
-  if (timing) {
-    timing->simulation_s += sim_s;
-    timing->sensors_s += sensors_s;
+
+  sim::TruthSimulator truth_;
+  sim::SensorEmulator emu_;
+  bool started_ = false;
+  std::array<sim::TruthSample, kBlock> block_;
+};
+
+// The chunks of the three devices, held until no earlier chunk can come, then released in
+// the order of RawStreams::for_each_chunk (receive time, ties in device order). Keeps only a
+// few tens of milliseconds of bytes instead of the whole run.
+class ChunkMerger {
+public:
+  void add(sim::RawDevice d, TimeNs t, std::span<const std::uint8_t> b) {
+    if (t < released_)
+      throw Error("montecarlo: a sensor chunk arrived behind the merge horizon");
+    Dev& v = dev_[static_cast<std::size_t>(d)];
+    v.bytes.insert(v.bytes.end(), b.begin(), b.end());
+    v.chunks.push_back({t, static_cast<std::uint32_t>(v.bytes.size())});
+  }
+
+  /// Hands every held chunk with receive time < `before` to f(device, t, bytes).
+  template <class F> void release(TimeNs before, F&& f) {
+    released_ = std::max(released_, before);
+    for (;;) {
+      int best = -1;
+      for (int d = 0; d < 3; ++d) {
+        const Dev& v = dev_[d];
+        if (v.next < v.chunks.size() && v.chunks[v.next].t < before &&
+            (best < 0 || v.chunks[v.next].t < dev_[best].chunks[dev_[best].next].t))
+          best = d;
+      }
+      if (best < 0)
+        break;
+      Dev& v = dev_[best];
+      const std::uint32_t b = v.next ? v.chunks[v.next - 1].end : 0;
+      const Chunk& c = v.chunks[v.next++];
+      f(static_cast<PipelineDevice>(best), c.t,
+        std::span<const std::uint8_t>(v.bytes.data() + b, c.end - b));
+    }
+    for (Dev& v : dev_)
+      v.compact();
+  }
+
+private:
+  struct Chunk {
+    TimeNs t;
+    std::uint32_t end; ///< end offset in bytes
+  };
+  struct Dev {
+    std::vector<std::uint8_t> bytes;
+    std::vector<Chunk> chunks;
+    std::size_t next = 0; ///< first chunk not released
+    void compact() {
+      if (next == 0)
+        return;
+      const std::uint32_t off = chunks[next - 1].end;
+      bytes.erase(bytes.begin(), bytes.begin() + off);
+      chunks.erase(chunks.begin(), chunks.begin() + static_cast<std::ptrdiff_t>(next));
+      for (Chunk& c : chunks)
+        c.end -= off;
+      next = 0;
+    }
+  };
+  std::array<Dev, 3> dev_;
+  TimeNs released_ = std::numeric_limits<TimeNs>::min();
+};
+
+} // namespace
+
+RawStreams montecarlo_simulate(const MonteCarloSetup& S, std::size_t index,
+                               const std::function<void(const TruthPoint&)>& truth_sink,
+                               RunTiming* timing) {
+  RawStreams out;
+  out.device[0].bytes.reserve(std::size_t(S.scenario.duration_s * 2000 * 40));
+  Simulation sim(S, index, [&](sim::RawDevice d, TimeNs t, std::span<const std::uint8_t> b) {
+    auto& s = out.device[static_cast<std::size_t>(d)];
+    s.bytes.insert(s.bytes.end(), b.begin(), b.end());
+    s.t.push_back(t);
+    s.end.push_back(static_cast<std::uint32_t>(s.bytes.size()));
+  });
+  out.origin = sim.origin();
+  while (sim.advance(truth_sink, timing)) {
   }
   return out;
 }
@@ -152,12 +248,13 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
   const Vector3d lever = S.sensors.gnss.model.antenna_lever_b;
   RunEvaluator ev(epochs, S.study.eval_rate_hz, lever);
 
-  // ---- Phase A: truth (2 kHz) and sensor emulation to raw bytes, kept in memory.
-  const RawStreams streams = montecarlo_simulate(
-      S, index, [&](const TruthPoint& p) { ev.add_truth(p); }, &timing);
-
-  // ---- Phase B: the live pipeline over the byte streams in receive-time order.
-  PipelineOptions po = montecarlo_pipeline_options(S, streams.origin);
+  // Truth (2 kHz) -> sensor emulation -> raw byte chunks -> (merged in receive order, a few
+  // tens of ms behind the truth) -> the live pipeline.
+  ChunkMerger merger;
+  Simulation sim(S, index, [&](sim::RawDevice d, TimeNs t, std::span<const std::uint8_t> b) {
+    merger.add(d, t, b);
+  });
+  PipelineOptions po = montecarlo_pipeline_options(S, sim.origin());
   po.time_estimators = true;
   Pipeline pipe(po);
 
@@ -210,11 +307,20 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
       },
       true);
 
+  const auto truth_sink = [&](const TruthPoint& p) { ev.add_truth(p); };
+  const auto feed = [&](PipelineDevice d, TimeNs t, std::span<const std::uint8_t> b) {
+    pipe.feed(d, b, t);
+  };
+  double pipeline_s = 0.0;
+  while (sim.advance(truth_sink, &timing)) {
+    const double tb = clock_now();
+    merger.release(sim.horizon(), feed);
+    pipeline_s += clock_now() - tb;
+  }
   const double tb = clock_now();
-  streams.for_each_chunk(
-      [&](PipelineDevice d, TimeNs t, std::span<const std::uint8_t> b) { pipe.feed(d, b, t); });
+  merger.release(std::numeric_limits<TimeNs>::max(), feed);
   pipe.finish();
-  const double pipeline_s = clock_now() - tb;
+  pipeline_s += clock_now() - tb;
   timing.filter_s = pipe.stats().estimator_s;
   timing.decode_s = std::max(0.0, pipeline_s - timing.filter_s);
 

@@ -47,7 +47,8 @@ double nees_of(const Vector3d& e, const Matrix3d& P, const Vector3d& sigma) {
 RunEvaluator::RunEvaluator(std::size_t epochs, double rate_hz, const Vector3d& gnss_lever_b)
     : epochs_(epochs), rate_hz_(rate_hz), lever_b_(gnss_lever_b) {
   rec_.allocate(epochs);
-  truth_win_.resize(epochs);
+  win_begin_.assign(epochs, 0);
+  win_end_.assign(epochs, 0);
   ekf_at_.resize(epochs);
   cf_at_.resize(epochs);
   for (auto& e : ekf_at_)
@@ -61,8 +62,9 @@ TimeNs RunEvaluator::epoch_time(std::size_t k) const {
 }
 
 void RunEvaluator::add_truth(const TruthPoint& t) {
-  if (t.t_ns < 0)
+  if (t.t_ns < 0 || t.t_ns <= last_truth_t_)
     return;
+  last_truth_t_ = t.t_ns;
   // First epoch at or after t.
   auto k = static_cast<std::size_t>(std::ceil(ns_to_s(t.t_ns) * rate_hz_ - 1e-9));
   while (k > 0 && epoch_time(k - 1) >= t.t_ns)
@@ -71,17 +73,24 @@ void RunEvaluator::add_truth(const TruthPoint& t) {
     ++k;
   if (k >= epochs_)
     return;
-  if (epoch_time(k) - t.t_ns <= kWindowNs)
-    truth_win_[k].push_back(t);
+  if (epoch_time(k) - t.t_ns <= kWindowNs) {
+    if (truth_.empty()) // about 21 samples per window at 2 kHz
+      truth_.reserve(epochs_ * 24);
+    if (win_end_[k] == win_begin_[k])
+      win_begin_[k] = static_cast<std::uint32_t>(truth_.size());
+    truth_.push_back(t);
+    win_end_[k] = static_cast<std::uint32_t>(truth_.size());
+  }
 }
 
 bool RunEvaluator::truth_at(std::size_t k, TimeNs t, Eigen::Matrix<double, 24, 1>& x) const {
-  const auto& w = truth_win_[k];
-  if (w.empty() || t < w.front().t_ns || t > w.back().t_ns)
+  const TruthPoint* w0 = truth_.data() + win_begin_[k];
+  const TruthPoint* w1 = truth_.data() + win_end_[k];
+  if (w0 == w1 || t < w0->t_ns || t > (w1 - 1)->t_ns)
     return false;
-  auto it = std::lower_bound(w.begin(), w.end(), t,
-                             [](const TruthPoint& p, TimeNs tt) { return p.t_ns < tt; });
-  if (it->t_ns == t || it == w.begin()) {
+  const TruthPoint* it =
+      std::lower_bound(w0, w1, t, [](const TruthPoint& p, TimeNs tt) { return p.t_ns < tt; });
+  if (it->t_ns == t || it == w0) {
     x = it->x;
     return true;
   }
@@ -135,6 +144,11 @@ void RunEvaluator::add_raw_heading(TimeNs t, double h) {
   head_.push_back(h);
 }
 void RunEvaluator::add_raw_inclinometer(TimeNs t, double r, double p) {
+  if (incl_t_.empty()) { // capacity for a 200 Hz inclinometer over the evaluated span
+    const auto n = static_cast<std::size_t>(static_cast<double>(epochs_) / rate_hz_ * 200.0) + 16;
+    incl_t_.reserve(n);
+    incl_.reserve(n);
+  }
   incl_t_.push_back(t);
   incl_.emplace_back(r, p);
 }
@@ -228,7 +242,7 @@ RunRecord RunEvaluator::finish() {
       raw[ch::kRawY] = p_cg(1) - x_k(1);
     }
   }
-  truth_win_.clear();
+  truth_.clear();
   return std::move(rec_);
 }
 

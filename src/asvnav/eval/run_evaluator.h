@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "asvnav/core/time.h"
@@ -49,7 +50,8 @@ public:
   RunEvaluator(std::size_t epochs, double rate_hz, const Vector3d& gnss_lever_b);
 
   /// Truth, in increasing time, at least at every estimator output time's neighbourhood (the
-  /// 2 kHz truth). Only samples within `window` before each epoch are kept.
+  /// 2 kHz truth). Only samples within `window` before each epoch are kept; a sample not
+  /// later than the previous one is ignored.
   void add_truth(const TruthPoint& t);
   void add_ekf(const EkfPoint& e);
   void add_cf(const AttitudePoint& a);
@@ -84,8 +86,12 @@ private:
   double rate_hz_;
   Vector3d lever_b_;
   RunRecord rec_;
-  // Truth windows: samples kept per epoch (t in [t_k - window, t_k]).
-  std::vector<std::vector<TruthPoint>> truth_win_;
+  // Truth windows: the samples kept for epoch k (t in [t_k - window, t_k]) are
+  // truth_[win_begin_[k], win_end_[k]); the truth arrives in increasing time, so each window
+  // is contiguous in one array (one allocation per run, not one per epoch).
+  std::vector<TruthPoint> truth_;
+  std::vector<std::uint32_t> win_begin_, win_end_;
+  TimeNs last_truth_t_ = -1;
   // Last output at or before the epoch being filled, per estimator.
   std::vector<EkfPoint> ekf_at_; ///< per epoch: last EKF output <= t_k (t_ns < 0: none)
   std::vector<AttitudePoint> cf_at_;

@@ -14,6 +14,8 @@ namespace asvnav::eval {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// Type-7 quantile from the order statistics s[i], s[i + 1] (and s.back()), which must be in
+// their sorted places.
 double sorted_quantile(const std::vector<double>& s, double p) {
   const double h = static_cast<double>(s.size() - 1) * p;
   const auto i = static_cast<std::size_t>(std::floor(h));
@@ -29,7 +31,26 @@ std::vector<double> percentiles(std::vector<double> values, const std::vector<do
   for (double p : ps)
     if (!(p >= 0.0 && p <= 1.0))
       throw DomainError("percentile: p must be in [0, 1]");
-  std::sort(values.begin(), values.end());
+  // Only the order statistics the interpolation reads are put in place (successive
+  // nth_element calls on the remaining upper part), not the whole set sorted: O(n) per
+  // percentile instead of O(n log n), with the same values.
+  const std::size_t n = values.size();
+  std::vector<std::size_t> idx;
+  for (double p : ps) {
+    const auto i = static_cast<std::size_t>(std::floor(static_cast<double>(n - 1) * p));
+    idx.push_back(std::min(i, n - 1));
+    if (i + 1 < n)
+      idx.push_back(i + 1);
+  }
+  idx.push_back(n - 1);
+  std::sort(idx.begin(), idx.end());
+  idx.erase(std::unique(idx.begin(), idx.end()), idx.end());
+  auto first = values.begin();
+  for (const std::size_t j : idx) {
+    const auto nth = values.begin() + static_cast<std::ptrdiff_t>(j);
+    std::nth_element(first, nth, values.end());
+    first = nth + 1;
+  }
   std::vector<double> out;
   out.reserve(ps.size());
   for (double p : ps)
