@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/units.h"
 #include "asvnav/eval/pipeline.h"
+#include "asvnav/geo/local_ned.h"
 #include "asvnav/io/csv_writer.h"
 #include "asvnav/io/filter_config.h"
 #include "asvnav/io/output.h"
@@ -118,14 +120,22 @@ int run(const Options& o) {
   io::FilterConfig fc;
   if (!o.config.empty())
     fc = io::load_filter_config(o.config);
-  po.ekf = fc.ekf;
-  po.complementary = fc.complementary;
   if (!o.vessel.empty())
     po.vessel = io::load_vessel_file(o.vessel);
-  po.stim300 =
-      (o.stim300.empty() ? io::default_stim300_config() : io::load_stim300_config(o.stim300))
-          .driver;
-  po.gnss = (o.gnss.empty() ? io::default_gnss_config() : io::load_gnss_config(o.gnss)).driver;
+  const io::Stim300Config stim_cfg =
+      o.stim300.empty() ? io::default_stim300_config() : io::load_stim300_config(o.stim300);
+  const io::GnssConfig gnss_cfg =
+      o.gnss.empty() ? io::default_gnss_config() : io::load_gnss_config(o.gnss);
+  po.stim300 = stim_cfg.driver;
+  po.gnss = gnss_cfg.driver;
+  // Installation geometry: the sensor files' lever arms unless the filter file sets them.
+  if (!fc.gnss_lever_arm_given)
+    fc.ekf.gnss_lever_arm_b_m = gnss_cfg.emulator.model.antenna_lever_b;
+  if (!fc.imu_lever_arm_given)
+    fc.ekf.imu_lever_arm_b_m = stim_cfg.emulator.model.r_imu_b;
+  fc.complementary.gnss_lever_arm_b_m = fc.ekf.gnss_lever_arm_b_m;
+  po.ekf = fc.ekf;
+  po.complementary = fc.complementary;
 
   io::RecordingReader rec(o.recording);
   std::vector<int> map(rec.manifest().devices.size(), -1);
@@ -172,6 +182,14 @@ int run(const Options& o) {
     truth = read_truth(rec.dir() + "/" + sim["truth_file"].get<std::string>());
     have_truth = !truth.t.empty();
   }
+  // The truth is in the simulation's {n}; the estimates are about the GNSS driver's reference
+  // (the first fix unless a base station is configured): compare in the simulation's frame.
+  std::optional<geo::LocalNed> sim_origin;
+  if (have_truth && sim.contains("origin_lat_deg") && sim.contains("origin_lon_deg") &&
+      sim.contains("origin_h_ellipsoid_m"))
+    sim_origin.emplace(geo::GeodeticPoint{sim["origin_lat_deg"].get<double>(),
+                                          sim["origin_lon_deg"].get<double>(),
+                                          sim["origin_h_ellipsoid_m"].get<double>()});
   std::vector<double> e_roll, e_pitch, e_head, e_hor, c_roll, c_pitch, c_head;
 
   eval::Pipeline p(po);
@@ -187,7 +205,10 @@ int run(const Options& o) {
         e_roll.push_back(rad2deg(std::abs(core::wrap_angle(k.x(S::kRoll) - eta(3)))));
         e_pitch.push_back(rad2deg(std::abs(k.x(S::kPitch) - eta(4))));
         e_head.push_back(rad2deg(std::abs(core::wrap_angle(k.x(S::kYaw) - eta(5)))));
-        e_hor.push_back((k.x.head<2>() - eta.head<2>()).norm());
+        Vector3d p_n = k.x.head<3>();
+        if (sim_origin && p.gnss_driver().reference())
+          p_n = sim_origin->to_ned(p.gnss_driver().reference()->to_geodetic(p_n));
+        e_hor.push_back((p_n.head<2>() - eta.head<2>()).norm());
         const filter::Estimate& c = e.complementary;
         c_roll.push_back(rad2deg(std::abs(core::wrap_angle(c.x(S::kRoll) - eta(3)))));
         c_pitch.push_back(rad2deg(std::abs(c.x(S::kPitch) - eta(4))));

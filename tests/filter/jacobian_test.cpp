@@ -97,16 +97,46 @@ TEST(MeasurementJacobians, GnssVelocity) {
 
 TEST(MeasurementJacobians, Inclinometer) {
   core::RandomStream rs(15);
-  for (bool colored : {false, true}) {
-    for (int i = 0; i < kTrials; ++i) {
-      const StateVector x = test::random_state(rs, i);
-      MeasJacobian<2> H;
-      h_inclinometer(x, colored, &H);
-      const auto N = test::numeric_jacobian<2>(
-          [&](const StateVector& s) { return h_inclinometer(s, colored, nullptr); }, x);
-      expect_close<2>(H, N, "inclinometer", i);
+  for (bool sf : {false, true}) {
+    for (bool colored : {false, true}) {
+      InclinometerModel m;
+      m.specific_force = sf;
+      m.colored = colored;
+      m.r_b_m = sf ? Vector3d(0.3, -0.2, -0.5) : Vector3d::Zero();
+      for (int i = 0; i < kTrials; ++i) {
+        const StateVector x = test::random_state(rs, i);
+        MeasJacobian<2> H;
+        h_inclinometer(x, m, &H);
+        const auto N = test::numeric_jacobian<2>(
+            [&](const StateVector& s) { return h_inclinometer(s, m, nullptr); }, x);
+        expect_close<2>(H, N, "inclinometer", i);
+      }
     }
   }
+}
+
+TEST(MeasurementModels, InclinometerSeesTheTurnAsTilt) {
+  // Level, surging at v = 1.5 m/s while yawing at r = 0.1 rad/s: the centripetal specific
+  // force omega x v = (0, r u, 0) tilts the measured roll by atan(r u / g), with no
+  // change of the true attitude (the effect the thesis's identity row ignores).
+  StateVector x = StateVector::Zero();
+  x(StateID::kVel) = 1.5;
+  x(StateID::kRate + 2) = 0.1;
+  InclinometerModel m;
+  const Vector2d z = h_inclinometer(x, m, nullptr);
+  EXPECT_NEAR(z(0), std::atan2(-0.15, m.g_m_s2), 1e-12);
+  EXPECT_NEAR(z(1), 0.0, 1e-12);
+  m.specific_force = false;
+  EXPECT_EQ(h_inclinometer(x, m, nullptr), Vector2d::Zero());
+  // At rest the angles of -R^T g are the attitude itself (the inverse of the driver's atan2).
+  StateVector y = StateVector::Zero();
+  y(StateID::kRoll) = 0.4;
+  y(StateID::kPitch) = -0.3;
+  y(StateID::kYaw) = 2.0;
+  m.specific_force = true;
+  const Vector2d zr = h_inclinometer(y, m, nullptr);
+  EXPECT_NEAR(zr(0), 0.4, 1e-12);
+  EXPECT_NEAR(zr(1), -0.3, 1e-12);
 }
 
 TEST(MeasurementJacobians, GyroAndAccelerometer) {

@@ -80,7 +80,12 @@ inline std::vector<SimEpoch> simulate(const EkfOptions& o, const SimConfig& c) {
       e.imu.gyro_rad_s(i) = z(i) + o.gyro_noise_rad_s * rs.normal();
       e.imu.accel_m_s2(i) = z(3 + i) + o.accel_noise_m_s2 * rs.normal();
     }
-    const Vector2d zi = h_inclinometer(x, o.inclinometer_colored, nullptr);
+    InclinometerModel im;
+    im.specific_force = o.inclinometer_specific_force;
+    im.colored = o.inclinometer_colored;
+    im.r_b_m = o.imu_lever_arm_b_m;
+    im.g_m_s2 = o.gravity_m_s2;
+    const Vector2d zi = h_inclinometer(x, im, nullptr);
     e.incl.t_ns = e.t_ns;
     e.incl.roll_rad = zi(0) + o.inclinometer_noise_rad * rs.normal();
     e.incl.pitch_rad = zi(1) + o.inclinometer_noise_rad * rs.normal();

@@ -137,7 +137,7 @@ void Pipeline::on_imu(const sensors::ImuSample& imu, const sensors::Inclinometer
       }
     if (incl.n_valid > 0)
       if (const auto* x = prior_at(mc.t_ns, false)) {
-        const auto h = filter::h_inclinometer(*x, opt_.ekf.inclinometer_colored, nullptr);
+        const auto h = filter::h_inclinometer(*x, ekf_.inclinometer_model(), nullptr);
         const double r[2] = {mc.roll_rad - h(0), mc.pitch_rad - h(1)};
         res_sink_(ResidualChannel::kInclinometer, mc.t_ns, r);
       }

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "asvnav/core/rotation.h"
 #include "asvnav/filter/measurement_models.h"
@@ -27,6 +29,10 @@ bool finite3(const Vector3d& v) {
 } // namespace
 
 Ekf::Ekf(const vessel::VesselParams& params, const Options& opt) : opt_(opt), model_(params, opt) {
+  incl_model_.specific_force = opt_.inclinometer_specific_force;
+  incl_model_.colored = opt_.inclinometer_colored;
+  incl_model_.r_b_m = opt_.imu_lever_arm_b_m;
+  incl_model_.g_m_s2 = opt_.gravity_m_s2;
   x_.setZero();
   P_ = initial_covariance();
   gate_imu_ = chi2_quantile(6, opt_.gate_probability_imu);
@@ -57,7 +63,16 @@ StateCov Ekf::initial_covariance() const {
   return s.array().square().matrix().asDiagonal();
 }
 
-void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0) {
+void Ekf::predict_step(const vessel::ThrusterInput& u) {
+  // The vessel model's heave restoring acts on the displacement from the equilibrium.
+  x_(S::kPos + 2) -= heave_reference_m_;
+  model_.predict(x_, P_, u);
+  x_(S::kPos + 2) += heave_reference_m_;
+}
+
+void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0,
+                     double heave_reference_m) {
+  heave_reference_m_ = heave_reference_m;
   x_ = x0;
   x_(S::kYaw) = core::wrap_angle(x_(S::kYaw));
   if (!opt_.inclinometer_colored)
@@ -190,6 +205,9 @@ Status Ekf::gated_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobia
     return Status::kRejectedInvalid;
   }
   if (r == UpdateResult::kGated) {
+    if (std::getenv("ASVNAV_DEBUG") && first && M != 2)
+      std::fprintf(stderr, "GATE M=%d t=%.3f nis=%.1f late=%d y0=%g\n", M, t_ * 1e-9, nis,
+                   int(late_), y(0));
     if (!first)
       return Status::kRejectedGate;
     nis_out = nis;
@@ -241,7 +259,7 @@ Status Ekf::apply_imu(const ImuMeasurement& m, bool first) {
 
 Status Ekf::apply_incl(const InclinometerMeasurement& m, bool first) {
   MeasJacobian<2> H;
-  const Vector2d h = h_inclinometer(x_, opt_.inclinometer_colored, &H);
+  const Vector2d h = h_inclinometer(x_, incl_model_, &H);
   Vector2d y(core::wrap_angle(m.roll_rad - h(0)), m.pitch_rad - h(1));
   const double s2 = opt_.inclinometer_noise_rad * opt_.inclinometer_noise_rad;
   const Eigen::Matrix2d R = Eigen::Vector2d::Constant(s2).asDiagonal();
@@ -343,7 +361,7 @@ Status Ekf::process(const ImuMeasurement& m) {
   const auto max_steps = static_cast<long long>(opt_.max_prediction_gap_s / opt_.Ts_s);
   nsteps = std::clamp(nsteps, 1LL, std::max(1LL, max_steps));
   for (long long k = 0; k < nsteps; ++k)
-    model_.predict(x_, P_, u_);
+    predict_step(u_);
   counters_.predict_steps += static_cast<std::uint64_t>(nsteps);
   t_ = m.t_ns;
   nis_.nis_imu = nis_.nis_inclinometer = nis_.nis_gnss_position = nis_.nis_gnss_heading =
@@ -516,7 +534,7 @@ void Ekf::replay_from(int i) {
     Epoch& e = epoch(j);
     if (j > i) {
       for (int k = 0; k < e.nsteps; ++k)
-        model_.predict(x_, P_, e.u);
+        predict_step(e.u);
       e.x_prior = x_;
       e.P_prior = P_;
     }
@@ -609,7 +627,9 @@ bool Ekf::try_initialise(const GnssMeasurement& m) {
   }
   if (!heading)
     P0(S::kYaw, S::kYaw) = kPi * kPi;
-  initialise(t0, x0, P0);
+  // The vessel floats at its equilibrium draught when it starts: the CG's down coordinate in
+  // the GNSS driver's {n} (first fix or base station) is the heave reference.
+  initialise(t0, x0, P0, x0(S::kPos + 2));
   last_fix_t_ = m.t_ns;
   if (m.has_position)
     ++counters_.gnss_position.applied;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "asvnav/filter/estimator.h"
+#include "asvnav/filter/measurement_models.h"
 #include "asvnav/filter/options.h"
 #include "asvnav/filter/process_model.h"
 #include "asvnav/vessel/params.h"
@@ -40,8 +41,11 @@ public:
   std::string_view name() const override { return "ekf"; }
 
   /// Starts the filter at time t with a given state and covariance (bypasses the automatic
-  /// initialisation from the first fix).
-  void initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0);
+  /// initialisation from the first fix). `heave_reference_m` is the down coordinate of the CG
+  /// at the equilibrium draught in {n} (the automatic initialisation takes the first fix's).
+  void initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0,
+                  double heave_reference_m = 0.0);
+  double heave_reference_m() const { return heave_reference_m_; }
   /// The configured initial covariance (thesis eq. 5.20 for the biases).
   StateCov initial_covariance() const;
 
@@ -51,6 +55,8 @@ public:
   Mode mode() const { return mode_; }
   const Options& options() const { return opt_; }
   const ProcessModel& process_model() const { return model_; }
+  /// The inclinometer measurement model these options give (for residual analysis).
+  const InclinometerModel& inclinometer_model() const { return incl_model_; }
 
 private:
   struct ChannelState {
@@ -99,11 +105,14 @@ private:
   bool try_initialise(const GnssMeasurement& m);
   bool gnss_fix_usable(const GnssMeasurement& m) const;
   void update_mode(double dt_s);
+  void predict_step(const vessel::ThrusterInput& u);
   bool covariance_ok(const StateCov& P) const;
 
   Options opt_;
   ProcessModel model_;
+  InclinometerModel incl_model_;
   bool initialised_ = false;
+  double heave_reference_m_ = 0.0;
   TimeNs t_ = 0;
   StateVector x_;
   StateCov P_;

@@ -85,15 +85,35 @@ Vector2d h_gnss_velocity(const StateVector& x, const Vector3d& lever_b_m, MeasJa
   return (R * v_ant_b).head<2>();
 }
 
-Vector2d h_inclinometer(const StateVector& x, bool colored, MeasJacobian<2>* H) {
-  Vector2d z(x(S::kRoll), x(S::kPitch));
-  if (colored)
-    z += Vector2d(x(S::kInclRoll), x(S::kInclPitch));
-  if (H) {
+Vector2d h_inclinometer(const StateVector& x, const InclinometerModel& model, MeasJacobian<2>* H) {
+  Vector2d z;
+  if (H)
     H->setZero();
-    (*H)(0, S::kRoll) = 1.0;
-    (*H)(1, S::kPitch) = 1.0;
-    if (colored) {
+  if (model.specific_force) {
+    MeasJacobian<3> Hf;
+    const Vector3d f = specific_force(x, model.r_b_m, model.g_m_s2, H ? &Hf : nullptr);
+    const double fx = f.x(), fy = f.y(), fz = f.z();
+    const double hyz2 = fy * fy + fz * fz, hyz = std::sqrt(hyz2);
+    z(0) = std::atan2(-fy, -fz);
+    z(1) = std::atan2(fx, hyz);
+    if (H) {
+      // d phi / d f and d theta / d f, then the chain rule through f(x).
+      const double n2 = fx * fx + hyz2;
+      Eigen::Matrix<double, 2, 3> D;
+      D << 0.0, fz / hyz2, -fy / hyz2, //
+          hyz / n2, -fx * fy / (hyz * n2), -fx * fz / (hyz * n2);
+      H->noalias() = D * Hf;
+    }
+  } else {
+    z << x(S::kRoll), x(S::kPitch);
+    if (H) {
+      (*H)(0, S::kRoll) = 1.0;
+      (*H)(1, S::kPitch) = 1.0;
+    }
+  }
+  if (model.colored) {
+    z += Vector2d(x(S::kInclRoll), x(S::kInclPitch));
+    if (H) {
       (*H)(0, S::kInclRoll) = 1.0;
       (*H)(1, S::kInclPitch) = 1.0;
     }
@@ -110,7 +130,8 @@ Vector3d h_gyro(const StateVector& x, MeasJacobian<3>* H) {
   return x.segment<3>(S::kRate) + x.segment<3>(S::kGyroBias);
 }
 
-Vector3d h_accel(const StateVector& x, const Vector3d& r, double g_m_s2, MeasJacobian<3>* H) {
+Vector3d specific_force(const StateVector& x, const Vector3d& r, double g_m_s2,
+                        MeasJacobian<3>* H) {
   const double phi = x(S::kRoll), theta = x(S::kPitch), psi = x(S::kYaw);
   const Matrix3d R = core::R_nb(phi, theta, psi);
   const Vector3d v = x.segment<3>(S::kVel);
@@ -127,10 +148,15 @@ Vector3d h_accel(const StateVector& x, const Vector3d& r, double g_m_s2, MeasJac
                                   w * r.transpose() - 2.0 * r * w.transpose();
     H->block<3, 3>(0, S::kAcc).setIdentity();
     H->block<3, 3>(0, S::kAngAcc) = -core::skew(r);
-    H->block<3, 3>(0, S::kAccelBias).setIdentity();
   }
-  return a + w.cross(v) + wd.cross(r) + w.cross(w.cross(r)) - R.transpose() * g_n +
-         x.segment<3>(S::kAccelBias);
+  return a + w.cross(v) + wd.cross(r) + w.cross(w.cross(r)) - R.transpose() * g_n;
+}
+
+Vector3d h_accel(const StateVector& x, const Vector3d& r, double g_m_s2, MeasJacobian<3>* H) {
+  const Vector3d f = specific_force(x, r, g_m_s2, H);
+  if (H)
+    H->block<3, 3>(0, S::kAccelBias).setIdentity();
+  return f + x.segment<3>(S::kAccelBias);
 }
 
 Eigen::Matrix<double, 6, 1> h_imu(const StateVector& x, const Vector3d& imu_lever_b_m,

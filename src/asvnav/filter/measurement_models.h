@@ -22,9 +22,26 @@ double h_gnss_heading(const StateVector& x, MeasJacobian<1>* H);
 /// R_nb (v_b + omega_b x l_b) (thesis eq. 5.13 row 2, plus the lever-arm term).
 Vector2d h_gnss_velocity(const StateVector& x, const Vector3d& lever_b_m, MeasJacobian<2>* H);
 
-/// Inclinometer roll and pitch [rad]: (phi, theta) plus the colored-noise states when
-/// `colored` (thesis eq. 5.15); without them the colored columns of H are zero.
-Vector2d h_inclinometer(const StateVector& x, bool colored, MeasJacobian<2>* H);
+/// Specific force [m/s^2] at a point r_b from the CG, without sensor bias:
+/// v_dot_b + omega x v_b + omega_dot x r_b + omega x (omega x r_b) - R_nb^T g_n.
+Vector3d specific_force(const StateVector& x, const Vector3d& r_b_m, double g_m_s2,
+                        MeasJacobian<3>* H);
+
+/// How the inclinometer's roll and pitch relate to the state.
+struct InclinometerModel {
+  /// true: the angles the sensors driver computes from the specific force at the IMU
+  /// (phi = atan2(-f_y, -f_z), theta = atan2(f_x, |f_yz|)), so a turn or an acceleration
+  /// tilts them as it tilts the real sensor (docs/deviations.md). false: thesis eq. 5.13,
+  /// the attitude itself.
+  bool specific_force = true;
+  bool colored = false;              ///< add the Gauss-Markov states (thesis eq. 5.15)
+  Vector3d r_b_m = Vector3d::Zero(); ///< IMU (inclinometer) position from the CG, {b}
+  double g_m_s2 = 9.80665;
+};
+
+/// Inclinometer roll and pitch [rad] (thesis eq. 5.15 with the model above); without the
+/// colored states the colored columns of H are zero.
+Vector2d h_inclinometer(const StateVector& x, const InclinometerModel& model, MeasJacobian<2>* H);
 
 /// Gyro [rad/s]: omega_b + b_g (thesis eq. 3.30, 5.23).
 Vector3d h_gyro(const StateVector& x, MeasJacobian<3>* H);

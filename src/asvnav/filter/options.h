@@ -35,6 +35,10 @@ struct EkfOptions {
   /// Accelerometer bias random walk (thesis eq. 5.21) [m/s^2/sqrt(s)].
   double accel_bias_rw_m_s2_per_sqrt_s = 5e-5;
 
+  /// Inclinometer roll/pitch modelled as the angles of the specific force at the IMU (true;
+  /// docs/deviations.md) or as the attitude itself (false; thesis eq. 5.13).
+  bool inclinometer_specific_force = true;
+
   // ---- Inclinometer colored noise (thesis eq. 5.14-5.18): first-order Gauss-Markov with rate
   // beta = 1/tau and stationary sigma. Off by default (thesis 5.3 finds it negligible).
   bool inclinometer_colored = false;

@@ -97,6 +97,8 @@ FilterConfig filter_config_from_yaml(YamlMap& m) {
       r->finish();
     }
     if (auto g = e->get_map_optional("geometry")) {
+      c.gnss_lever_arm_given = g->has("gnss_lever_arm_b_m");
+      c.imu_lever_arm_given = g->has("imu_lever_arm_b_m");
       o.gnss_lever_arm_b_m = get_vec3(*g, "gnss_lever_arm_b_m", o.gnss_lever_arm_b_m);
       o.imu_lever_arm_b_m = get_vec3(*g, "imu_lever_arm_b_m", o.imu_lever_arm_b_m);
       g->finish();

@@ -13,6 +13,10 @@ namespace asvnav::io {
 struct FilterConfig {
   filter::EkfOptions ekf;
   filter::ComplementaryOptions complementary;
+  /// Whether the file set ekf.geometry.gnss_lever_arm_b_m / imu_lever_arm_b_m; if not, the
+  /// commands take the installation geometry from the sensor files.
+  bool gnss_lever_arm_given = false;
+  bool imu_lever_arm_given = false;
 };
 
 /// Throws FileError (absent) or ConfigError.
