@@ -117,25 +117,20 @@ io::Json channel_json(const filter::ChannelCounters& c) {
 int run(const Options& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   eval::PipelineOptions po;
-  io::FilterConfig fc;
-  if (!o.config.empty())
-    fc = io::load_filter_config(o.config);
-  if (!o.vessel.empty())
-    po.vessel = io::load_vessel_file(o.vessel);
   const io::Stim300Config stim_cfg =
       o.stim300.empty() ? io::default_stim300_config() : io::load_stim300_config(o.stim300);
   const io::GnssConfig gnss_cfg =
       o.gnss.empty() ? io::default_gnss_config() : io::load_gnss_config(o.gnss);
   po.stim300 = stim_cfg.driver;
   po.gnss = gnss_cfg.driver;
-  // Installation geometry: the sensor files' lever arms unless the filter file sets them.
-  if (!fc.gnss_lever_arm_given)
-    fc.ekf.gnss_lever_arm_b_m = gnss_cfg.emulator.model.antenna_lever_b;
-  if (!fc.imu_lever_arm_given)
-    fc.ekf.imu_lever_arm_b_m = stim_cfg.emulator.model.r_imu_b;
-  fc.complementary.gnss_lever_arm_b_m = fc.ekf.gnss_lever_arm_b_m;
+  // Noise and geometry from the sensor files; the filter file overrides what it sets.
+  io::FilterConfig fc = io::filter_defaults_from_sensors(stim_cfg, gnss_cfg);
+  if (!o.config.empty())
+    fc = io::load_filter_config(o.config, fc);
   po.ekf = fc.ekf;
   po.complementary = fc.complementary;
+  if (!o.vessel.empty())
+    po.vessel = io::load_vessel_file(o.vessel);
 
   io::RecordingReader rec(o.recording);
   std::vector<int> map(rec.manifest().devices.size(), -1);

@@ -12,7 +12,7 @@ std::vector<Command>& registry() {
   static std::vector<Command> r;
   return r;
 }
-}  // namespace asvnav::app
+} // namespace asvnav::app
 
 int main(int argc, char** argv) {
   using namespace asvnav;
@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
   }
   try {
     for (auto& [sub, action] : actions)
-      if (sub->parsed()) return action();
+      if (sub->parsed())
+        return action();
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "asvnav: configuration error: %s\n", e.what());
     return 2;

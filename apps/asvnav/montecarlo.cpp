@@ -16,6 +16,7 @@
 #include "asvnav/eval/mc_run.h"
 #include "asvnav/eval/montecarlo.h"
 #include "asvnav/eval/study.h"
+#include "asvnav/io/filter_config.h"
 #include "asvnav/io/montecarlo_config.h"
 #include "asvnav/io/montecarlo_output.h"
 #include "asvnav/io/output.h"
@@ -30,7 +31,7 @@ namespace {
 using namespace asvnav;
 
 struct Options {
-  std::string scenario, vessel, stim300, gnss, config, out;
+  std::string scenario, vessel, stim300, gnss, config, filter, out;
   std::size_t runs = 200;
   unsigned threads = 0;
   std::optional<std::uint64_t> seed;
@@ -69,8 +70,7 @@ std::vector<io::WhitenessRow> whiteness_rows(const std::vector<eval::ResidualSer
 }
 
 std::string find_plot_script() {
-  for (const char* p :
-       {"python/plot_montecarlo.py", ASVNAV_PYTHON_DIR "/plot_montecarlo.py"})
+  for (const char* p : {"python/plot_montecarlo.py", ASVNAV_PYTHON_DIR "/plot_montecarlo.py"})
     if (::access(p, R_OK) == 0)
       return p;
   return {};
@@ -96,6 +96,11 @@ int run(const Options& o) {
     io::read_study_options(m, setup.study);
     m.finish();
   }
+  io::FilterConfig fc = io::filter_defaults_from_sensors(stim, gnss);
+  if (!o.filter.empty())
+    fc = io::load_filter_config(o.filter, fc);
+  setup.ekf = fc.ekf;
+  setup.complementary = fc.complementary;
   setup.seed = o.seed ? *o.seed : setup.scenario.seed;
   const std::size_t epochs = eval::montecarlo_epochs(setup);
 
@@ -107,9 +112,11 @@ int run(const Options& o) {
   used["stim300_file"] = o.stim300.empty() ? std::string("(built-in stim300 defaults)") : o.stim300;
   used["gnss_file"] = o.gnss.empty() ? std::string("(built-in mb-two defaults)") : o.gnss;
   used["config_file"] = o.config.empty() ? std::string("(defaults)") : o.config;
+  used["filter_file"] = o.filter.empty() ? std::string("(defaults)") : o.filter;
   used["runs"] = static_cast<unsigned long long>(o.runs);
   used["seed"] = static_cast<unsigned long long>(setup.seed);
   used["montecarlo"] = io::study_options_to_yaml(setup.study);
+  used["filter"] = YAML::Load(io::filter_config_to_yaml(fc));
   used["vessel"] = io::vessel_params_to_yaml(setup.vessel);
   used["scenario"] = io::scenario_to_yaml(setup.scenario);
   io::write_text(o.out + "/config.used.yaml", io::yaml_to_string(used));
@@ -175,6 +182,8 @@ app::Registrar reg(
                      "GNSS sensor file (default: built-in config/sensors/mb-two.yaml values)");
       sub.add_option("--config", o->config,
                      "evaluation/filter options YAML (see config/evaluation/default.yaml)");
+      sub.add_option("--filter", o->filter,
+                     "estimator options YAML (as for asvnav filter --config; default: built-in)");
       sub.add_option("--out", o->out, "output folder")->required();
       sub.add_flag("--no-figures", o->no_figures, "skip the matplotlib figures");
       sub.add_flag("--quiet", o->quiet, "no tables on stdout, no progress");

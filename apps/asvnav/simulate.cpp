@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
-#include <span>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -15,8 +15,8 @@
 #include "asvnav/core/units.h"
 #include "asvnav/io/output.h"
 #include "asvnav/io/recording.h"
-#include "asvnav/io/sensor_config.h"
 #include "asvnav/io/scenario_config.h"
+#include "asvnav/io/sensor_config.h"
 #include "asvnav/io/truth_csv.h"
 #include "asvnav/io/vessel_config.h"
 #include "asvnav/sim/sensor_emulator.h"

@@ -10,4 +10,4 @@ asvnav::app::Registrar reg("version", "Print the asvnav version", [](CLI::App&) 
     return 0;
   };
 });
-}  // namespace
+} // namespace

@@ -31,7 +31,7 @@ TEST(ComplementaryFilter, AlphaFollowsEquation48) {
 }
 
 TEST(ComplementaryFilter, TracksAttitudeOnSimulatedData) {
-  EkfOptions eo;
+  EkfOptions eo = test::matched_options();
   test::SimConfig c;
   c.duration_s = 20.0;
   c.seed = 21;

@@ -34,7 +34,7 @@ class Consistency : public ::testing::TestWithParam<bool> {};
 
 TEST_P(Consistency, NeesAndNisInsideChiSquareBounds) {
   const bool disturbed = GetParam();
-  EkfOptions o;
+  EkfOptions o = test::matched_options();
   test::SimConfig c;
   c.duration_s = 20.0;
   c.seed = disturbed ? 2002 : 1001;

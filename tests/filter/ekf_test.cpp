@@ -26,7 +26,7 @@ Ekf start_filter(const EkfOptions& o, const test::SimEpoch& e0, std::uint64_t se
 
 TEST(Ekf, EstimatesConstantImuBiasesWithinThreeSigma) {
   // Gyro bias 10 deg/h and accelerometer bias 5 mg on every axis, initial bias estimate zero.
-  EkfOptions o;
+  EkfOptions o = test::matched_options();
   test::SimConfig c;
   c.duration_s = 120.0;
   c.seed = 4;
@@ -54,7 +54,7 @@ TEST(Ekf, EstimatesConstantImuBiasesWithinThreeSigma) {
 }
 
 TEST(Ekf, OutageDeadReckonsInsideThreeSigmaAndReconverges) {
-  EkfOptions o;
+  EkfOptions o = test::matched_options();
   test::SimConfig c;
   c.duration_s = 60.0;
   c.seed = 5;
@@ -95,7 +95,7 @@ TEST(Ekf, OutageDeadReckonsInsideThreeSigmaAndReconverges) {
 }
 
 TEST(Ekf, GatesPositionAndHeadingOutliers) {
-  EkfOptions o;
+  EkfOptions o = test::matched_options();
   test::SimConfig c;
   c.duration_s = 20.0;
   c.seed = 6;
@@ -133,7 +133,7 @@ TEST(Ekf, GatesPositionAndHeadingOutliers) {
 TEST(Ekf, ReacquiresAfterPersistentJump) {
   // A persistent 10 m shift (e.g. a new RTK base) is rejected reacquire_after times, then
   // accepted: the gate must not lock out fixes for ever.
-  EkfOptions o;
+  EkfOptions o = test::matched_options();
   test::SimConfig c;
   c.duration_s = 20.0;
   c.seed = 7;
@@ -152,7 +152,7 @@ TEST(Ekf, ReacquiresAfterPersistentJump) {
 }
 
 TEST(Ekf, RejectsAndCountsBadInput) {
-  EkfOptions o;
+  EkfOptions o = test::matched_options();
   test::SimConfig c;
   c.duration_s = 5.0;
   c.seed = 8;
@@ -210,7 +210,7 @@ TEST(Ekf, RejectsAndCountsBadInput) {
 TEST(Ekf, LateGnssIsAppliedAtItsOwnTime) {
   // The same data, GNSS delivered on time and 100 ms (20 steps) late: the buffer replays the
   // late fix at its own epoch, so both end in the same state (same operations, same order).
-  EkfOptions o;
+  EkfOptions o = test::matched_options();
   test::SimConfig c;
   c.duration_s = 10.0;
   c.seed = 9;
@@ -238,7 +238,7 @@ TEST(Ekf, LateGnssIsAppliedAtItsOwnTime) {
 }
 
 TEST(Ekf, LateReplayMatchesOnTimeExactly) {
-  EkfOptions o;
+  EkfOptions o = test::matched_options();
   test::SimConfig c;
   c.duration_s = 3.0;
   c.seed = 10;
@@ -263,7 +263,7 @@ TEST(Ekf, LateReplayMatchesOnTimeExactly) {
 }
 
 TEST(Ekf, RejectsMeasurementOlderThanBuffer) {
-  EkfOptions o;
+  EkfOptions o = test::matched_options();
   o.buffer_s = 0.5;
   test::SimConfig c;
   c.duration_s = 3.0;
@@ -281,7 +281,7 @@ TEST(Ekf, RejectsMeasurementOlderThanBuffer) {
 }
 
 TEST(Ekf, InitialisesFromFirstFixHeadingAndInclinometer) {
-  EkfOptions o;
+  EkfOptions o = test::matched_options();
   test::SimConfig c;
   c.duration_s = 3.0;
   c.seed = 12;
@@ -316,7 +316,7 @@ TEST(Ekf, InitialisesFromFirstFixHeadingAndInclinometer) {
 TEST(Ekf, FixQualitySetsPositionNoise) {
   // A float fix 0.5 m off is accepted with float noise; the same offset with fixed-RTK noise
   // is gated (innovation ~25 sigma).
-  EkfOptions o;
+  EkfOptions o = test::matched_options();
   test::SimConfig c;
   c.duration_s = 5.0;
   c.seed = 13;

@@ -37,6 +37,22 @@ struct SimEpoch {
   GnssMeasurement gnss;
 };
 
+/// Options for model-matched tests. The configured acceleration noise (EkfOptions defaults)
+/// stands for the correlated error of the vessel model on real water, far larger than the
+/// white disturbance a model-matched truth should be driven by; these tests draw the truth
+/// with the earlier moderate values and a fixed heave reference (the truth's equilibrium).
+/// The inclinometer row is the thesis's (eq. 5.13): with the specific-force row the calm
+/// attitude NEES is conservative (mean 2.6 for 3 dof, 89.6 % of epochs inside); that row is
+/// checked by its Jacobian test and on the full truth simulator (tests/eval).
+inline EkfOptions matched_options() {
+  EkfOptions o;
+  o.accel_disturbance_m_s2 = 0.3;
+  o.ang_accel_disturbance_rad_s2 = 1.0;
+  o.heave_reference_time_s = 0.0;
+  o.inclinometer_specific_force = false;
+  return o;
+}
+
 inline vessel::ThrusterInput sim_input(const SimConfig& c, double t) {
   // Reference scenario of thesis 5.6.1: alpha = pi/5, f = 30 N for t < 50 s, then 0.
   vessel::ThrusterInput u{t < 50.0 ? 30.0 : 0.0, kPi / 5};

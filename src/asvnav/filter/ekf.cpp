@@ -68,6 +68,12 @@ void Ekf::predict_step(const vessel::ThrusterInput& u) {
   x_(S::kPos + 2) -= heave_reference_m_;
   model_.predict(x_, P_, u);
   x_(S::kPos + 2) += heave_reference_m_;
+  // The equilibrium itself is the long-term mean of the CG's down position: it follows the
+  // estimate with a time constant far longer than the heave period, so a noisy first fix
+  // (and, on a long survey, the tide) does not hold the heave model to a wrong level.
+  if (opt_.heave_reference_time_s > 0)
+    heave_reference_m_ +=
+        (opt_.Ts_s / opt_.heave_reference_time_s) * (x_(S::kPos + 2) - heave_reference_m_);
 }
 
 void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0,
@@ -89,6 +95,7 @@ void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0,
   Epoch& e = push_epoch();
   e.t = t_;
   e.x_prior = x_;
+  e.heave_ref = heave_reference_m_;
   e.P_prior = P_;
   e.u = u_;
   e.nsteps = 0;
@@ -369,6 +376,7 @@ Status Ekf::process(const ImuMeasurement& m) {
   Epoch& e = push_epoch();
   e.t = t_;
   e.x_prior = x_;
+  e.heave_ref = heave_reference_m_;
   e.P_prior = P_;
   e.u = u_;
   e.nsteps = static_cast<int>(nsteps);
@@ -527,6 +535,7 @@ void Ekf::replay_from(int i) {
   const bool late_is_incl = late_kind_incl_;
   Epoch& e0 = epoch(i);
   x_ = e0.x_prior;
+  heave_reference_m_ = e0.heave_ref;
   P_ = e0.P_prior;
   const Estimate nis_keep = nis_;
   last_late_status_ = Status::kRejectedInvalid;
@@ -536,6 +545,7 @@ void Ekf::replay_from(int i) {
       for (int k = 0; k < e.nsteps; ++k)
         predict_step(e.u);
       e.x_prior = x_;
+      e.heave_ref = heave_reference_m_;
       e.P_prior = P_;
     }
     const bool here = j == i;

@@ -71,6 +71,7 @@ private:
     TimeNs t = 0;
     StateVector x_prior;
     StateCov P_prior;
+    double heave_ref = 0.0;
     vessel::ThrusterInput u; // input of the prediction that led to this epoch
     int nsteps = 0;
     bool has_imu = false;

@@ -28,12 +28,22 @@ struct EkfOptions {
   double att_noise_rad_per_sqrt_s = 2e-4;
   double vel_noise_m_s_per_sqrt_s = 0.02;
   double rate_noise_rad_s_per_sqrt_s = 0.02;
-  double accel_disturbance_m_s2 = 0.3;
-  double ang_accel_disturbance_rad_s2 = 1.0;
+  // The model's acceleration error is not white: along the reference-disturbed truth (current
+  // 0.36 m/s, waves) the one-step error of nu_dot has rms 0.04-0.07 m/s^2 in surge and sway
+  // with correlation times of 15-17 s (drag on the ground instead of the water velocity), and
+  // 0.93 rad/s^2 in roll and pitch with 0.43 s (wave torques). A correlated error of rms s and
+  // correlation time T has the low-frequency power of white noise with per-step sigma
+  // s sqrt(2 T / Ts): 3.4-5.7 m/s^2 and 12 rad/s^2 (docs/filter.md, "Process noise").
+  double accel_disturbance_m_s2 = 5.0;
+  double ang_accel_disturbance_rad_s2 = 12.0;
   /// Gyro bias random walk (thesis eq. 5.21) [rad/s/sqrt(s)].
   double gyro_bias_rw_rad_s_per_sqrt_s = 5e-7;
   /// Accelerometer bias random walk (thesis eq. 5.21) [m/s^2/sqrt(s)].
   double accel_bias_rw_m_s2_per_sqrt_s = 5e-5;
+
+  /// Time constant [s] with which the heave reference (the CG's down coordinate at the
+  /// equilibrium draught) follows the estimated down position; 0 keeps the initial value.
+  double heave_reference_time_s = 30.0;
 
   /// Inclinometer roll/pitch modelled as the angles of the specific force at the IMU (true;
   /// docs/deviations.md) or as the attitude itself (false; thesis eq. 5.13).

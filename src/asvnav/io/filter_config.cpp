@@ -1,5 +1,7 @@
 #include "asvnav/io/filter_config.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -34,8 +36,71 @@ std::string vec(const Vector3d& v, double scale = 1.0) {
 
 } // namespace
 
-FilterConfig filter_config_from_yaml(YamlMap& m) {
+FilterConfig filter_defaults_from_sensors(const Stim300Config& stim300, const GnssConfig& gnss) {
   FilterConfig c;
+  filter::EkfOptions& o = c.ekf;
+  const sensors::ImuModelOptions& imu = stim300.emulator.model;
+  const double fs = 1.0 / o.Ts_s; // one filter sample averages the raw samples of Ts
+  // White noise of density N averaged over Ts: sigma = N / sqrt(Ts).
+  o.gyro_noise_rad_s = imu.gyro_arw_rad_per_sqrt_s * std::sqrt(fs);
+  o.accel_noise_m_s2 = imu.accel_vrw_m_per_s_per_sqrt_s * std::sqrt(fs);
+  o.gyro_bias_rw_rad_s_per_sqrt_s = imu.gyro_bias_rw_rad_per_s_per_sqrt_s;
+  o.accel_bias_rw_m_s2_per_sqrt_s = imu.accel_bias_rw_m_per_s2_per_sqrt_s;
+  if (imu.gyro_turn_on_bias_sigma_rad_per_s > 0)
+    o.init_sigma_gyro_bias_rad_s = 3.0 * imu.gyro_turn_on_bias_sigma_rad_per_s;
+  if (imu.accel_turn_on_bias_sigma_m_per_s2 > 0)
+    o.init_sigma_accel_bias_m_s2 = 3.0 * imu.accel_turn_on_bias_sigma_m_per_s2;
+  // Inclinometer: raw samples at rate f_r are white noise of density N through a first-order
+  // low pass (time constant tau, pole a = exp(-1/(f_r tau))), then averaged in blocks of n to
+  // the filter rate. Exact moments of the block means: variance g0 and lag-1 covariance g1,
+  // later lags decaying by a^n. The Gauss-Markov state takes the variance and the sum of the
+  // autocorrelation (the low-frequency noise level, which sets the attitude error), i.e. an
+  // AR(1) with (1 + phi) / (1 - phi) = 1 + 2 rho1 / (1 - a^n); a white part of 10 % of the
+  // variance keeps R positive definite.
+  const double fr = imu.sample_rate_hz;
+  const int n = std::max(1, static_cast<int>(std::lround(fr * o.Ts_s)));
+  const double a =
+      imu.incl_time_constant_s > 0 ? std::exp(-1.0 / (fr * imu.incl_time_constant_s)) : 0.0;
+  const double s_raw = imu.incl_vrw_m_per_s_per_sqrt_s * std::sqrt(fr);
+  const double var_lp = s_raw * s_raw * (1.0 - a) / (1.0 + a);
+  double g0 = 0.0, g1 = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      g0 += std::pow(a, std::abs(i - j));
+      g1 += std::pow(a, n + j - i);
+    }
+  g0 *= var_lp / (n * n);
+  g1 *= var_lp / (n * n);
+  const double an = std::pow(a, n);
+  const double ratio = 1.0 + 2.0 * (g1 / g0) / (1.0 - an);
+  const double phi = (ratio - 1.0) / (ratio + 1.0);
+  const double sigma_angle = std::sqrt(g0) / kGravity; // small-angle: d(angle) = df / g
+  if (phi > 1e-6) {
+    o.inclinometer_colored = true;
+    o.inclinometer_colored_rate_per_s = -std::log(phi) * fs;
+    o.inclinometer_colored_sigma_rad = std::sqrt(0.9) * sigma_angle;
+    o.inclinometer_noise_rad = std::sqrt(0.1) * sigma_angle;
+  } else {
+    o.inclinometer_colored = false;
+    o.inclinometer_noise_rad = sigma_angle;
+  }
+  // GNSS: per-fix table (when an epoch has no GST), heading, velocity, lever arms.
+  const sensors::GnssModelOptions& g = gnss.emulator.model;
+  for (int q = 1; q < 5; ++q) {
+    const Vector3d& sq = gnss.driver.sigma_ned[static_cast<std::size_t>(q)];
+    o.gnss_position_noise[static_cast<std::size_t>(q)] = {std::max(sq(0), sq(1)), sq(2)};
+  }
+  o.gnss_heading_noise_rad = gnss.driver.heading_sigma_rad;
+  o.gnss_velocity_noise_m_s = gnss.driver.velocity_sigma_m_per_s;
+  o.gnss_lever_arm_b_m = g.antenna_lever_b;
+  o.imu_lever_arm_b_m = imu.r_imu_b;
+  c.complementary.Ts_s = o.Ts_s;
+  c.complementary.gnss_lever_arm_b_m = o.gnss_lever_arm_b_m;
+  return c;
+}
+
+FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
+  FilterConfig c = base;
   filter::EkfOptions& o = c.ekf;
   if (auto e = m.get_map_optional("ekf")) {
     o.Ts_s = e->get_double_in("Ts_s", 1e-4, 0.1, o.Ts_s);
@@ -97,8 +162,6 @@ FilterConfig filter_config_from_yaml(YamlMap& m) {
       r->finish();
     }
     if (auto g = e->get_map_optional("geometry")) {
-      c.gnss_lever_arm_given = g->has("gnss_lever_arm_b_m");
-      c.imu_lever_arm_given = g->has("imu_lever_arm_b_m");
       o.gnss_lever_arm_b_m = get_vec3(*g, "gnss_lever_arm_b_m", o.gnss_lever_arm_b_m);
       o.imu_lever_arm_b_m = get_vec3(*g, "imu_lever_arm_b_m", o.imu_lever_arm_b_m);
       g->finish();
@@ -161,9 +224,9 @@ FilterConfig filter_config_from_yaml(YamlMap& m) {
   return c;
 }
 
-FilterConfig load_filter_config(const std::string& path) {
+FilterConfig load_filter_config(const std::string& path, const FilterConfig& base) {
   YamlMap m = YamlMap::load_file(path);
-  return filter_config_from_yaml(m);
+  return filter_config_from_yaml(m, base);
 }
 
 std::string filter_config_to_yaml(const FilterConfig& c) {

@@ -1,0 +1,106 @@
+// `asvnav filter` end to end on a recording made by `asvnav simulate --raw`: the whole live
+// pipeline (framing, decoding, averaging, conversion, EKF, complementary filter) against the
+// truth, plus its bad-input exits.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+namespace {
+
+const std::string kBin = ASVNAV_BIN;
+const std::string kSource = ASVNAV_SOURCE_DIR;
+
+int run(const std::string& args) {
+  const std::string cmd = kBin + " " + args + " >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+nlohmann::json load(const std::string& path) {
+  std::ifstream f(path);
+  return nlohmann::json::parse(f);
+}
+
+std::string tmp(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() /
+                 ("asvnav_filter_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  return d.string();
+}
+
+// One simulated recording of reference-disturbed, shared by the tests of this file.
+const std::string& disturbed_recording() {
+  static const std::string dir = [] {
+    const std::string d = tmp("disturbed");
+    const int rc = run("simulate --scenario " + kSource +
+                       "/config/scenarios/reference-disturbed.yaml --raw --out " + d);
+    EXPECT_EQ(rc, 0);
+    return d;
+  }();
+  return dir;
+}
+
+} // namespace
+
+TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
+  const std::string out = tmp("disturbed_out");
+  ASSERT_EQ(run("filter --recording " + disturbed_recording() + "/recording --out " + out), 0);
+  const auto s = load(out + "/summary.json");
+  ASSERT_TRUE(s.contains("roll_error_p95_deg")) << "no truth comparison";
+  // Issue 4 section 8: the EKF's 95th-percentile roll and pitch errors are smaller than the
+  // complementary filter's on reference-disturbed.
+  EXPECT_LT(s["roll_error_p95_deg"].get<double>(),
+            s["complementary_roll_error_p95_deg"].get<double>());
+  EXPECT_LT(s["pitch_error_p95_deg"].get<double>(),
+            s["complementary_pitch_error_p95_deg"].get<double>());
+  // The RTK fixes have 24 mm per horizontal axis (mb-two.yaml): the p95 of their horizontal
+  // error alone is 2.4477 x 24 mm = 59 mm (Rayleigh). The EKF, which also has the IMU, must
+  // not be worse; a wrong lever arm or frame gives decimetres.
+  EXPECT_LT(s["horizontal_error_p95_m"].get<double>(), 2.4477 * 0.024);
+  // With a 99.99 % gate a consistent filter rejects about 0.01 % of the fixes; a lever arm
+  // left out of the model (1 m mast, 10 deg waves) rejected half of them.
+  const auto& pos = s["updates"]["gnss_position"];
+  EXPECT_LT(pos["rejected_gate"].get<double>(), 0.01 * pos["received"].get<double>());
+  EXPECT_EQ(s["stim300_crc_failures"], 0);
+  EXPECT_TRUE(std::filesystem::exists(out + "/estimates.csv"));
+  ASSERT_TRUE(std::filesystem::exists(out + "/config.used.yaml"));
+  // config.used.yaml is a valid --config and gives the same estimates (to the rounding of the
+  // degree-valued keys written in it).
+  const std::string again = tmp("again");
+  ASSERT_EQ(run("filter --recording " + disturbed_recording() + "/recording --config " + out +
+                "/config.used.yaml --out " + again),
+            0);
+  const auto s2 = load(again + "/summary.json");
+  for (const char* k : {"roll_error_p95_deg", "pitch_error_p95_deg", "horizontal_error_p95_m"})
+    EXPECT_NEAR(s[k].get<double>(), s2[k].get<double>(), 1e-9 * s[k].get<double>()) << k;
+}
+
+TEST(FilterCli, BadInputExits) {
+  const std::string out = tmp("bad");
+  EXPECT_EQ(run("filter --recording /nonexistent/recording --out " + out), 1);
+  std::filesystem::create_directories(out);
+  {
+    std::ofstream f(out + "/bad.yaml");
+    f << "ekf:\n  process_noise:\n    accel_disturbance_m_s2: -1\n";
+  }
+  EXPECT_EQ(run(std::string("filter --recording /nonexistent --config ") + out +
+                "/bad.yaml --out " + out + "/o"),
+            2);
+  {
+    std::ofstream f(out + "/unknown.yaml");
+    f << "ekf:\n  no_such_key: 1\n";
+  }
+  EXPECT_EQ(run(std::string("filter --recording /nonexistent --config ") + out +
+                "/unknown.yaml --out " + out + "/o"),
+            2);
+  EXPECT_EQ(run(std::string("filter --recording /nonexistent --config ") + out +
+                "/absent.yaml --out " + out + "/o"),
+            1);
+}
