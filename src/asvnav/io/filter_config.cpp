@@ -105,6 +105,10 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
   if (auto e = m.get_map_optional("ekf")) {
     o.Ts_s = e->get_double_in("Ts_s", 1e-4, 0.1, o.Ts_s);
     o.gravity_m_s2 = e->get_double_in("gravity_m_s2", 9.7, 9.9, o.gravity_m_s2);
+    o.heave_reference_time_s =
+        e->get_double_in("heave_reference_time_s", 0.0, 1e6, o.heave_reference_time_s);
+    o.inclinometer_specific_force =
+        e->get_bool("inclinometer_specific_force", o.inclinometer_specific_force);
     if (auto p = e->get_map_optional("process_noise")) {
       o.pos_noise_m_per_sqrt_s =
           p->get_double_in("pos_m_per_sqrt_s", 0, 10, o.pos_noise_m_per_sqrt_s);
@@ -236,6 +240,9 @@ std::string filter_config_to_yaml(const FilterConfig& c) {
   s += "ekf:\n";
   s += "  Ts_s: " + num(o.Ts_s) + "\n";
   s += "  gravity_m_s2: " + num(o.gravity_m_s2) + "\n";
+  s += "  heave_reference_time_s: " + num(o.heave_reference_time_s) + "\n";
+  s += std::string("  inclinometer_specific_force: ") +
+       (o.inclinometer_specific_force ? "true" : "false") + "\n";
   s += "  process_noise:\n";
   s += "    pos_m_per_sqrt_s: " + num(o.pos_noise_m_per_sqrt_s) + "\n";
   s += "    att_rad_per_sqrt_s: " + num(o.att_noise_rad_per_sqrt_s) + "\n";
