@@ -39,6 +39,29 @@ void BM_PredictPlusImuUpdate(benchmark::State& st) {
 }
 BENCHMARK(BM_PredictPlusImuUpdate);
 
+// The full 200 Hz step as the pipeline runs it: prediction, IMU update and the inclinometer
+// update (specific-force row with its colored states, the sensor-file configuration).
+void BM_Step200Hz(benchmark::State& st) {
+  EkfOptions o;
+  o.inclinometer_colored = true;
+  o.inclinometer_colored_rate_per_s = 122.6;
+  o.inclinometer_colored_sigma_rad = 1e-3;
+  o.inclinometer_noise_rad = 3.3e-4;
+  Ekf f(vessel::falcon360t_defaults(), o);
+  StateVector x0 = StateVector::Zero();
+  x0(StateID::kYaw) = 0.5;
+  x0(StateID::kVel) = 1.0;
+  f.initialise(0, x0, f.initial_covariance());
+  f.process(ThrusterMeasurement{0, 30.0, kPi / 5});
+  TimeNs t = 0;
+  for (auto _ : st) {
+    t += 5'000'000;
+    benchmark::DoNotOptimize(f.process(imu_at(t)));
+    benchmark::DoNotOptimize(f.process(InclinometerMeasurement{t, 0.001, -0.002}));
+  }
+}
+BENCHMARK(BM_Step200Hz);
+
 void BM_Predict(benchmark::State& st) {
   Ekf f = make_filter();
   StateVector x = f.x();

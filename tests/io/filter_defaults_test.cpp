@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "asvnav/core/random.h"
@@ -75,4 +76,13 @@ TEST(FilterDefaults, InclinometerNoiseMatchesTheSensorModel) {
   // Spectral level at zero frequency from a sample: relative SE ~ sqrt(4 L / N) for a sum
   // over L lags (Bartlett); L = 200, N = 60000: 0.115; 4 SE.
   EXPECT_NEAR(sum, sum_model, 4.0 * 0.115 * sum_model);
+}
+
+TEST(FilterDefaults, ShippedDefaultFileEqualsTheBuiltInDefaults) {
+  const io::FilterConfig base =
+      io::filter_defaults_from_sensors(io::default_stim300_config(), io::default_gnss_config());
+  const io::FilterConfig f =
+      io::load_filter_config(std::string(ASVNAV_SOURCE_DIR) + "/config/filter/default.yaml", base);
+  // Loading the file over the sensor-derived options changes nothing.
+  EXPECT_EQ(io::filter_config_to_yaml(f), io::filter_config_to_yaml(base));
 }

@@ -127,16 +127,6 @@ int Ekf::find_epoch(TimeNs t) const {
   return -1;
 }
 
-bool Ekf::covariance_ok(const StateCov& P) const {
-  const int n = opt_.inclinometer_colored ? kStateDim : kModelStates + kBiasStates;
-  for (int i = 0; i < n; ++i) {
-    const double d = P(i, i);
-    if (!(d > 0.0) || !std::isfinite(d))
-      return false;
-  }
-  return true;
-}
-
 namespace {
 
 // U = P H^T, skipping the zero 3-column blocks of H (most measurement rows observe only a few
@@ -187,14 +177,25 @@ Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const Me
   KW.template rightCols<M>().noalias() -= K * Sm;
   UK.template leftCols<M>() = U;
   UK.template rightCols<M>() = K;
-  StateCov Pn = P_;
-  Pn.template triangularView<Eigen::Lower>() -= KW * UK.transpose();
   const StateVector dx = K * y; // eq. 4.16
-  if (!covariance_ok(Pn) || !dx.allFinite()) {
-    ++counters_.covariance_repairs;
-    return UpdateResult::kNumerical; // P_ and x_ untouched
+  // Check the new diagonal before touching P_, so a failed update leaves P_ and x_ as they
+  // were without copying P: diag(KW UK^T) row by row.
+  const int n_active = opt_.inclinometer_colored ? kStateDim : kModelStates + kBiasStates;
+  for (int i = 0; i < n_active; ++i) {
+    const double d = P_(i, i) - KW.row(i).dot(UK.row(i));
+    if (!(d > 0.0) || !std::isfinite(d) || !std::isfinite(dx(i))) {
+      ++counters_.covariance_repairs;
+      return UpdateResult::kNumerical;
+    }
   }
-  P_ = Pn.template selfadjointView<Eigen::Lower>();
+  if (!dx.allFinite()) {
+    ++counters_.covariance_repairs;
+    return UpdateResult::kNumerical;
+  }
+  P_.template triangularView<Eigen::Lower>() -= KW * UK.transpose();
+  for (int j = 1; j < kStateDim; ++j) // mirror the lower triangle
+    for (int i = 0; i < j; ++i)
+      P_(i, j) = P_(j, i);
   x_ += dx;
   x_(S::kYaw) = core::wrap_angle(x_(S::kYaw));
   return UpdateResult::kAccepted;

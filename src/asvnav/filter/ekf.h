@@ -107,7 +107,6 @@ private:
   bool gnss_fix_usable(const GnssMeasurement& m) const;
   void update_mode(double dt_s);
   void predict_step(const vessel::ThrusterInput& u);
-  bool covariance_ok(const StateCov& P) const;
 
   Options opt_;
   ProcessModel model_;

@@ -1,0 +1,31 @@
+# Estimator options of `asvnav filter --config` and `asvnav montecarlo --filter`: the built-in
+# defaults, written out (tests/io/filter_defaults_test.cpp checks that they agree). Every key is
+# optional; absent keys keep the values derived from the sensor files (measurement noise, bias
+# random walks, initial bias sigmas, inclinometer colored noise, lever arms: docs/filter.md,
+# "Noise from the sensor files"), so this file leaves them out. Units in key names, else SI.
+ekf:
+  Ts_s: 0.005                          # 200 Hz (thesis 5.1)
+  heave_reference_time_s: 30.0         # the heave equilibrium follows the mean down position
+  inclinometer_specific_force: true    # false: thesis eq. 5.13 (roll, pitch = attitude)
+  process_noise:
+    pos_m_per_sqrt_s: 0.005            # Euler discretisation error of eta = J nu
+    att_rad_per_sqrt_s: 0.0002
+    vel_m_s_per_sqrt_s: 0.02
+    rate_rad_s_per_sqrt_s: 0.02
+    # The vessel model's acceleration error in current and waves (correlated over 15-17 s in
+    # surge/sway, 0.4 s in roll/pitch) as white noise of the same low-frequency power:
+    # s sqrt(2 T / Ts) (docs/filter.md, "Acceleration noise from the model's error").
+    accel_disturbance_m_s2: 5.0
+    ang_accel_disturbance_rad_s2: 12.0
+  gating:
+    probability_imu: 0.999999999
+    probability_inclinometer: 0.9999
+    probability_gnss: 0.9999
+    reacquire_after: 10                # consecutive rejections before re-acquisition
+  timing:
+    dead_reckoning_after_s: 1.0
+    buffer_s: 1.0                      # late measurements up to this age are applied in order
+    max_prediction_gap_s: 2.0
+complementary:
+  kp_roll_pitch_s: 1.0                 # thesis eq. 4.8
+  kp_heading_s: 5.0
