@@ -84,9 +84,11 @@ void RunEvaluator::add_truth(const TruthPoint& t) {
 }
 
 bool RunEvaluator::truth_at(std::size_t k, TimeNs t, Eigen::Matrix<double, 24, 1>& x) const {
+  if (win_end_[k] == win_begin_[k])
+    return false;
   const TruthPoint* w0 = truth_.data() + win_begin_[k];
   const TruthPoint* w1 = truth_.data() + win_end_[k];
-  if (w0 == w1 || t < w0->t_ns || t > (w1 - 1)->t_ns)
+  if (t < w0->t_ns || t > (w1 - 1)->t_ns)
     return false;
   const TruthPoint* it =
       std::lower_bound(w0, w1, t, [](const TruthPoint& p, TimeNs tt) { return p.t_ns < tt; });
