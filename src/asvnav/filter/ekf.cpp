@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "asvnav/core/rotation.h"
 #include "asvnav/filter/measurement_models.h"
@@ -213,9 +211,6 @@ Status Ekf::gated_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobia
     return Status::kRejectedInvalid;
   }
   if (r == UpdateResult::kGated) {
-    if (std::getenv("ASVNAV_DEBUG") && first && M != 2)
-      std::fprintf(stderr, "GATE M=%d t=%.3f nis=%.1f late=%d y0=%g\n", M, t_ * 1e-9, nis,
-                   int(late_), y(0));
     if (!first)
       return Status::kRejectedGate;
     nis_out = nis;
