@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <string>
+
 namespace asvnav::protocol {
 namespace {
 
@@ -84,6 +87,25 @@ TEST(NmeaReadmeExamples, BadChecksumRejected) {
   EXPECT_EQ(parse_nmea("$GPHDT,123.456,T*00", s), NmeaError::BadChecksum);
   const auto h = parse_as<Hdt>("$GPHDT,123.456,T*32");
   EXPECT_DOUBLE_EQ(*h.heading_deg, 123.456);
+}
+
+TEST(NmeaParse, OverlongCoordinateDigitsAreMalformed) {
+  // fuzz_nmea found a latitude whose degree digits overflowed an int (UBSan: signed integer
+  // overflow). Degrees have at most three digits; longer fields are rejected, not parsed.
+  for (const std::string lat : {"9022222222222.5", "1234512.000", "00000000000004807.038"}) {
+    const std::string body = "GPGGA,123519," + lat + ",N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,";
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "*%02X", nmea_checksum(body));
+    NmeaSentence s;
+    EXPECT_NE(parse_nmea("$" + body + buf, s), NmeaError::Ok) << lat;
+  }
+  const auto g = parse_as<Gga>([] {
+    const std::string body = "GPGGA,123519,4807.038,N,11131.000,W,1,08,0.9,545.4,M,46.9,M,,";
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "*%02X", nmea_checksum(body));
+    return "$" + body + buf;
+  }());
+  EXPECT_NEAR(*g.lon_deg, -(111.0 + 31.0 / 60.0), 1e-12); // three degree digits still parse
 }
 
 TEST(NmeaParse, PtnlrbaIsNotPtnl) {

@@ -81,6 +81,8 @@ bool to_char(std::string_view s, std::optional<char>& out) {
 
 bool digits(std::string_view s, std::size_t pos, std::size_t n, int& v) {
   v = 0;
+  if (n > 9) // more digits than an int holds (found by fuzz_nmea)
+    return false;
   for (std::size_t i = pos; i < pos + n; ++i) {
     if (i >= s.size() || s[i] < '0' || s[i] > '9')
       return false;
@@ -141,8 +143,8 @@ bool to_angle(std::string_view v, std::string_view hemi, char pos, char neg, dou
   std::size_t dot = v.find('.');
   if (dot == std::string_view::npos)
     dot = v.size();
-  if (dot < 3)
-    return false; // at least one degree digit and two minute digits
+  if (dot < 3 || dot > 5)
+    return false; // one to three degree digits and two minute digits
   int deg = 0;
   if (!digits(v, 0, dot - 2, deg))
     return false;
