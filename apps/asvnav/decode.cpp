@@ -80,30 +80,6 @@ void put_time(Json& j, const std::optional<double>& tod,
   j["time_utc_s"] = *tod;
 }
 
-const char* fix_name(pr::FixQuality q) {
-  switch (q) {
-  case pr::FixQuality::Invalid:
-    return "invalid";
-  case pr::FixQuality::Autonomous:
-    return "autonomous";
-  case pr::FixQuality::Dgps:
-    return "dgps";
-  case pr::FixQuality::RtkFloat:
-    return "rtk_float";
-  case pr::FixQuality::RtkFixed:
-    return "rtk_fixed";
-  case pr::FixQuality::DeadReckoning:
-    return "dead_reckoning";
-  case pr::FixQuality::Manual:
-    return "manual";
-  case pr::FixQuality::Simulation:
-    return "simulation";
-  case pr::FixQuality::Other:
-    break;
-  }
-  return "other";
-}
-
 Json nmea_json(const pr::NmeaSentence& s) {
   Json j;
   j["sentence"] = std::string(pr::sentence_name(s));
@@ -111,7 +87,7 @@ Json nmea_json(const pr::NmeaSentence& s) {
   auto quality = [&j](const std::optional<int>& q, pr::FixQuality (*map)(int)) {
     j["quality"] = opt(q);
     if (q)
-      j["fix"] = fix_name(map(*q));
+      j["fix"] = pr::fix_quality_name(map(*q));
   };
   if (const auto* g = std::get_if<pr::Gga>(&s)) {
     talker(g->talker);

@@ -48,29 +48,6 @@ constexpr std::array<pr::FixQuality, 4> kUsable = {pr::FixQuality::Autonomous, p
                                                    pr::FixQuality::RtkFloat,
                                                    pr::FixQuality::RtkFixed};
 
-const char* quality_name(pr::FixQuality q) {
-  switch (q) {
-  case pr::FixQuality::Invalid:
-    return "invalid";
-  case pr::FixQuality::Autonomous:
-    return "autonomous";
-  case pr::FixQuality::Dgps:
-    return "dgps";
-  case pr::FixQuality::RtkFloat:
-    return "rtk_float";
-  case pr::FixQuality::RtkFixed:
-    return "rtk_fixed";
-  case pr::FixQuality::DeadReckoning:
-    return "dead_reckoning";
-  case pr::FixQuality::Manual:
-    return "manual";
-  case pr::FixQuality::Simulation:
-    return "simulation";
-  case pr::FixQuality::Other:
-    return "other";
-  }
-  return "other";
-}
 constexpr int kQualities = 9;
 
 struct Fix {
@@ -253,7 +230,7 @@ int run(const GnssStaticArgs& a) {
   std::optional<pr::FixQuality> want_q;
   if (a.quality != "best") {
     for (auto q : kUsable)
-      if (a.quality == quality_name(q))
+      if (a.quality == pr::fix_quality_name(q))
         want_q = q;
     if (!want_q)
       throw UsageError("--quality must be best, autonomous, dgps, rtk_float or rtk_fixed, not '" +
@@ -317,7 +294,7 @@ int run(const GnssStaticArgs& a) {
       sel.push_back(f);
   if (sel.size() < 2)
     throw Error(a.input + ": " + std::to_string(sel.size()) + " fix(es) of quality " +
-                quality_name(q_used) + " after the settling period; need at least 2");
+                pr::fix_quality_name(q_used) + " after the settling period; need at least 2");
 
   // Mean position: average the NED coordinates about the first fix and map the mean back
   // (exact up to the tangent plane's curvature, ~1e-9 m for metre spreads); the deviations
@@ -366,7 +343,7 @@ int run(const GnssStaticArgs& a) {
   io::Json qc = io::Json::object();
   for (int i = 0; i < kQualities; ++i)
     if (qcount[i] > 0)
-      qc[quality_name(static_cast<pr::FixQuality>(i))] = qcount[i];
+      qc[pr::fix_quality_name(static_cast<pr::FixQuality>(i))] = qcount[i];
   auto mean_se = [&](const std::vector<double>& x) -> io::Json {
     const auto bm = batch_mean(x);
     if (!bm)
@@ -378,7 +355,7 @@ int run(const GnssStaticArgs& a) {
   pos["fixes_in_log"] = n_fix_all;
   pos["dropped"] = dropped_fixes;
   pos["quality_counts"] = qc;
-  pos["quality_used"] = quality_name(q_used);
+  pos["quality_used"] = pr::fix_quality_name(q_used);
   pos["n"] = sel.size();
   pos["mean_lat_deg"] = mean.lat_deg;
   pos["mean_lon_deg"] = mean.lon_deg;
@@ -498,11 +475,11 @@ int run(const GnssStaticArgs& a) {
     auto pos_sigma = [](double v) { return yaml_num(std::max(v, 1e-6)); };
     std::ostringstream y;
     y << "# asvnav gnss-static " << a.input << " (thesis app. F): " << sel.size() << " "
-      << quality_name(q_used) << " fixes";
+      << pr::fix_quality_name(q_used) << " fixes";
     if (dropped_fixes > 0)
       y << " after dropping " << dropped_fixes;
     y << "\n# Paste into config/sensors/mb-two.yaml (one-sigma north, east, down in metres).\n";
-    y << "fix_sigma_m:\n  " << quality_name(q_used) << ": [" << pos_sigma(sN.sd) << ", "
+    y << "fix_sigma_m:\n  " << pr::fix_quality_name(q_used) << ": [" << pos_sigma(sN.sd) << ", "
       << pos_sigma(sE.sd) << ", " << pos_sigma(sU.sd) << "]\n";
     if (hs)
       y << "heading_sigma_deg: " << yaml_num(std::max(hs->sd_rad / kDeg, 1e-6)) << "  # "
@@ -513,7 +490,7 @@ int run(const GnssStaticArgs& a) {
                     {{"input", a.input, true},
                      {"drop_samples", std::to_string(a.drop_samples)},
                      {"drop_seconds", num(a.drop_seconds)},
-                     {"quality", quality_name(q_used), true},
+                     {"quality", pr::fix_quality_name(q_used), true},
                      {"reference", a.reference, true},
                      {"confidence", num(a.confidence)}});
   bool figs = false;
@@ -522,7 +499,7 @@ int run(const GnssStaticArgs& a) {
   s["figures"] = figs;
   io::write_json(a.out + "/summary.json", s);
   std::printf("gnss-static: %zu %s fixes (%s), sigma N/E/U %.4f %.4f %.4f m", sel.size(),
-              quality_name(q_used), rejected().c_str(), sN.sd, sE.sd, sU.sd);
+              pr::fix_quality_name(q_used), rejected().c_str(), sN.sd, sE.sd, sU.sd);
   if (hs)
     std::printf(", heading %.4f deg (%zu samples)", hs->sd_rad / kDeg, heads.size());
   std::printf(" -> %s\n", a.out.c_str());

@@ -389,6 +389,30 @@ FixQuality fix_quality_from_trimble_avr(int code) {
   }
 }
 
+const char* fix_quality_name(FixQuality q) {
+  switch (q) {
+  case FixQuality::Invalid:
+    return "invalid";
+  case FixQuality::Autonomous:
+    return "autonomous";
+  case FixQuality::Dgps:
+    return "dgps";
+  case FixQuality::RtkFloat:
+    return "rtk_float";
+  case FixQuality::RtkFixed:
+    return "rtk_fixed";
+  case FixQuality::DeadReckoning:
+    return "dead_reckoning";
+  case FixQuality::Manual:
+    return "manual";
+  case FixQuality::Simulation:
+    return "simulation";
+  case FixQuality::Other:
+    break;
+  }
+  return "other";
+}
+
 FixQuality fix_quality_from_trimble_ggk(int code) {
   switch (code) {
   case 0:

@@ -54,6 +54,9 @@ FixQuality fix_quality_from_trimble_avr(int code);
 /// Trimble PTNL,GGK: 0 invalid, 1 autonomous, 2 RTK float, 3 RTK fixed, 4 DGPS, 5 WAAS/SBAS
 /// (-> Dgps), 6 network RTK float, 7 network RTK fixed; other codes -> Other.
 FixQuality fix_quality_from_trimble_ggk(int code);
+/// Name in outputs and configs: "invalid", "autonomous", "dgps", "rtk_float", "rtk_fixed",
+/// "dead_reckoning", "manual", "simulation", "other".
+const char* fix_quality_name(FixQuality q);
 
 /// GGA: fix data.
 struct Gga {
