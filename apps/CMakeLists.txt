@@ -4,4 +4,6 @@ target_compile_options(asvnav PRIVATE ${ASVNAV_WARNINGS})
 target_compile_definitions(asvnav PRIVATE ASVNAV_VERSION="${PROJECT_VERSION}"
   ASVNAV_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
 target_link_libraries(asvnav PRIVATE asvnav_all CLI11::CLI11)
+# CLI11, nlohmann/json and Eigen are parsed once, not in each of the subcommand files.
+target_precompile_headers(asvnav PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Dense>)
 set_target_properties(asvnav PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -10,6 +10,7 @@ foreach(dir ${test_dirs})
       add_executable(test_${mod} ${srcs})
       target_compile_options(test_${mod} PRIVATE ${ASVNAV_WARNINGS})
       target_link_libraries(test_${mod} PRIVATE asvnav_all GTest::gtest GTest::gtest_main)
+      target_precompile_headers(test_${mod} PRIVATE <gtest/gtest.h> <Eigen/Dense>)
       target_compile_definitions(test_${mod} PRIVATE
         ASVNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
         ASVNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

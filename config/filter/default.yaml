@@ -5,18 +5,25 @@
 # "Noise from the sensor files"), so this file leaves them out. Units in key names, else SI.
 ekf:
   Ts_s: 0.005                          # 200 Hz (thesis 5.1)
-  heave_reference_time_s: 30.0         # the heave equilibrium follows the mean down position
   inclinometer_specific_force: true    # false: thesis eq. 5.13 (roll, pitch = attitude)
+  midpoint_kinematics: true            # false: thesis eq. 5.6's Euler step for eta
   process_noise:
     pos_m_per_sqrt_s: 0.005            # Euler discretisation error of eta = J nu
     att_rad_per_sqrt_s: 0.0002
-    vel_m_s_per_sqrt_s: 0.02
-    rate_rad_s_per_sqrt_s: 0.02
-    # The vessel model's acceleration error in current and waves (correlated over 15-17 s in
-    # surge/sway, 0.4 s in roll/pitch) as white noise of the same low-frequency power:
-    # s sqrt(2 T / Ts) (docs/filter.md, "Acceleration noise from the model's error").
-    accel_disturbance_m_s2: 5.0
-    ang_accel_disturbance_rad_s2: 12.0
+    vel_m_s_per_sqrt_s: 0.002          # ... and of nu = nu + Ts nu_dot
+    rate_rad_s_per_sqrt_s: 0.002
+    accel_disturbance_m_s2: 0.005      # white part of the nu_dot rows, per step
+    ang_accel_disturbance_rad_s2: 0.02
+    heave_reference_rw_m_per_sqrt_s: 0.001  # the heave equilibrium (draught, tide)
+  # The vessel model's acceleration error (current, waves, unmodelled Coriolis) as first-order
+  # Gauss-Markov states per axis (docs/filter.md, "Model error").
+  model_error:
+    accel_sigma_m_s2: 0.1
+    accel_time_s: 20.0
+    roll_pitch_sigma_rad_s2: 1.0
+    roll_pitch_time_s: 3.0
+    yaw_sigma_rad_s2: 0.1
+    yaw_time_s: 20.0
   gating:
     probability_imu: 0.999999999
     probability_inclinometer: 0.9999

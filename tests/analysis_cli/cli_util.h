@@ -17,7 +17,11 @@ struct RunResult {
 };
 
 inline std::string data(const std::string& rel) {
-  return std::string(ASVNAV_TEST_DATA_DIR) + "/" + rel;
+  // Built by appending: GCC 12 warns (-Warray-bounds, a false positive) on the chained
+  // operator+ of a short literal here once it is inlined into many tests.
+  std::string s = ASVNAV_TEST_DATA_DIR;
+  s.append("/").append(rel);
+  return s;
 }
 
 /// A fresh folder in the temp area (per process, so parallel ctest runs do not collide).

@@ -36,7 +36,9 @@ TEST_P(Consistency, NeesAndNisInsideChiSquareBounds) {
   const bool disturbed = GetParam();
   EkfOptions o = test::matched_options();
   test::SimConfig c;
-  c.duration_s = 20.0;
+  // 40 s: 200 GNSS epochs, so that a consistent filter (95 % inside on average) falls below
+  // the 90 % threshold by chance with a probability of about 1e-3 (binomial), not 1e-2.
+  c.duration_s = 40.0;
   c.seed = disturbed ? 2002 : 1001;
   c.disturbed = disturbed;
   const std::size_t n = static_cast<std::size_t>(std::lround(c.duration_s / o.Ts_s)) + 1;

@@ -17,7 +17,8 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   c.ekf.gnss_min_quality = filter::FixQuality::kDgps;
   c.ekf.reacquire_after = 7;
   c.complementary.kp_roll_pitch_s = 2.5;
-  c.ekf.heave_reference_time_s = 45.0;
+  c.ekf.model_error_accel_time_s = 45.0;
+  c.ekf.init_sigma_heave_reference_m = 0.25;
   c.ekf.inclinometer_specific_force = false;
   YamlMap m = YamlMap::load_string(filter_config_to_yaml(c), "used.yaml");
   const FilterConfig r = filter_config_from_yaml(m);
@@ -30,7 +31,8 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   EXPECT_EQ(r.ekf.reacquire_after, 7);
   EXPECT_DOUBLE_EQ(r.complementary.kp_roll_pitch_s, 2.5);
   EXPECT_NEAR(r.ekf.inclinometer_noise_rad, c.ekf.inclinometer_noise_rad, 1e-15);
-  EXPECT_DOUBLE_EQ(r.ekf.heave_reference_time_s, 45.0);
+  EXPECT_DOUBLE_EQ(r.ekf.model_error_accel_time_s, 45.0);
+  EXPECT_DOUBLE_EQ(r.ekf.init_sigma_heave_reference_m, 0.25);
   EXPECT_FALSE(r.ekf.inclinometer_specific_force);
   // Keys absent from a file keep the base given to the loader (the sensor-derived values).
   FilterConfig base;

@@ -103,6 +103,7 @@ TEST(MeasurementJacobians, Inclinometer) {
       m.specific_force = sf;
       m.colored = colored;
       m.r_b_m = sf ? Vector3d(0.3, -0.2, -0.5) : Vector3d::Zero();
+      m.delay_s = sf ? 0.05 : 0.0; // exaggerated, so a wrong delay term shows
       for (int i = 0; i < kTrials; ++i) {
         const StateVector x = test::random_state(rs, i);
         MeasJacobian<2> H;

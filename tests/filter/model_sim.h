@@ -48,7 +48,6 @@ inline EkfOptions matched_options() {
   EkfOptions o;
   o.accel_disturbance_m_s2 = 0.3;
   o.ang_accel_disturbance_rad_s2 = 1.0;
-  o.heave_reference_time_s = 0.0;
   o.inclinometer_specific_force = false;
   return o;
 }

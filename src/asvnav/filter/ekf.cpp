@@ -31,6 +31,7 @@ Ekf::Ekf(const vessel::VesselParams& params, const Options& opt) : opt_(opt), mo
   incl_model_.colored = opt_.inclinometer_colored;
   incl_model_.r_b_m = opt_.imu_lever_arm_b_m;
   incl_model_.g_m_s2 = opt_.gravity_m_s2;
+  incl_model_.delay_s = opt_.inclinometer_delay_s;
   x_.setZero();
   P_ = initial_covariance();
   gate_imu_ = chi2_quantile(6, opt_.gate_probability_imu);
@@ -46,7 +47,7 @@ Ekf::Ekf(const vessel::VesselParams& params, const Options& opt) : opt_(opt), mo
 }
 
 StateCov Ekf::initial_covariance() const {
-  StateVector s;
+  StateVector s = StateVector::Zero();
   s.segment<3>(S::kPos).setConstant(opt_.init_sigma_pos_m);
   s(S::kRoll) = s(S::kPitch) = opt_.init_sigma_roll_pitch_rad;
   s(S::kYaw) = opt_.init_sigma_yaw_rad;
@@ -58,25 +59,24 @@ StateCov Ekf::initial_covariance() const {
   s.segment<3>(S::kAccelBias).setConstant(opt_.init_sigma_accel_bias_m_s2);
   s.segment<2>(S::kInclRoll)
       .setConstant(opt_.inclinometer_colored ? opt_.inclinometer_colored_sigma_rad : 0.0);
-  return s.array().square().matrix().asDiagonal();
+  s.segment<3>(S::kLinModelError).setConstant(opt_.model_error_accel_sigma_m_s2);
+  s.segment<2>(S::kAngModelError).setConstant(opt_.model_error_roll_pitch_sigma_rad_s2);
+  s(S::kAngModelError + 2) = opt_.model_error_yaw_sigma_rad_s2;
+  StateCov P = s.array().square().matrix().asDiagonal();
+  // The equilibrium is the CG's down position at the start, less the heave displacement there:
+  // its error is the position's plus that displacement's.
+  const double s_z2 = P(S::kPos + 2, S::kPos + 2);
+  P(S::kHeaveRef, S::kHeaveRef) =
+      s_z2 + opt_.init_sigma_heave_reference_m * opt_.init_sigma_heave_reference_m;
+  P(S::kHeaveRef, S::kPos + 2) = P(S::kPos + 2, S::kHeaveRef) = s_z2;
+  return P;
 }
 
 void Ekf::predict_step(const vessel::ThrusterInput& u) {
-  // The vessel model's heave restoring acts on the displacement from the equilibrium.
-  x_(S::kPos + 2) -= heave_reference_m_;
   model_.predict(x_, P_, u);
-  x_(S::kPos + 2) += heave_reference_m_;
-  // The equilibrium itself is the long-term mean of the CG's down position: it follows the
-  // estimate with a time constant far longer than the heave period, so a noisy first fix
-  // (and, on a long survey, the tide) does not hold the heave model to a wrong level.
-  if (opt_.heave_reference_time_s > 0)
-    heave_reference_m_ +=
-        (opt_.Ts_s / opt_.heave_reference_time_s) * (x_(S::kPos + 2) - heave_reference_m_);
 }
 
-void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0,
-                     double heave_reference_m) {
-  heave_reference_m_ = heave_reference_m;
+void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0) {
   x_ = x0;
   x_(S::kYaw) = core::wrap_angle(x_(S::kYaw));
   if (!opt_.inclinometer_colored)
@@ -93,7 +93,6 @@ void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0,
   Epoch& e = push_epoch();
   e.t = t_;
   e.x_prior = x_;
-  e.heave_ref = heave_reference_m_;
   e.P_prior = P_;
   e.u = u_;
   e.nsteps = 0;
@@ -127,7 +126,7 @@ int Ekf::find_epoch(TimeNs t) const {
 
 namespace {
 
-// U = P H^T, skipping the zero 3-column blocks of H (most measurement rows observe only a few
+// U = P H^T, skipping the zero column blocks of H (most measurement rows observe only a few
 // of the state triples).
 template <int M>
 void P_times_Ht(const StateCov& P, const MeasJacobian<M>& H,
@@ -138,10 +137,12 @@ void P_times_Ht(const StateCov& P, const MeasJacobian<M>& H,
       continue;
     U.noalias() += P.template middleCols<3>(b) * H.template middleCols<3>(b).transpose();
   }
+  // Colored states, model error, heave equilibrium: observed by no measurement except the
+  // colored states by the inclinometer; checked all the same.
   constexpr int c = kModelStates + kBiasStates;
-  if (!H.template middleCols<kColoredStates>(c).isZero(0.0))
-    U.noalias() += P.template middleCols<kColoredStates>(c) *
-                   H.template middleCols<kColoredStates>(c).transpose();
+  if (!H.template rightCols<kStateDim - c>().isZero(0.0))
+    U.noalias() +=
+        P.template rightCols<kStateDim - c>() * H.template rightCols<kStateDim - c>().transpose();
 }
 
 } // namespace
@@ -178,8 +179,9 @@ Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const Me
   const StateVector dx = K * y; // eq. 4.16
   // Check the new diagonal before touching P_, so a failed update leaves P_ and x_ as they
   // were without copying P: diag(KW UK^T) row by row.
-  const int n_active = opt_.inclinometer_colored ? kStateDim : kModelStates + kBiasStates;
-  for (int i = 0; i < n_active; ++i) {
+  for (int i = 0; i < kStateDim; ++i) {
+    if (!opt_.inclinometer_colored && (i == S::kInclRoll || i == S::kInclPitch))
+      continue; // frozen at zero with zero covariance
     const double d = P_(i, i) - KW.row(i).dot(UK.row(i));
     if (!(d > 0.0) || !std::isfinite(d) || !std::isfinite(dx(i))) {
       ++counters_.covariance_repairs;
@@ -372,7 +374,6 @@ Status Ekf::process(const ImuMeasurement& m) {
   Epoch& e = push_epoch();
   e.t = t_;
   e.x_prior = x_;
-  e.heave_ref = heave_reference_m_;
   e.P_prior = P_;
   e.u = u_;
   e.nsteps = static_cast<int>(nsteps);
@@ -531,7 +532,6 @@ void Ekf::replay_from(int i) {
   const bool late_is_incl = late_kind_incl_;
   Epoch& e0 = epoch(i);
   x_ = e0.x_prior;
-  heave_reference_m_ = e0.heave_ref;
   P_ = e0.P_prior;
   const Estimate nis_keep = nis_;
   last_late_status_ = Status::kRejectedInvalid;
@@ -541,7 +541,6 @@ void Ekf::replay_from(int i) {
       for (int k = 0; k < e.nsteps; ++k)
         predict_step(e.u);
       e.x_prior = x_;
-      e.heave_ref = heave_reference_m_;
       e.P_prior = P_;
     }
     const bool here = j == i;
@@ -633,9 +632,12 @@ bool Ekf::try_initialise(const GnssMeasurement& m) {
   }
   if (!heading)
     P0(S::kYaw, S::kYaw) = kPi * kPi;
-  // The vessel floats at its equilibrium draught when it starts: the CG's down coordinate in
-  // the GNSS driver's {n} (first fix or base station) is the heave reference.
-  initialise(t0, x0, P0, x0(S::kPos + 2));
+  // The vessel floats near its equilibrium draught when it starts: the CG's down coordinate in
+  // the GNSS driver's {n} (first fix or base station) starts the heave equilibrium state.
+  x0(S::kHeaveRef) = x0(S::kPos + 2);
+  P0(S::kHeaveRef, S::kHeaveRef) += P0(S::kPos + 2, S::kPos + 2) - P0(S::kHeaveRef, S::kPos + 2);
+  P0(S::kHeaveRef, S::kPos + 2) = P0(S::kPos + 2, S::kHeaveRef) = P0(S::kPos + 2, S::kPos + 2);
+  initialise(t0, x0, P0);
   last_fix_t_ = m.t_ns;
   if (m.has_position)
     ++counters_.gnss_position.applied;

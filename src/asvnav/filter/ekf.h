@@ -41,11 +41,10 @@ public:
   std::string_view name() const override { return "ekf"; }
 
   /// Starts the filter at time t with a given state and covariance (bypasses the automatic
-  /// initialisation from the first fix). `heave_reference_m` is the down coordinate of the CG
-  /// at the equilibrium draught in {n} (the automatic initialisation takes the first fix's).
-  void initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0,
-                  double heave_reference_m = 0.0);
-  double heave_reference_m() const { return heave_reference_m_; }
+  /// initialisation from the first fix). x0(kHeaveRef) is the down coordinate of the CG at the
+  /// equilibrium draught in {n} (the automatic initialisation takes the first fix's).
+  void initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0);
+  double heave_reference_m() const { return x_(StateID::kHeaveRef); }
   /// The configured initial covariance (thesis eq. 5.20 for the biases).
   StateCov initial_covariance() const;
 
@@ -71,7 +70,6 @@ private:
     TimeNs t = 0;
     StateVector x_prior;
     StateCov P_prior;
-    double heave_ref = 0.0;
     vessel::ThrusterInput u; // input of the prediction that led to this epoch
     int nsteps = 0;
     bool has_imu = false;
@@ -112,7 +110,6 @@ private:
   ProcessModel model_;
   InclinometerModel incl_model_;
   bool initialised_ = false;
-  double heave_reference_m_ = 0.0;
   TimeNs t_ = 0;
   StateVector x_;
   StateCov P_;

@@ -91,7 +91,20 @@ Vector2d h_inclinometer(const StateVector& x, const InclinometerModel& model, Me
     H->setZero();
   if (model.specific_force) {
     MeasJacobian<3> Hf;
-    const Vector3d f = specific_force(x, model.r_b_m, model.g_m_s2, H ? &Hf : nullptr);
+    Vector3d f = specific_force(x, model.r_b_m, model.g_m_s2, H ? &Hf : nullptr);
+    if (model.delay_s > 0.0) {
+      // d/dt (-R^T g) = -omega x (-R^T g): a delay tau adds tau omega x (-R^T g).
+      const double phi = x(S::kRoll), theta = x(S::kPitch), psi = x(S::kYaw);
+      const Vector3d g_n(0.0, 0.0, model.g_m_s2);
+      const Vector3d fg = -core::R_nb(phi, theta, psi).transpose() * g_n;
+      const Vector3d w = x.segment<3>(S::kRate);
+      const double tau = model.delay_s;
+      f += tau * w.cross(fg);
+      if (H) {
+        Hf.block<3, 3>(0, S::kRate) -= tau * core::skew(fg);
+        Hf.block<3, 3>(0, S::kAtt) -= tau * core::skew(w) * dRt_times(phi, theta, psi, g_n);
+      }
+    }
     const double fx = f.x(), fy = f.y(), fz = f.z();
     const double hyz2 = fy * fy + fz * fz, hyz = std::sqrt(hyz2);
     z(0) = std::atan2(-fy, -fz);

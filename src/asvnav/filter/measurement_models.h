@@ -37,6 +37,10 @@ struct InclinometerModel {
   bool colored = false;              ///< add the Gauss-Markov states (thesis eq. 5.15)
   Vector3d r_b_m = Vector3d::Zero(); ///< IMU (inclinometer) position from the CG, {b}
   double g_m_s2 = 9.80665;
+  /// Group delay of the sensor's internal low-pass [s] (specific-force row only): the angles
+  /// are those of the specific force delay_s ago, its gravity part to first order,
+  /// -R^T g + delay (omega x -R^T g) (the attitude rotating away at the rate omega).
+  double delay_s = 0.0;
 };
 
 /// Inclinometer roll and pitch [rad] (thesis eq. 5.15 with the model above); without the

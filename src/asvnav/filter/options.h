@@ -19,35 +19,49 @@ struct EkfOptions {
   /// Filter step = vessel model step [s] (thesis 5.1: 200 Hz).
   double Ts_s = 0.005;
   double gravity_m_s2 = kGravity;
+  /// eta advanced with the midpoint velocity nu + Ts/2 nu_dot (true) or thesis eq. 5.6's
+  /// Euler step (false), which lags the attitude by Ts/2: 0.017 deg of roll at the
+  /// reference-disturbed roll rates (docs/deviations.md).
+  bool midpoint_kinematics = true;
 
   // ---- Process noise (thesis eq. 4.12). Densities are continuous white-noise intensities
-  // q [unit/sqrt(s)], giving Q = q^2 Ts. The nu_dot rows of the model are algebraic (eq. 5.6,
-  // third block row), so their noise is a per-step standard deviation of the unmodelled
-  // acceleration (waves, current, Coriolis, large-angle restoring), not a density.
+  // q [unit/sqrt(s)], giving Q = q^2 Ts. pos/att/vel/rate stand for the Euler discretisation
+  // error of the kinematic rows of eq. 5.6, which is small at 200 Hz.
   double pos_noise_m_per_sqrt_s = 0.005;
   double att_noise_rad_per_sqrt_s = 2e-4;
-  double vel_noise_m_s_per_sqrt_s = 0.02;
-  double rate_noise_rad_s_per_sqrt_s = 0.02;
-  // The model's acceleration error is not white: along the reference-disturbed truth (current
-  // 0.36 m/s, waves) the one-step error of nu_dot has rms 0.04-0.07 m/s^2 in surge and sway
-  // with correlation times of 15-17 s (drag on the ground instead of the water velocity), and
-  // 0.93 rad/s^2 in roll and pitch with 0.43 s (wave torques). A correlated error of rms s and
-  // correlation time T has the low-frequency power of white noise with per-step sigma
-  // s sqrt(2 T / Ts): 3.4-5.7 m/s^2 and 12 rad/s^2 (docs/filter.md, "Process noise").
-  double accel_disturbance_m_s2 = 5.0;
-  double ang_accel_disturbance_rad_s2 = 12.0;
+  double vel_noise_m_s_per_sqrt_s = 0.002;
+  double rate_noise_rad_s_per_sqrt_s = 0.002;
+  // The nu_dot rows of the model are algebraic (eq. 5.6, third block row): nu_dot_k =
+  // f(x_{k-1}) + e_{k-1} + w. Their white part w is a per-step standard deviation [unit].
+  double accel_disturbance_m_s2 = 0.005;
+  double ang_accel_disturbance_rad_s2 = 0.02;
+  // The model's acceleration error e is not white (docs/filter.md, "Model error"): along the
+  // reference-disturbed truth it has rms 0.04-0.07 m/s^2 in surge and sway, correlated over
+  // 15-17 s (drag on the ground instead of the water velocity), and 0.93 rad/s^2 in roll and
+  // pitch (wave torques, smooth at the 200 Hz step). e is a first-order Gauss-Markov state per
+  // axis with stationary sigma and time constant; its per-step change stays below the IMU
+  // noise, so the IMU innovation is nearly the same whether the water is calm or not.
+  double model_error_accel_sigma_m_s2 = 0.1; ///< surge, sway, heave
+  double model_error_accel_time_s = 20.0;
+  double model_error_roll_pitch_sigma_rad_s2 = 1.0;
+  double model_error_roll_pitch_time_s = 3.0;
+  double model_error_yaw_sigma_rad_s2 = 0.1;
+  double model_error_yaw_time_s = 20.0;
   /// Gyro bias random walk (thesis eq. 5.21) [rad/s/sqrt(s)].
   double gyro_bias_rw_rad_s_per_sqrt_s = 5e-7;
   /// Accelerometer bias random walk (thesis eq. 5.21) [m/s^2/sqrt(s)].
   double accel_bias_rw_m_s2_per_sqrt_s = 5e-5;
 
-  /// Time constant [s] with which the heave reference (the CG's down coordinate at the
-  /// equilibrium draught) follows the estimated down position; 0 keeps the initial value.
-  double heave_reference_time_s = 30.0;
+  /// Random walk of the heave equilibrium (the CG's down position at rest in {n}: draught,
+  /// tide) [m/sqrt(s)].
+  double heave_reference_rw_m_per_sqrt_s = 1e-3;
 
   /// Inclinometer roll/pitch modelled as the angles of the specific force at the IMU (true;
   /// docs/deviations.md) or as the attitude itself (false; thesis eq. 5.13).
   bool inclinometer_specific_force = true;
+  /// Group delay of the inclinometer's internal low-pass [s] (io/filter_config derives it
+  /// from the sensor file's time constant).
+  double inclinometer_delay_s = 0.0;
 
   // ---- Inclinometer colored noise (thesis eq. 5.14-5.18): first-order Gauss-Markov with rate
   // beta = 1/tau and stationary sigma. Off by default (thesis 5.3 finds it negligible).
@@ -108,6 +122,9 @@ struct EkfOptions {
   double init_sigma_ang_accel_rad_s2 = 2.0;
   double init_sigma_gyro_bias_rad_s = deg_per_h_to_rad_per_s(20.0);
   double init_sigma_accel_bias_m_s2 = mg_to_m_per_s2(10.0);
+  /// The heave equilibrium starts at the first fix's CG down position; its error is that
+  /// position's plus the heave displacement at the start, of this sigma [m].
+  double init_sigma_heave_reference_m = 0.1;
 };
 
 /// Complementary filter (thesis eq. 4.7-4.8): crossover time constants kp [s].

@@ -1,7 +1,8 @@
 #pragma once
 // The EKF's process model: the vessel's discrete model (thesis eq. 5.1-5.11) for
-// [eta, nu, nu_dot], random-walk IMU biases (eq. 5.21-5.22) and the inclinometer's
-// Gauss-Markov states (eq. 5.17-5.18), one step of Ts. Q is diagonal and constant.
+// [eta, nu, nu_dot], random-walk IMU biases (eq. 5.21-5.22), the inclinometer's Gauss-Markov
+// states (eq. 5.17-5.18), the Gauss-Markov error of the model's nu_dot and the random-walk
+// heave equilibrium, one step of Ts. Q is diagonal and constant.
 #include "asvnav/filter/options.h"
 #include "asvnav/filter/state.h"
 #include "asvnav/vessel/discrete_model.h"
@@ -12,7 +13,9 @@ class ProcessModel {
 public:
   ProcessModel(const vessel::VesselParams& params, const EkfOptions& opt);
 
-  /// x_k = f(x_{k-1}, u_{k-1}); if F is non-null, also the full 26x26 Jacobian.
+  /// x_k = f(x_{k-1}, u_{k-1}); if F is non-null, also the full Jacobian. The vessel model
+  /// sees the heave displacement from the equilibrium state, and its nu_dot is offset by the
+  /// model-error states.
   void step(const StateVector& x, const vessel::ThrusterInput& u, StateVector& x_next,
             StateCov* F) const;
 
@@ -25,6 +28,9 @@ public:
   double Ts() const { return model_.Ts(); }
   /// exp(-beta Ts) of the colored states (0 when disabled).
   double colored_decay() const { return decay_; }
+  /// Diagonal of the transition of the states after the vessel model's (biases, colored,
+  /// model error, heave equilibrium).
+  const Eigen::Matrix<double, kAuxStates, 1>& aux_transition() const { return aux_; }
   const vessel::DiscreteModel& vessel_model() const { return model_; }
 
   /// True when the vessel Jacobian has the block pattern of eq. 5.6 that predict() exploits.
@@ -36,6 +42,7 @@ private:
   bool structured_ = false;
   StateVector q_;
   double decay_;
+  Eigen::Matrix<double, kAuxStates, 1> aux_;
 };
 
 } // namespace asvnav::filter

@@ -3,7 +3,9 @@
 // (DESIGN.md, "State"). Order follows thesis eq. 5.3 and 5.19: the vessel model's
 // x = [eta, nu, nu_dot] (18), then the IMU biases (6), then the inclinometer's two
 // Gauss-Markov colored-noise states (thesis eq. 5.14-5.18). The colored states are always
-// present; when they are disabled they stay frozen at zero with zero covariance.
+// present; when they are disabled they stay frozen at zero with zero covariance. Beyond the
+// thesis (docs/deviations.md): the vessel model's acceleration error as six Gauss-Markov
+// states, and the CG's equilibrium down position (the heave model's reference) as a state.
 #include <Eigen/Core>
 
 namespace asvnav::filter {
@@ -25,6 +27,10 @@ struct StateID {
     kAccelBias = 21, ///< accelerometer bias in {b} [m/s^2]
     kInclRoll = 24,  ///< inclinometer colored noise on roll [rad] (thesis eq. 5.17)
     kInclPitch = 25, ///< inclinometer colored noise on pitch [rad]
+    kModelError = 26, ///< nu_dot model error (6): linear [m/s^2], then angular [rad/s^2], {b}
+    kLinModelError = 26,
+    kAngModelError = 29,
+    kHeaveRef = 32,   ///< CG down position in {n} at the equilibrium draught [m]
   };
 };
 
@@ -32,10 +38,16 @@ inline constexpr int kEtaDim = 6;
 inline constexpr int kModelStates = 18;  ///< [eta, nu, nu_dot], the vessel model (eq. 5.3)
 inline constexpr int kBiasStates = 6;    ///< gyro + accelerometer bias (eq. 5.19)
 inline constexpr int kColoredStates = 2; ///< inclinometer roll, pitch (eq. 5.14)
-inline constexpr int kStateDim = kModelStates + kBiasStates + kColoredStates; // 26
+inline constexpr int kModelErrorStates = 6; ///< Gauss-Markov error of the model's nu_dot
+inline constexpr int kHeaveRefStates = 1;   ///< heave equilibrium
+/// States after the vessel model's 18, all with a diagonal transition.
+inline constexpr int kAuxStates = kBiasStates + kColoredStates + kModelErrorStates + kHeaveRefStates;
+inline constexpr int kStateDim = kModelStates + kAuxStates; // 33
 static_assert(StateID::kGyroBias == kModelStates);
 static_assert(StateID::kInclRoll == kModelStates + kBiasStates);
-static_assert(StateID::kInclPitch + 1 == kStateDim);
+static_assert(StateID::kModelError == StateID::kInclPitch + 1);
+static_assert(StateID::kHeaveRef == StateID::kModelError + kModelErrorStates);
+static_assert(StateID::kHeaveRef + 1 == kStateDim);
 
 using StateVector = Eigen::Matrix<double, kStateDim, 1>;
 using StateCov = Eigen::Matrix<double, kStateDim, kStateDim>;

@@ -46,10 +46,12 @@ FilterConfig filter_defaults_from_sensors(const Stim300Config& stim300, const Gn
   o.accel_noise_m_s2 = imu.accel_vrw_m_per_s_per_sqrt_s * std::sqrt(fs);
   o.gyro_bias_rw_rad_s_per_sqrt_s = imu.gyro_bias_rw_rad_per_s_per_sqrt_s;
   o.accel_bias_rw_m_s2_per_sqrt_s = imu.accel_bias_rw_m_per_s2_per_sqrt_s;
+  // The biases start at zero with the sensor's run-to-run spread as their sigma (thesis eq.
+  // 5.20), so that the initial covariance is the truth's.
   if (imu.gyro_turn_on_bias_sigma_rad_per_s > 0)
-    o.init_sigma_gyro_bias_rad_s = 3.0 * imu.gyro_turn_on_bias_sigma_rad_per_s;
+    o.init_sigma_gyro_bias_rad_s = imu.gyro_turn_on_bias_sigma_rad_per_s;
   if (imu.accel_turn_on_bias_sigma_m_per_s2 > 0)
-    o.init_sigma_accel_bias_m_s2 = 3.0 * imu.accel_turn_on_bias_sigma_m_per_s2;
+    o.init_sigma_accel_bias_m_s2 = imu.accel_turn_on_bias_sigma_m_per_s2;
   // Inclinometer: raw samples at rate f_r are white noise of density N through a first-order
   // low pass (time constant tau, pole a = exp(-1/(f_r tau))), then averaged in blocks of n to
   // the filter rate. Exact moments of the block means: variance g0 and lag-1 covariance g1,
@@ -72,6 +74,9 @@ FilterConfig filter_defaults_from_sensors(const Stim300Config& stim300, const Gn
   g0 *= var_lp / (n * n);
   g1 *= var_lp / (n * n);
   const double an = std::pow(a, n);
+  // Group delay of the low pass y_k = a y_{k-1} + (1 - a) u_k at low frequency: a / (1 - a)
+  // raw samples (the block mean's own delay is removed by its centred time stamp).
+  o.inclinometer_delay_s = a > 0 ? a / (1.0 - a) / fr : 0.0;
   const double ratio = 1.0 + 2.0 * (g1 / g0) / (1.0 - an);
   const double phi = (ratio - 1.0) / (ratio + 1.0);
   const double sigma_angle = std::sqrt(g0) / kGravity; // small-angle: d(angle) = df / g
@@ -105,10 +110,10 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
   if (auto e = m.get_map_optional("ekf")) {
     o.Ts_s = e->get_double_in("Ts_s", 1e-4, 0.1, o.Ts_s);
     o.gravity_m_s2 = e->get_double_in("gravity_m_s2", 9.7, 9.9, o.gravity_m_s2);
-    o.heave_reference_time_s =
-        e->get_double_in("heave_reference_time_s", 0.0, 1e6, o.heave_reference_time_s);
     o.inclinometer_specific_force =
         e->get_bool("inclinometer_specific_force", o.inclinometer_specific_force);
+    o.inclinometer_delay_s = e->get_double_in("inclinometer_delay_s", 0.0, 1.0, o.inclinometer_delay_s);
+    o.midpoint_kinematics = e->get_bool("midpoint_kinematics", o.midpoint_kinematics);
     if (auto p = e->get_map_optional("process_noise")) {
       o.pos_noise_m_per_sqrt_s =
           p->get_double_in("pos_m_per_sqrt_s", 0, 10, o.pos_noise_m_per_sqrt_s);
@@ -126,7 +131,24 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
           p->get_double_in("gyro_bias_rw_rad_s_per_sqrt_s", 0, 1, o.gyro_bias_rw_rad_s_per_sqrt_s);
       o.accel_bias_rw_m_s2_per_sqrt_s =
           p->get_double_in("accel_bias_rw_m_s2_per_sqrt_s", 0, 1, o.accel_bias_rw_m_s2_per_sqrt_s);
+      o.heave_reference_rw_m_per_sqrt_s = p->get_double_in(
+          "heave_reference_rw_m_per_sqrt_s", 0, 1, o.heave_reference_rw_m_per_sqrt_s);
       p->finish();
+    }
+    if (auto q = e->get_map_optional("model_error")) {
+      o.model_error_accel_sigma_m_s2 =
+          q->get_double_in("accel_sigma_m_s2", 0, 100, o.model_error_accel_sigma_m_s2);
+      o.model_error_accel_time_s =
+          q->get_double_in("accel_time_s", 1e-3, 1e6, o.model_error_accel_time_s);
+      o.model_error_roll_pitch_sigma_rad_s2 = q->get_double_in(
+          "roll_pitch_sigma_rad_s2", 0, 100, o.model_error_roll_pitch_sigma_rad_s2);
+      o.model_error_roll_pitch_time_s =
+          q->get_double_in("roll_pitch_time_s", 1e-3, 1e6, o.model_error_roll_pitch_time_s);
+      o.model_error_yaw_sigma_rad_s2 =
+          q->get_double_in("yaw_sigma_rad_s2", 0, 100, o.model_error_yaw_sigma_rad_s2);
+      o.model_error_yaw_time_s =
+          q->get_double_in("yaw_time_s", 1e-3, 1e6, o.model_error_yaw_time_s);
+      q->finish();
     }
     if (auto q = e->get_map_optional("inclinometer_colored")) {
       o.inclinometer_colored = q->get_bool("enabled", o.inclinometer_colored);
@@ -210,6 +232,8 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
           "sigma_gyro_bias_deg_per_h", o.init_sigma_gyro_bias_rad_s / deg_per_h_to_rad_per_s(1.0)));
       o.init_sigma_accel_bias_m_s2 = mg_to_m_per_s2(i->get_positive(
           "sigma_accel_bias_mg", o.init_sigma_accel_bias_m_s2 / mg_to_m_per_s2(1.0)));
+      o.init_sigma_heave_reference_m =
+          i->get_positive("sigma_heave_reference_m", o.init_sigma_heave_reference_m);
       i->finish();
     }
     e->finish();
@@ -240,9 +264,10 @@ std::string filter_config_to_yaml(const FilterConfig& c) {
   s += "ekf:\n";
   s += "  Ts_s: " + num(o.Ts_s) + "\n";
   s += "  gravity_m_s2: " + num(o.gravity_m_s2) + "\n";
-  s += "  heave_reference_time_s: " + num(o.heave_reference_time_s) + "\n";
   s += std::string("  inclinometer_specific_force: ") +
        (o.inclinometer_specific_force ? "true" : "false") + "\n";
+  s += "  inclinometer_delay_s: " + num(o.inclinometer_delay_s) + "\n";
+  s += std::string("  midpoint_kinematics: ") + (o.midpoint_kinematics ? "true" : "false") + "\n";
   s += "  process_noise:\n";
   s += "    pos_m_per_sqrt_s: " + num(o.pos_noise_m_per_sqrt_s) + "\n";
   s += "    att_rad_per_sqrt_s: " + num(o.att_noise_rad_per_sqrt_s) + "\n";
@@ -252,6 +277,14 @@ std::string filter_config_to_yaml(const FilterConfig& c) {
   s += "    ang_accel_disturbance_rad_s2: " + num(o.ang_accel_disturbance_rad_s2) + "\n";
   s += "    gyro_bias_rw_rad_s_per_sqrt_s: " + num(o.gyro_bias_rw_rad_s_per_sqrt_s) + "\n";
   s += "    accel_bias_rw_m_s2_per_sqrt_s: " + num(o.accel_bias_rw_m_s2_per_sqrt_s) + "\n";
+  s += "    heave_reference_rw_m_per_sqrt_s: " + num(o.heave_reference_rw_m_per_sqrt_s) + "\n";
+  s += "  model_error:\n";
+  s += "    accel_sigma_m_s2: " + num(o.model_error_accel_sigma_m_s2) + "\n";
+  s += "    accel_time_s: " + num(o.model_error_accel_time_s) + "\n";
+  s += "    roll_pitch_sigma_rad_s2: " + num(o.model_error_roll_pitch_sigma_rad_s2) + "\n";
+  s += "    roll_pitch_time_s: " + num(o.model_error_roll_pitch_time_s) + "\n";
+  s += "    yaw_sigma_rad_s2: " + num(o.model_error_yaw_sigma_rad_s2) + "\n";
+  s += "    yaw_time_s: " + num(o.model_error_yaw_time_s) + "\n";
   s += "  inclinometer_colored:\n";
   s += std::string("    enabled: ") + (o.inclinometer_colored ? "true" : "false") + "\n";
   s += "    rate_per_s: " + num(o.inclinometer_colored_rate_per_s) + "\n";
@@ -298,6 +331,7 @@ std::string filter_config_to_yaml(const FilterConfig& c) {
   s += "    sigma_gyro_bias_deg_per_h: " +
        num(o.init_sigma_gyro_bias_rad_s / deg_per_h_to_rad_per_s(1.0)) + "\n";
   s += "    sigma_accel_bias_mg: " + num(o.init_sigma_accel_bias_m_s2 / mg_to_m_per_s2(1.0)) + "\n";
+  s += "    sigma_heave_reference_m: " + num(o.init_sigma_heave_reference_m) + "\n";
   const filter::ComplementaryOptions& k = c.complementary;
   s += "complementary:\n";
   s += "  kp_roll_pitch_s: " + num(k.kp_roll_pitch_s) + "\n";

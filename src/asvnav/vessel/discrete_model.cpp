@@ -53,7 +53,11 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
   const double Ts = opt_.Ts_s;
   const Coeffs c = coeffs(p_, opt_.heave_restoring);
   const double phi = x(3), theta = x(4), psi = x(5);
-  const Vector3d v = x.segment<3>(6), w = x.segment<3>(9);
+  const double h = opt_.midpoint_kinematics ? 0.5 * Ts : 0.0;
+  // Velocities the kinematic rows integrate: nu (Euler) or nu + Ts/2 nu_dot (midpoint).
+  const Vector3d v = x.segment<3>(6) + h * x.segment<3>(12);
+  const Vector3d w = x.segment<3>(9) + h * x.segment<3>(15);
+  const Vector3d v0 = x.segment<3>(6), w0 = x.segment<3>(9);
 
   const double cf = std::cos(phi), sf = std::sin(phi);
   const double ct = std::cos(theta), st = std::sin(theta);
@@ -76,13 +80,13 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
   x_next.segment<6>(6) = x.segment<6>(6) + Ts * x.segment<6>(12);
   // Row 3: nu_dot_k = G eta + D(nu) nu + b(alpha) f (eq. 5.8, 5.11), restoring -B*angle and
   // nonlinear surge drag opposing motion (docs/deviations.md).
-  const double uabs = std::abs(v(0));
-  x_next(12) = -(c.dx + c.dxnl * uabs) * v(0);
-  x_next(13) = -c.dy * v(1);
-  x_next(14) = -c.Bz * x(2) - c.dz * v(2);
-  x_next(15) = -c.Bphi * phi - c.dphi * w(0);
-  x_next(16) = -c.Btheta * theta - c.dtheta * w(1);
-  x_next(17) = -c.dpsi * w(2);
+  const double uabs = std::abs(v0(0));
+  x_next(12) = -(c.dx + c.dxnl * uabs) * v0(0);
+  x_next(13) = -c.dy * v0(1);
+  x_next(14) = -c.Bz * x(2) - c.dz * v0(2);
+  x_next(15) = -c.Bphi * phi - c.dphi * w0(0);
+  x_next(16) = -c.Btheta * theta - c.dtheta * w0(1);
+  x_next(17) = -c.dpsi * w0(2);
   x_next.segment<6>(12) += b(u.alpha_rad).segment<6>(12) * u.f_N;
   if (opt_.wrap_heading)
     x_next(5) = core::wrap_angle(x_next(5));
@@ -105,6 +109,7 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
   F.block<3, 1>(0, 4) = Ts * (dRt * v);
   F.block<3, 1>(0, 5) = Ts * (dRp * v);
   F.block<3, 3>(0, 6) = Ts * R;
+  F.block<3, 3>(0, 12) = (Ts * h) * R;
   // d(T w)/d(phi, theta).
   Matrix3d dTf, dTt;
   dTf << 0, cf * tt, -sf * tt, 0, -sf, -cf, 0, cf * sec, -sf * sec;
@@ -113,6 +118,7 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
   F.block<3, 1>(3, 3) += Ts * (dTf * w);
   F.block<3, 1>(3, 4) += Ts * (dTt * w);
   F.block<3, 3>(3, 9) = Ts * T;
+  F.block<3, 3>(3, 15) = (Ts * h) * T;
   F.block<6, 6>(6, 6).setIdentity();
   F.block<6, 6>(6, 12) = Ts * Matrix6d::Identity();
   F(12, 6) = -(c.dx + 2.0 * c.dxnl * uabs);

@@ -27,6 +27,9 @@ public:
     bool heave_restoring = true;
     /// Wrap psi of the propagated state into (-pi, pi].
     bool wrap_heading = true;
+    /// Kinematic rows at the step's midpoint velocity, eta_k = eta + Ts J(eta) (nu + Ts/2
+    /// nu_dot), instead of thesis eq. 5.6's Euler step (which lags the attitude by Ts/2).
+    bool midpoint_kinematics = false;
   };
   DiscreteModel(const VesselParams& p, Options o);
   explicit DiscreteModel(const VesselParams& p) : DiscreteModel(p, Options{}) {}
