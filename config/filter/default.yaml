@@ -8,20 +8,20 @@ ekf:
   inclinometer_specific_force: true    # false: thesis eq. 5.13 (roll, pitch = attitude)
   midpoint_kinematics: true            # false: thesis eq. 5.6's Euler step for eta
   process_noise:
-    pos_m_per_sqrt_s: 0.005            # Euler discretisation error of eta = J nu
-    att_rad_per_sqrt_s: 0.0002
+    pos_m_per_sqrt_s: 0.002            # discretisation error of eta = J nu
+    att_rad_per_sqrt_s: 0.000005
     vel_m_s_per_sqrt_s: 0.002          # ... and of nu = nu + Ts nu_dot
-    rate_rad_s_per_sqrt_s: 0.002
-    accel_disturbance_m_s2: 0.005      # white part of the nu_dot rows, per step
-    ang_accel_disturbance_rad_s2: 0.02
-    heave_reference_rw_m_per_sqrt_s: 0.001  # the heave equilibrium (draught, tide)
+    rate_rad_s_per_sqrt_s: 0.0005
+    accel_disturbance_m_s2: 0.002      # white part of the nu_dot rows, per step
+    ang_accel_disturbance_rad_s2: 0.005
+    heave_reference_rw_m_per_sqrt_s: 0.0002  # the heave equilibrium (draught, tide)
   # The vessel model's acceleration error (current, waves, unmodelled Coriolis) as first-order
   # Gauss-Markov states per axis (docs/filter.md, "Model error").
   model_error:
     accel_sigma_m_s2: 0.1
     accel_time_s: 20.0
     roll_pitch_sigma_rad_s2: 1.0
-    roll_pitch_time_s: 3.0
+    roll_pitch_time_s: 10.0
     yaw_sigma_rad_s2: 0.1
     yaw_time_s: 20.0
   gating:

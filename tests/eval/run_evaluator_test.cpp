@@ -39,7 +39,7 @@ TEST(RunEvaluator, ErrorsOfKnownOffsets) {
     e.x(0) += 0.01;                            // 1 cm north
     e.x(5) = core::wrap_angle(e.x(5) + 0.002); // heading +2 mrad, wrapped
     e.sigma.setConstant(0.01);
-    e.nis[kNisImu] = 6.0;
+    e.nis[kNisImu] = 6.0 + 1e-9 * double(t); // distinct per output
     ev.add_ekf(e);
     AttitudePoint a{t, truth(t).x(3) - 0.003, 0.0, core::wrap_angle(truth(t).x(5)), true};
     ev.add_cf(a);
@@ -83,9 +83,11 @@ TEST(RunEvaluator, ErrorsOfKnownOffsets) {
     EXPECT_NEAR(r.raw_err[k * kRawChannels + ch::kRawY], d(1), 1e-3) << k;
     EXPECT_NEAR(r.raw_err[k * kRawChannels + ch::kRawYaw], 0.0, 1e-9) << k;
   }
-  // NIS binned into (t_{k-1}, t_k]: 20 IMU outputs per 100 ms bin.
-  EXPECT_EQ(r.nis_count[kNisImu][5], 20u);
-  EXPECT_DOUBLE_EQ(r.nis_sum[kNisImu][5], 120.0);
+  // NIS binned into (t_{k-1}, t_k]: of the 20 IMU outputs in a 100 ms bin, the last one (one
+  // sample per run and epoch).
+  // Bin 5 is (0.4, 0.5] s; its last output is at 0.49725 s.
+  EXPECT_EQ(r.nis_count[kNisImu][5], 1u);
+  EXPECT_DOUBLE_EQ(r.nis_sum[kNisImu][5], 6.0 + 0.49725);
 }
 
 TEST(RunEvaluator, RawBeforeFirstSampleIsMissing) {

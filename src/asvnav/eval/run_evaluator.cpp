@@ -105,14 +105,17 @@ bool RunEvaluator::truth_at(std::size_t k, TimeNs t, Eigen::Matrix<double, 24, 1
 }
 
 void RunEvaluator::add_nis(TimeNs t, const std::array<double, kNisChannels>& nis) {
-  // Bin (t_{k-1}, t_k].
+  // Bin (t_{k-1}, t_k]: the last update of each sensor in the bin, one sample per run and
+  // epoch, so that the N-run mean at an epoch is chi-square(N d) / N (Bar-Shalom et al. 2001,
+  // 5.4.2). Pooling the 20 IMU updates of a bin would treat them as independent, which
+  // correlated innovations are not (docs/evaluation.md).
   auto k = static_cast<std::size_t>(std::max(0.0, std::ceil(ns_to_s(t) * rate_hz_ - 1e-9)));
   if (k >= epochs_)
     return;
   for (int c = 0; c < kNisChannels; ++c)
     if (std::isfinite(nis[c])) {
-      rec_.nis_sum[c][k] += nis[c];
-      ++rec_.nis_count[c][k];
+      rec_.nis_sum[c][k] = nis[c];
+      rec_.nis_count[c][k] = 1;
     }
 }
 

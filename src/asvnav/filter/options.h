@@ -27,14 +27,14 @@ struct EkfOptions {
   // ---- Process noise (thesis eq. 4.12). Densities are continuous white-noise intensities
   // q [unit/sqrt(s)], giving Q = q^2 Ts. pos/att/vel/rate stand for the Euler discretisation
   // error of the kinematic rows of eq. 5.6, which is small at 200 Hz.
-  double pos_noise_m_per_sqrt_s = 0.005;
-  double att_noise_rad_per_sqrt_s = 2e-4;
+  double pos_noise_m_per_sqrt_s = 0.002;
+  double att_noise_rad_per_sqrt_s = 5e-6;
   double vel_noise_m_s_per_sqrt_s = 0.002;
-  double rate_noise_rad_s_per_sqrt_s = 0.002;
+  double rate_noise_rad_s_per_sqrt_s = 5e-4;
   // The nu_dot rows of the model are algebraic (eq. 5.6, third block row): nu_dot_k =
   // f(x_{k-1}) + e_{k-1} + w. Their white part w is a per-step standard deviation [unit].
-  double accel_disturbance_m_s2 = 0.005;
-  double ang_accel_disturbance_rad_s2 = 0.02;
+  double accel_disturbance_m_s2 = 0.002;
+  double ang_accel_disturbance_rad_s2 = 0.005;
   // The model's acceleration error e is not white (docs/filter.md, "Model error"): along the
   // reference-disturbed truth it has rms 0.04-0.07 m/s^2 in surge and sway, correlated over
   // 15-17 s (drag on the ground instead of the water velocity), and 0.93 rad/s^2 in roll and
@@ -44,7 +44,7 @@ struct EkfOptions {
   double model_error_accel_sigma_m_s2 = 0.1; ///< surge, sway, heave
   double model_error_accel_time_s = 20.0;
   double model_error_roll_pitch_sigma_rad_s2 = 1.0;
-  double model_error_roll_pitch_time_s = 3.0;
+  double model_error_roll_pitch_time_s = 10.0;
   double model_error_yaw_sigma_rad_s2 = 0.1;
   double model_error_yaw_time_s = 20.0;
   /// Gyro bias random walk (thesis eq. 5.21) [rad/s/sqrt(s)].
@@ -54,7 +54,7 @@ struct EkfOptions {
 
   /// Random walk of the heave equilibrium (the CG's down position at rest in {n}: draught,
   /// tide) [m/sqrt(s)].
-  double heave_reference_rw_m_per_sqrt_s = 1e-3;
+  double heave_reference_rw_m_per_sqrt_s = 2e-4;
 
   /// Inclinometer roll/pitch modelled as the angles of the specific force at the IMU (true;
   /// docs/deviations.md) or as the attitude itself (false; thesis eq. 5.13).
