@@ -18,7 +18,12 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   c.ekf.reacquire_after = 7;
   c.complementary.kp_roll_pitch_s = 2.5;
   c.ekf.model_error_accel_time_s = 45.0;
+  c.ekf.model_error_roll_pitch_sigma_rad_s2 = 0.7;
+  c.ekf.model_error_yaw_time_s = 33.0;
+  c.ekf.heave_reference_rw_m_per_sqrt_s = 3e-4;
   c.ekf.init_sigma_heave_reference_m = 0.25;
+  c.ekf.inclinometer_delay_s = 0.004;
+  c.ekf.midpoint_kinematics = false;
   c.ekf.inclinometer_specific_force = false;
   YamlMap m = YamlMap::load_string(filter_config_to_yaml(c), "used.yaml");
   const FilterConfig r = filter_config_from_yaml(m);
@@ -32,7 +37,12 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   EXPECT_DOUBLE_EQ(r.complementary.kp_roll_pitch_s, 2.5);
   EXPECT_NEAR(r.ekf.inclinometer_noise_rad, c.ekf.inclinometer_noise_rad, 1e-15);
   EXPECT_DOUBLE_EQ(r.ekf.model_error_accel_time_s, 45.0);
+  EXPECT_DOUBLE_EQ(r.ekf.model_error_roll_pitch_sigma_rad_s2, 0.7);
+  EXPECT_DOUBLE_EQ(r.ekf.model_error_yaw_time_s, 33.0);
+  EXPECT_DOUBLE_EQ(r.ekf.heave_reference_rw_m_per_sqrt_s, 3e-4);
   EXPECT_DOUBLE_EQ(r.ekf.init_sigma_heave_reference_m, 0.25);
+  EXPECT_DOUBLE_EQ(r.ekf.inclinometer_delay_s, 0.004);
+  EXPECT_FALSE(r.ekf.midpoint_kinematics);
   EXPECT_FALSE(r.ekf.inclinometer_specific_force);
   // Keys absent from a file keep the base given to the loader (the sensor-derived values).
   FilterConfig base;
@@ -54,6 +64,12 @@ TEST(FilterConfig, RejectsUnknownKeysAndBadValues) {
   EXPECT_THROW(load("ekf:\n  measurement_noise:\n    gyro_rad_s: .nan\n"), ConfigError);
   EXPECT_THROW(load("ekf:\n  gating:\n    probability_gnss: 2\n"), ConfigError);
   EXPECT_THROW(load("bogus: 1\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  model_error:\n    accel_time_s: 0\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  model_error:\n    roll_pitch_sigma_rad_s2: -1\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  model_error:\n    tide: 1\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  inclinometer_delay_s: .nan\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  midpoint_kinematics: maybe\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  heave_reference_time_s: 30\n"), ConfigError); // key removed
   try {
     load("ekf:\n\n  timing:\n    buffer_s: 99\n");
     FAIL();

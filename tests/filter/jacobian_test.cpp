@@ -140,6 +140,26 @@ TEST(MeasurementModels, InclinometerSeesTheTurnAsTilt) {
   EXPECT_NEAR(zr(1), -0.3, 1e-12);
 }
 
+TEST(MeasurementModels, InclinometerDelayReadsTheEarlierAttitude) {
+  // Rolling at p = 0.5 rad/s through phi = 0.3, a sensor delay tau reads the angle of
+  // tau ago, phi - tau p, to first order.
+  StateVector x = StateVector::Zero();
+  x(StateID::kRoll) = 0.3;
+  x(StateID::kPitch) = 0.1;
+  x(StateID::kRate) = 0.5;
+  InclinometerModel m;
+  m.delay_s = 0.01;
+  const Vector2d z = h_inclinometer(x, m, nullptr);
+  StateVector earlier = x;
+  earlier(StateID::kRoll) -= m.delay_s * 0.5; // phi_dot = p for q = r = 0 (eq. 2.29 T)
+  m.delay_s = 0.0;
+  const Vector2d z0 = h_inclinometer(earlier, m, nullptr);
+  // First order in tau p = 5e-3 rad: the neglected terms are (tau p)^2 ~ 2.5e-5 rad.
+  EXPECT_NEAR(z(0), z0(0), 5e-5);
+  EXPECT_NEAR(z(1), z0(1), 5e-5);
+  EXPECT_GT(std::abs(z(0) - x(StateID::kRoll)), 4e-3); // the delay does show
+}
+
 TEST(MeasurementJacobians, GyroAndAccelerometer) {
   core::RandomStream rs(16);
   const Vector3d r_imu(0.3, 0.2, -0.5);

@@ -86,3 +86,42 @@ TEST(FilterDefaults, ShippedDefaultFileEqualsTheBuiltInDefaults) {
   // Loading the file over the sensor-derived options changes nothing.
   EXPECT_EQ(io::filter_config_to_yaml(f), io::filter_config_to_yaml(base));
 }
+
+TEST(FilterDefaults, InclinometerDelayIsTheSensorModelsLag) {
+  // A noise-free ramp of the specific force through the emulator's inclinometer, averaged in
+  // blocks of 10 with the block's mean sample time as its time stamp (as the driver does):
+  // the output is the input delayed by the derived delay. For a first-order low pass in
+  // steady state on a ramp this holds exactly (a / (1 - a) samples), so the tolerance is
+  // rounding only.
+  const io::Stim300Config stim = io::default_stim300_config();
+  const io::FilterConfig c = io::filter_defaults_from_sensors(stim, io::default_gnss_config());
+  sensors::ImuModelOptions m = stim.emulator.model;
+  m.incl_roll_bias_rad = m.incl_pitch_bias_rad = 0.0;
+  m.incl_vrw_m_per_s_per_sqrt_s = 0.0;
+  sensors::ImuModel imu(m, core::RandomStream(8, 0));
+  const double rate = 0.5; // f_y slope [m/s^2 per s]
+  const double fr = m.sample_rate_hz;
+  const int n = 10;
+  double max_dev = 0.0;
+  int blocks = 0;
+  for (int b = 0; b < 400; ++b) {
+    double sum_f = 0.0, sum_t = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const int k = b * n + i;
+      sensors::ImuTruth t;
+      const double ts = k / fr;
+      t.t_ns = s_to_ns(ts);
+      t.v_dot_b = Vector3d(0.0, rate * ts, 0.0);
+      sum_f += imu.step(t).incl_b.y();
+      sum_t += ts;
+    }
+    if (b < 100)
+      continue; // 0.5 s = 75 time constants: the start transient has died out
+    const double lag = sum_t / n - (sum_f / n) / rate;
+    max_dev = std::max(max_dev, std::abs(lag - c.ekf.inclinometer_delay_s));
+    ++blocks;
+  }
+  EXPECT_EQ(blocks, 300);
+  EXPECT_LT(max_dev, 1e-9) << "derived delay " << c.ekf.inclinometer_delay_s << " s";
+  EXPECT_GT(c.ekf.inclinometer_delay_s, 0.006); // ~ the 6.67 ms time constant, less Ts_raw/2
+}
