@@ -4,7 +4,9 @@
 #include <boost/math/distributions/chi_squared.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 #include "asvnav/core/rotation.h"
 #include "asvnav/filter/measurement_models.h"
@@ -126,23 +128,27 @@ int Ekf::find_epoch(TimeNs t) const {
 
 namespace {
 
-// U = P H^T, skipping the zero column blocks of H (most measurement rows observe only a few
-// of the state triples).
+// The columns of H with a nonzero entry (most measurement rows observe only a few states).
+template <int M> int nonzero_columns(const MeasJacobian<M>& H, std::array<int, kStateDim>& nz) {
+  int n = 0;
+  for (int c = 0; c < kStateDim; ++c)
+    if (!H.col(c).isZero(0.0))
+      nz[static_cast<std::size_t>(n++)] = c;
+  return n;
+}
+
+// U = P H^T over the nonzero entries of H, by contiguous column operations (P symmetric):
+// U.col(r) = sum_c H(r,c) P.col(c).
 template <int M>
-void P_times_Ht(const StateCov& P, const MeasJacobian<M>& H,
-                Eigen::Matrix<double, kStateDim, M>& U) {
+void P_times_Ht(const StateCov& P, const MeasJacobian<M>& H, const std::array<int, kStateDim>& nz,
+                int nnz, Eigen::Matrix<double, kStateDim, M>& U) {
   U.setZero();
-  for (int b = 0; b < kModelStates + kBiasStates; b += 3) {
-    if (H.template middleCols<3>(b).isZero(0.0))
-      continue;
-    U.noalias() += P.template middleCols<3>(b) * H.template middleCols<3>(b).transpose();
+  for (int t = 0; t < nnz; ++t) {
+    const int c = nz[static_cast<std::size_t>(t)];
+    for (int r = 0; r < M; ++r)
+      if (H(r, c) != 0.0)
+        U.col(r) += H(r, c) * P.col(c);
   }
-  // Colored states, model error, heave equilibrium: observed by no measurement except the
-  // colored states by the inclinometer; checked all the same.
-  constexpr int c = kModelStates + kBiasStates;
-  if (!H.template rightCols<kStateDim - c>().isZero(0.0))
-    U.noalias() +=
-        P.template rightCols<kStateDim - c>() * H.template rightCols<kStateDim - c>().transpose();
 }
 
 } // namespace
@@ -151,12 +157,17 @@ template <int M>
 Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobian<M>& H,
                                   const Eigen::Matrix<double, M, M>& R, double gate, bool force,
                                   double& nis) {
-  using MatNM = Eigen::Matrix<double, kStateDim, M>;
+  constexpr int n = kStateDim;
+  using MatNM = Eigen::Matrix<double, n, M>;
+  std::array<int, n> nz;
+  const int nnz = nonzero_columns<M>(H, nz);
   MatNM U;
-  P_times_Ht<M>(P_, H, U);
-  Eigen::Matrix<double, M, M> Sm;
-  Sm.noalias() = H * U;
-  Sm += R; // thesis eq. 4.14
+  P_times_Ht<M>(P_, H, nz, nnz, U);
+  Eigen::Matrix<double, M, M> Sm = R; // thesis eq. 4.14: S = H U + R
+  for (int t = 0; t < nnz; ++t) {
+    const int c = nz[static_cast<std::size_t>(t)];
+    Sm.noalias() += H.col(c) * U.row(c);
+  }
   Eigen::LLT<Eigen::Matrix<double, M, M>> llt(Sm);
   if (llt.info() != Eigen::Success)
     return UpdateResult::kNumerical;
@@ -165,24 +176,35 @@ Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const Me
     return UpdateResult::kNumerical;
   if (!force && nis > gate)
     return UpdateResult::kGated;
+  // K = U S^-1 (eq. 4.15) from S = L L^T by column substitutions: Z L^T = U, then K L = Z.
+  const Eigen::Matrix<double, M, M> L = llt.matrixL();
+  MatNM K;
+  for (int j = 0; j < M; ++j) {
+    K.col(j) = U.col(j);
+    for (int k = 0; k < j; ++k)
+      K.col(j) -= L(j, k) * K.col(k);
+    K.col(j) /= L(j, j);
+  }
+  for (int j = M - 1; j >= 0; --j) {
+    for (int k = j + 1; k < M; ++k)
+      K.col(j) -= L(k, j) * K.col(k);
+    K.col(j) /= L(j, j);
+  }
   // Joseph form (I-KH) P (I-KH)^T + K R K^T (thesis eq. 4.17 in its stable form), evaluated
   // without forming I-KH: it equals P - K U^T - (U - K S) K^T for any gain K
   // (docs/filter.md). The result is symmetric, so only the lower triangle is computed:
-  // P - [K W] [U K]^T with W = U - K S.
-  Eigen::Matrix<double, kStateDim, 2 * M> KW, UK;
-  const MatNM K = llt.solve(U.transpose()).transpose(); // eq. 4.15
-  KW.template leftCols<M>() = K;
-  KW.template rightCols<M>() = U;
-  KW.template rightCols<M>().noalias() -= K * Sm;
-  UK.template leftCols<M>() = U;
-  UK.template rightCols<M>() = K;
+  // P - K U^T - W K^T with W = U - K S.
+  MatNM W = U;
+  for (int k = 0; k < M; ++k)
+    for (int j = 0; j < M; ++j)
+      W.col(j) -= Sm(k, j) * K.col(k);
   const StateVector dx = K * y; // eq. 4.16
   // Check the new diagonal before touching P_, so a failed update leaves P_ and x_ as they
-  // were without copying P: diag(KW UK^T) row by row.
-  for (int i = 0; i < kStateDim; ++i) {
+  // were without copying P.
+  for (int i = 0; i < n; ++i) {
     if (!opt_.inclinometer_colored && (i == S::kInclRoll || i == S::kInclPitch))
       continue; // frozen at zero with zero covariance
-    const double d = P_(i, i) - KW.row(i).dot(UK.row(i));
+    const double d = P_(i, i) - K.row(i).dot(U.row(i)) - W.row(i).dot(K.row(i));
     if (!(d > 0.0) || !std::isfinite(d) || !std::isfinite(dx(i))) {
       ++counters_.covariance_repairs;
       return UpdateResult::kNumerical;
@@ -192,8 +214,29 @@ Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const Me
     ++counters_.covariance_repairs;
     return UpdateResult::kNumerical;
   }
-  P_.template triangularView<Eigen::Lower>() -= KW * UK.transpose();
-  for (int j = 1; j < kStateDim; ++j) // mirror the lower triangle
+  // Lower triangle, column by column: P(j:, j) -= K(j:, :) U(j, :)^T + W(j:, :) K(j, :)^T.
+  double* p = P_.data();
+  const double* kp = K.data();
+  const double* up = U.data();
+  const double* wp = W.data();
+  for (int j = 0; j < n; ++j) {
+    double a[M], b[M];
+    for (int k = 0; k < M; ++k) {
+      a[k] = up[k * n + j];
+      b[k] = kp[k * n + j];
+    }
+    double* pc = p + static_cast<std::ptrdiff_t>(j) * n;
+    for (int i = j; i < n; ++i) {
+      // Two independent sums (K U^T, W K^T) keep the dependency chains short.
+      double s0 = 0.0, s1 = 0.0;
+      for (int k = 0; k < M; ++k) {
+        s0 += kp[k * n + i] * a[k];
+        s1 += wp[k * n + i] * b[k];
+      }
+      pc[i] -= s0 + s1;
+    }
+  }
+  for (int j = 1; j < n; ++j) // mirror the lower triangle
     for (int i = 0; i < j; ++i)
       P_(i, j) = P_(j, i);
   x_ += dx;

@@ -1,6 +1,8 @@
 #include "asvnav/filter/process_model.h"
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 #include "asvnav/core/rotation.h"
 
@@ -75,74 +77,166 @@ void ProcessModel::step(const StateVector& x, const vessel::ThrusterInput& u, St
 
 namespace {
 
-// F_m X for the block pattern of thesis eq. 5.6 (checked in the constructor), with the
-// midpoint kinematics' Fpd, Fad (zero for the Euler step):
+// Sparsity of the vessel Jacobian F_m (thesis eq. 5.6 with the midpoint kinematics' Fpd, Fad,
+// which are zero for the Euler step, and the diagonal damping/restoring of eq. 5.8, 5.11):
 //   [ I  Fpa Fpv 0   Fpd 0  ]   rows eta_p (position)
 //   [ 0  Faa 0   Faw 0   Fad]   rows eta_a (attitude)
-//   [ 0  0   I   0   TsI 0 ]   rows nu_v
-//   [ 0  0   0   I   0  TsI]   rows nu_w
-//   [      Fd (6x12)   0 0 ]   rows nu_dot
-template <int N>
-void apply_structured(const vessel::ModelJacobian& F, const Eigen::Matrix<double, 18, N>& X,
-                      Eigen::Matrix<double, 18, N>& out, double Ts) {
-  out.template middleRows<3>(0) = X.template middleRows<3>(0);
-  out.template middleRows<3>(0).noalias() += F.block<3, 3>(0, 3) * X.template middleRows<3>(3);
-  out.template middleRows<3>(0).noalias() += F.block<3, 3>(0, 6) * X.template middleRows<3>(6);
-  out.template middleRows<3>(0).noalias() += F.block<3, 3>(0, 12) * X.template middleRows<3>(12);
-  out.template middleRows<3>(3).noalias() = F.block<3, 3>(3, 3) * X.template middleRows<3>(3);
-  out.template middleRows<3>(3).noalias() += F.block<3, 3>(3, 9) * X.template middleRows<3>(9);
-  out.template middleRows<3>(3).noalias() += F.block<3, 3>(3, 15) * X.template middleRows<3>(15);
-  out.template middleRows<6>(6) = X.template middleRows<6>(6) + Ts * X.template middleRows<6>(12);
-  out.template middleRows<6>(12).noalias() = F.block<6, 12>(12, 0) * X.template topRows<12>();
+//   [ 0  0   I   0   TsI 0  ]   rows nu_v
+//   [ 0  0   0   I   0  TsI ]   rows nu_w
+//   [      Fd (6x12)   0  0 ]   rows nu_dot, nonzero only at (12,6) (13,7) (14,2) (14,8)
+//                               (15,3) (15,9) (16,4) (16,10) (17,11)
+// Each row lists the columns that may be nonzero; check_structure() verifies that F_m is zero
+// everywhere else.
+constexpr int kMaxRowTerms = 10;
+struct PatternRow {
+  int n;
+  std::array<int, kMaxRowTerms> col;
+};
+constexpr std::array<PatternRow, kModelStates> kPattern = {{
+    {10, {0, 3, 4, 5, 6, 7, 8, 12, 13, 14}},
+    {10, {1, 3, 4, 5, 6, 7, 8, 12, 13, 14}},
+    {10, {2, 3, 4, 5, 6, 7, 8, 12, 13, 14}},
+    {9, {3, 4, 5, 9, 10, 11, 15, 16, 17}},
+    {9, {3, 4, 5, 9, 10, 11, 15, 16, 17}},
+    {9, {3, 4, 5, 9, 10, 11, 15, 16, 17}},
+    {2, {6, 12}},
+    {2, {7, 13}},
+    {2, {8, 14}},
+    {2, {9, 15}},
+    {2, {10, 16}},
+    {2, {11, 17}},
+    {1, {6}},
+    {1, {7}},
+    {2, {2, 8}},
+    {2, {3, 9}},
+    {2, {4, 10}},
+    {1, {11}},
+}};
+
+// The rows of the full transition F (33x33) as (column, value) lists: the vessel rows through
+// F_m's pattern, the model-error and heave-equilibrium columns of the nu_dot rows, and the
+// diagonal transition of the auxiliary states. Exact zeros are left out.
+struct SparseRows {
+  std::array<int, kStateDim> n{};
+  std::array<std::array<int, kMaxRowTerms>, kStateDim> col;
+  std::array<std::array<double, kMaxRowTerms>, kStateDim> val;
+  void add(int i, int c, double v) {
+    if (v == 0.0)
+      return;
+    col[i][n[i]] = c;
+    val[i][n[i]] = v;
+    ++n[i];
+  }
+};
+
+SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
+                       const Eigen::Matrix<double, kAuxStates, 1>& aux) {
+  SparseRows F;
+  for (int i = 0; i < kModelStates; ++i)
+    for (int t = 0; t < kPattern[i].n; ++t)
+      F.add(i, kPattern[i].col[t], Fm(i, kPattern[i].col[t]));
+  for (int i = 0; i < 6; ++i)
+    F.add(S::kAcc + i, S::kModelError + i, 1.0);
+  F.add(S::kAcc + 2, S::kHeaveRef, -Fm(S::kAcc + 2, 2));
+  for (int i = kModelStates; i < kStateDim; ++i)
+    F.add(i, i, aux(i - kModelStates));
+  return F;
+}
+
+// y(r) = sum_t v_t x_t(r) for r0 <= r < n in one pass (the sum in the order of the terms).
+template <int NT>
+void combine(double* __restrict y, const int* col, const double* val, const double* X, int r0) {
+  constexpr int n = kStateDim;
+  const double* x[NT];
+  double v[NT];
+  for (int t = 0; t < NT; ++t) {
+    x[t] = X + static_cast<std::ptrdiff_t>(col[t]) * n;
+    v[t] = val[t];
+  }
+  for (int r = r0; r < n; ++r) {
+    double s = v[0] * x[0][r];
+    for (int t = 1; t < NT; ++t)
+      s += v[t] * x[t][r];
+    y[r] = s;
+  }
+}
+
+// Column form of a product with F: Y.col(i)(r) = sum_c F(i,c) X(r,c) for r >= r0(i), with
+// r0 = 0 (Y = X F^T) or r0 = i (the lower triangle of X F^T). Contiguous column operations.
+void times_Ft(const SparseRows& F, const StateCov& X, StateCov& Y, bool lower) {
+  constexpr int n = kStateDim;
+  for (int i = 0; i < n; ++i) {
+    const int r0 = lower ? i : 0;
+    double* y = Y.data() + static_cast<std::ptrdiff_t>(i) * n;
+    const int* c = F.col[i].data();
+    const double* v = F.val[i].data();
+    const double* x = X.data();
+    switch (F.n[i]) {
+    case 0:
+      for (int r = r0; r < n; ++r)
+        y[r] = 0.0;
+      break;
+    case 1:
+      combine<1>(y, c, v, x, r0);
+      break;
+    case 2:
+      combine<2>(y, c, v, x, r0);
+      break;
+    case 3:
+      combine<3>(y, c, v, x, r0);
+      break;
+    case 4:
+      combine<4>(y, c, v, x, r0);
+      break;
+    case 5:
+      combine<5>(y, c, v, x, r0);
+      break;
+    case 6:
+      combine<6>(y, c, v, x, r0);
+      break;
+    case 7:
+      combine<7>(y, c, v, x, r0);
+      break;
+    case 8:
+      combine<8>(y, c, v, x, r0);
+      break;
+    case 9:
+      combine<9>(y, c, v, x, r0);
+      break;
+    default:
+      combine<kMaxRowTerms>(y, c, v, x, r0);
+      break;
+    }
+  }
+}
+
+// The full transition F (dense fallback and reference).
+StateCov full_F(const vessel::ModelJacobian& Fm, const Eigen::Matrix<double, kAuxStates, 1>& aux) {
+  StateCov F = StateCov::Zero();
+  F.topLeftCorner<kModelStates, kModelStates>() = Fm;
+  F.block<6, 6>(S::kAcc, S::kModelError).setIdentity();
+  F(S::kAcc + 2, S::kHeaveRef) = -Fm(S::kAcc + 2, 2);
+  F.bottomRightCorner<kAuxStates, kAuxStates>().diagonal() = aux;
+  return F;
 }
 
 } // namespace
 
 bool ProcessModel::check_structure() const {
-  // Evaluate the vessel Jacobian at a generic state and verify the pattern assumed by
-  // apply_structured; otherwise predict() falls back to dense products.
+  // Evaluate the vessel Jacobian at a generic state and verify that it is zero outside the
+  // pattern predict() exploits; otherwise predict() falls back to dense products.
   vessel::ModelVector x;
   for (int i = 0; i < kModelStates; ++i)
     x(i) = 0.1 + 0.03 * i;
   vessel::ModelVector xn;
   vessel::ModelJacobian F;
   model_.step_with_jacobian(x, vessel::ThrusterInput{30.0, 0.3}, xn, F);
-  vessel::ModelJacobian E = vessel::ModelJacobian::Zero();
-  E.block<3, 3>(0, 0).setIdentity();
-  E.block<3, 3>(0, 3) = F.block<3, 3>(0, 3);
-  E.block<3, 3>(0, 6) = F.block<3, 3>(0, 6);
-  E.block<3, 3>(0, 12) = F.block<3, 3>(0, 12);
-  E.block<3, 3>(3, 15) = F.block<3, 3>(3, 15);
-  E.block<3, 3>(3, 3) = F.block<3, 3>(3, 3);
-  E.block<3, 3>(3, 9) = F.block<3, 3>(3, 9);
-  E.block<6, 6>(6, 6).setIdentity();
-  E.block<6, 6>(6, 12) = model_.Ts() * Eigen::Matrix<double, 6, 6>::Identity();
-  E.block<6, 12>(12, 0) = F.block<6, 12>(12, 0);
-  return F == E;
+  vessel::ModelJacobian E = F;
+  for (int i = 0; i < kModelStates; ++i)
+    for (int t = 0; t < kPattern[i].n; ++t)
+      E(i, kPattern[i].col[t]) = 0.0;
+  return E.isZero(0.0) && F.allFinite();
 }
-
-namespace {
-
-// Y = F X for the whole state: the vessel rows through Fm (structured or dense), plus the
-// model-error and heave-equilibrium columns of the nu_dot rows; the auxiliary rows are scaled.
-template <int N>
-void apply_F(const vessel::ModelJacobian& Fm, bool structured, double Ts,
-             const Eigen::Matrix<double, kAuxStates, 1>& aux,
-             const Eigen::Matrix<double, kStateDim, N>& X, Eigen::Matrix<double, kStateDim, N>& Y) {
-  constexpr int M = kModelStates;
-  if (structured) {
-    Eigen::Matrix<double, M, N> Ym;
-    apply_structured<N>(Fm, X.template topRows<M>(), Ym, Ts);
-    Y.template topRows<M>() = Ym;
-  } else {
-    Y.template topRows<M>().noalias() = Fm * X.template topRows<M>();
-  }
-  Y.template middleRows<6>(S::kAcc) += X.template middleRows<6>(S::kModelError);
-  Y.row(S::kAcc + 2) -= Fm(S::kAcc + 2, 2) * X.row(S::kHeaveRef);
-  Y.template bottomRows<kAuxStates>() = aux.asDiagonal() * X.template bottomRows<kAuxStates>();
-}
-
-} // namespace
 
 void ProcessModel::predict(StateVector& x, StateCov& P, const vessel::ThrusterInput& u) const {
   constexpr int M = kModelStates;
@@ -159,12 +253,23 @@ void ProcessModel::predict(StateVector& x, StateCov& P, const vessel::ThrusterIn
   x(S::kYaw) = core::wrap_angle(x(S::kYaw));
   x.tail<kAuxStates>() = aux_.cwiseProduct(x.tail<kAuxStates>());
 
-  // F P F^T = F (F P)^T, the result being symmetric: two applications of F, each using the
-  // sparse pattern of Fm (thesis eq. 5.6) and the diagonal transition of the other states.
-  StateCov A, B;
-  apply_F<kStateDim>(Fm, structured_, model_.Ts(), aux_, P, A);
-  B = A.transpose();
-  apply_F<kStateDim>(Fm, structured_, model_.Ts(), aux_, B, P);
+  if (!structured_) {
+    const StateCov F = full_F(Fm, aux_);
+    const StateCov A = F * P;
+    P.noalias() = A * F.transpose();
+    P.diagonal() += q_;
+    return;
+  }
+  // F P F^T with F's sparse rows, by column operations on the symmetric P:
+  // B = P F^T, A = B^T = F P, then the lower triangle of A F^T, mirrored.
+  const SparseRows F = sparse_rows(Fm, aux_);
+  StateCov B, A;
+  times_Ft(F, P, B, false);
+  A = B.transpose();
+  times_Ft(F, A, P, true);
+  for (int j = 1; j < kStateDim; ++j)
+    for (int i = 0; i < j; ++i)
+      P(i, j) = P(j, i);
   P.diagonal() += q_;
 }
 

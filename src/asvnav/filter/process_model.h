@@ -20,7 +20,8 @@ public:
             StateCov* F) const;
 
   /// One prediction step in place: x <- f(x,u), P <- F P F^T + Q (thesis eq. 4.11-4.12),
-  /// exploiting the block structure of F (identity bias block, diagonal colored block).
+  /// exploiting the sparsity of F (eq. 5.6, diagonal damping and restoring, diagonal
+  /// transition of the other states); P must be symmetric.
   void predict(StateVector& x, StateCov& P, const vessel::ThrusterInput& u) const;
 
   /// diag(Q) of one step [SI units squared].
@@ -33,7 +34,7 @@ public:
   const Eigen::Matrix<double, kAuxStates, 1>& aux_transition() const { return aux_; }
   const vessel::DiscreteModel& vessel_model() const { return model_; }
 
-  /// True when the vessel Jacobian has the block pattern of eq. 5.6 that predict() exploits.
+  /// True when the vessel Jacobian is zero outside the sparsity pattern predict() exploits.
   bool structured() const { return structured_; }
 
 private:
