@@ -99,6 +99,26 @@ void BM_GnssUpdate(benchmark::State& st) {
 }
 BENCHMARK(BM_GnssUpdate);
 
+// The 200 Hz step with a GNSS fix (position, heading, velocity) at every epoch, without the
+// timer pauses of BM_GnssUpdate: the GNSS update's cost is this less BM_PredictPlusImuUpdate.
+void BM_PredictImuGnss(benchmark::State& st) {
+  Ekf f = make_filter();
+  TimeNs t = 0;
+  GnssMeasurement g;
+  g.quality = FixQuality::kRtkFixed;
+  g.has_position = g.has_heading = g.has_velocity = true;
+  g.p_n_m = Vector3d(0.01, 0.0, 0.0);
+  g.heading_rad = 0.5;
+  g.v_n_m_s = Vector2d(0.9, 0.5);
+  for (auto _ : st) {
+    t += 5'000'000;
+    benchmark::DoNotOptimize(f.process(imu_at(t)));
+    g.t_ns = t;
+    benchmark::DoNotOptimize(f.process(g));
+  }
+}
+BENCHMARK(BM_PredictImuGnss);
+
 } // namespace
 
 namespace {

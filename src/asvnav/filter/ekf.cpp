@@ -151,6 +151,65 @@ void P_times_Ht(const StateCov& P, const MeasJacobian<M>& H, const std::array<in
   }
 }
 
+// One element of the Joseph update's lower triangle: P(i,j) - (K(i,:) U(j,:)^T + W(i,:) K(j,:)^T),
+// a = U(j,:), b = K(j,:); two independent sums keep the dependency chains short.
+template <int M>
+inline double joseph_term(const double* K, const double* W, int i, const double* a,
+                          const double* b) {
+  constexpr int n = kStateDim;
+  double s0 = 0.0, s1 = 0.0;
+  for (int k = 0; k < M; ++k) {
+    s0 += K[k * n + i] * a[k];
+    s1 += W[k * n + i] * b[k];
+  }
+  return s0 + s1;
+}
+
+// The lower triangle of P - K U^T - W K^T (n x n, column-major; K, U, W n x M), two columns
+// at a time so that each row of K and W is loaded once for both, mirrored into the upper
+// triangle as it is computed.
+template <int M> void joseph_lower(double* P, const double* K, const double* U, const double* W) {
+  constexpr int n = kStateDim;
+  int j = 0;
+  for (; j + 1 < n; j += 2) {
+    double a0[M], b0[M], a1[M], b1[M];
+    for (int k = 0; k < M; ++k) {
+      a0[k] = U[k * n + j];
+      b0[k] = K[k * n + j];
+      a1[k] = U[k * n + j + 1];
+      b1[k] = K[k * n + j + 1];
+    }
+    double* p0 = P + static_cast<std::ptrdiff_t>(j) * n;
+    double* p1 = p0 + n;
+    p0[j] -= joseph_term<M>(K, W, j, a0, b0);
+    for (int i = j + 1; i < n; ++i) {
+      double s00 = 0.0, s01 = 0.0, s10 = 0.0, s11 = 0.0;
+      for (int k = 0; k < M; ++k) {
+        const double kk = K[k * n + i], ww = W[k * n + i];
+        s00 += kk * a0[k];
+        s01 += ww * b0[k];
+        s10 += kk * a1[k];
+        s11 += ww * b1[k];
+      }
+      p0[i] -= s00 + s01;
+      p1[i] -= s10 + s11;
+      P[static_cast<std::ptrdiff_t>(i) * n + j] = p0[i]; // the upper triangle
+      P[static_cast<std::ptrdiff_t>(i) * n + j + 1] = p1[i];
+    }
+  }
+  for (; j < n; ++j) {
+    double a[M], b[M];
+    for (int k = 0; k < M; ++k) {
+      a[k] = U[k * n + j];
+      b[k] = K[k * n + j];
+    }
+    double* pc = P + static_cast<std::ptrdiff_t>(j) * n;
+    for (int i = j; i < n; ++i) {
+      pc[i] -= joseph_term<M>(K, W, i, a, b);
+      P[static_cast<std::ptrdiff_t>(i) * n + j] = pc[i];
+    }
+  }
+}
 } // namespace
 
 template <int M>
@@ -214,31 +273,7 @@ Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const Me
     ++counters_.covariance_repairs;
     return UpdateResult::kNumerical;
   }
-  // Lower triangle, column by column: P(j:, j) -= K(j:, :) U(j, :)^T + W(j:, :) K(j, :)^T.
-  double* p = P_.data();
-  const double* kp = K.data();
-  const double* up = U.data();
-  const double* wp = W.data();
-  for (int j = 0; j < n; ++j) {
-    double a[M], b[M];
-    for (int k = 0; k < M; ++k) {
-      a[k] = up[k * n + j];
-      b[k] = kp[k * n + j];
-    }
-    double* pc = p + static_cast<std::ptrdiff_t>(j) * n;
-    for (int i = j; i < n; ++i) {
-      // Two independent sums (K U^T, W K^T) keep the dependency chains short.
-      double s0 = 0.0, s1 = 0.0;
-      for (int k = 0; k < M; ++k) {
-        s0 += kp[k * n + i] * a[k];
-        s1 += wp[k * n + i] * b[k];
-      }
-      pc[i] -= s0 + s1;
-    }
-  }
-  for (int j = 1; j < n; ++j) // mirror the lower triangle
-    for (int i = 0; i < j; ++i)
-      P_(i, j) = P_(j, i);
+  joseph_lower<M>(P_.data(), K.data(), U.data(), W.data());
   x_ += dx;
   x_(S::kYaw) = core::wrap_angle(x_(S::kYaw));
   return UpdateResult::kAccepted;

@@ -143,68 +143,77 @@ SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
   return F;
 }
 
-// y(r) = sum_t v_t x_t(r) for r0 <= r < n in one pass (the sum in the order of the terms).
-template <int NT>
-void combine(double* __restrict y, const int* col, const double* val, const double* X, int r0) {
+// Sums s(r) = sum_t v_t x_t(r), r0 <= r < n, in one pass (in the order of the terms), stored
+// into column i of Y (Y(r,i)) and/or row i of Y (Y(i,r)).
+template <int NT, bool kCol, bool kRow>
+void combine(double* __restrict Y, int i, const int* col, const double* val, const double* X,
+             int r0) {
   constexpr int n = kStateDim;
-  const double* x[NT];
-  double v[NT];
+  constexpr int m = NT > 0 ? NT : 1;
+  const double* x[m] = {};
+  double v[m] = {};
   for (int t = 0; t < NT; ++t) {
     x[t] = X + static_cast<std::ptrdiff_t>(col[t]) * n;
     v[t] = val[t];
   }
+  double* yc = Y + static_cast<std::ptrdiff_t>(i) * n;
+  double* yr = Y + i;
   for (int r = r0; r < n; ++r) {
-    double s = v[0] * x[0][r];
+    double s = NT > 0 ? v[0] * x[0][r] : 0.0;
     for (int t = 1; t < NT; ++t)
       s += v[t] * x[t][r];
-    y[r] = s;
+    if constexpr (kCol)
+      yc[r] = s;
+    if constexpr (kRow)
+      yr[static_cast<std::ptrdiff_t>(r) * n] = s;
   }
 }
 
-// Column form of a product with F: Y.col(i)(r) = sum_c F(i,c) X(r,c) for r >= r0(i), with
-// r0 = 0 (Y = X F^T) or r0 = i (the lower triangle of X F^T). Contiguous column operations.
+// Products with F by contiguous column operations on X: Y_i(r) = sum_c F(i,c) X(r,c), i.e.
+// (X F^T)(r,i), for r >= r0(i) with r0 = 0 or, for the lower triangle, r0 = i. Stored as
+// column i (Y = X F^T) and/or row i (Y = (X F^T)^T) of Y.
+template <bool kCol, bool kRow>
 void times_Ft(const SparseRows& F, const StateCov& X, StateCov& Y, bool lower) {
   constexpr int n = kStateDim;
   for (int i = 0; i < n; ++i) {
     const int r0 = lower ? i : 0;
-    double* y = Y.data() + static_cast<std::ptrdiff_t>(i) * n;
+    double* y = Y.data();
     const int* c = F.col[i].data();
     const double* v = F.val[i].data();
     const double* x = X.data();
     switch (F.n[i]) {
     case 0:
-      for (int r = r0; r < n; ++r)
-        y[r] = 0.0;
+      combine<0, kCol, kRow>(y, i, c, v, x, r0);
       break;
     case 1:
-      combine<1>(y, c, v, x, r0);
+      combine<1, kCol, kRow>(y, i, c, v, x, r0);
       break;
     case 2:
-      combine<2>(y, c, v, x, r0);
+      combine<2, kCol, kRow>(y, i, c, v, x, r0);
       break;
     case 3:
-      combine<3>(y, c, v, x, r0);
+      combine<3, kCol, kRow>(y, i, c, v, x, r0);
       break;
     case 4:
-      combine<4>(y, c, v, x, r0);
+      combine<4, kCol, kRow>(y, i, c, v, x, r0);
       break;
     case 5:
-      combine<5>(y, c, v, x, r0);
+      combine<5, kCol, kRow>(y, i, c, v, x, r0);
       break;
     case 6:
-      combine<6>(y, c, v, x, r0);
+      combine<6, kCol, kRow>(y, i, c, v, x, r0);
       break;
     case 7:
-      combine<7>(y, c, v, x, r0);
+      combine<7, kCol, kRow>(y, i, c, v, x, r0);
       break;
     case 8:
-      combine<8>(y, c, v, x, r0);
+      combine<8, kCol, kRow>(y, i, c, v, x, r0);
       break;
     case 9:
-      combine<9>(y, c, v, x, r0);
+      combine<9, kCol, kRow>(y, i, c, v, x, r0);
       break;
     default:
-      combine<kMaxRowTerms>(y, c, v, x, r0);
+      combine<kMaxRowTerms, kCol, kRow>(y, i, c, v, x, r0);
       break;
     }
   }
@@ -261,15 +270,12 @@ void ProcessModel::predict(StateVector& x, StateCov& P, const vessel::ThrusterIn
     return;
   }
   // F P F^T with F's sparse rows, by column operations on the symmetric P:
-  // B = P F^T, A = B^T = F P, then the lower triangle of A F^T, mirrored.
+  // A = (P F^T)^T = F P (stored transposed as it is computed), then the lower triangle of
+  // A F^T, stored into both triangles.
   const SparseRows F = sparse_rows(Fm, aux_);
-  StateCov B, A;
-  times_Ft(F, P, B, false);
-  A = B.transpose();
-  times_Ft(F, A, P, true);
-  for (int j = 1; j < kStateDim; ++j)
-    for (int i = 0; i < j; ++i)
-      P(i, j) = P(j, i);
+  StateCov A;
+  times_Ft<false, true>(F, P, A, false);
+  times_Ft<true, true>(F, A, P, true);
   P.diagonal() += q_;
 }
 
