@@ -235,9 +235,15 @@ bool RecordingReader::read_chunk(std::size_t dev, RecordingChunk& out) {
   out.t_ns = t;
   out.offset = off;
   out.bytes.resize(end - off);
-  if (std::fseek(in.data, static_cast<long>(off), SEEK_SET) != 0 ||
-      std::fread(out.bytes.data(), 1, out.bytes.size(), in.data) != out.bytes.size())
+  if (in.file_pos != off && std::fseek(in.data, static_cast<long>(off), SEEK_SET) != 0) {
+    in.file_pos = std::uint64_t(-1);
     throw FileError("recording: cannot read " + dir_ + "/" + manifest_.devices[dev].file);
+  }
+  if (std::fread(out.bytes.data(), 1, out.bytes.size(), in.data) != out.bytes.size()) {
+    in.file_pos = std::uint64_t(-1);
+    throw FileError("recording: cannot read " + dir_ + "/" + manifest_.devices[dev].file);
+  }
+  in.file_pos = end;
   ++in.pos;
   return true;
 }

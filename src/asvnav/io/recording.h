@@ -125,6 +125,9 @@ private:
     std::uint64_t size = 0;
     std::vector<std::pair<std::uint64_t, TimeNs>> index;
     std::size_t pos = 0;
+    /// Where the stream stands (chunks are contiguous, so reading in order needs no seek:
+    /// a seek per chunk was a system call per STIM300 datagram).
+    std::uint64_t file_pos = std::uint64_t(-1);
   };
   bool read_chunk(std::size_t device, RecordingChunk& out);
 
