@@ -151,63 +151,37 @@ void P_times_Ht(const StateCov& P, const MeasJacobian<M>& H, const std::array<in
   }
 }
 
-// One element of the Joseph update's lower triangle: P(i,j) - (K(i,:) U(j,:)^T + W(i,:) K(j,:)^T),
-// a = U(j,:), b = K(j,:); two independent sums keep the dependency chains short.
+// Column j of the Joseph update's lower triangle: pc(i) -= K(i,:) a + W(i,:) b for i >= j,
+// a = U(j,:), b = K(j,:) (K, W n x M column-major); two independent sums keep the dependency
+// chains short.
 template <int M>
-inline double joseph_term(const double* K, const double* W, int i, const double* a,
-                          const double* b) {
+void joseph_column(double* __restrict pc, const double* __restrict K, const double* __restrict W,
+                   const double* a_in, const double* b_in, int j) {
   constexpr int n = kStateDim;
-  double s0 = 0.0, s1 = 0.0;
+  double a[M], b[M];
   for (int k = 0; k < M; ++k) {
-    s0 += K[k * n + i] * a[k];
-    s1 += W[k * n + i] * b[k];
+    a[k] = a_in[k * n];
+    b[k] = b_in[k * n];
   }
-  return s0 + s1;
+  for (int i = j; i < n; ++i) {
+    double s0 = 0.0, s1 = 0.0;
+    for (int k = 0; k < M; ++k) {
+      s0 += K[k * n + i] * a[k];
+      s1 += W[k * n + i] * b[k];
+    }
+    pc[i] -= s0 + s1;
+  }
 }
 
-// The lower triangle of P - K U^T - W K^T (n x n, column-major; K, U, W n x M), two columns
-// at a time so that each row of K and W is loaded once for both, mirrored into the upper
-// triangle as it is computed.
-template <int M> void joseph_lower(double* P, const double* K, const double* U, const double* W) {
+// P - K U^T - W K^T (n x n column-major; K, U, W n x M): the lower triangle column by column,
+// each column mirrored into the upper triangle once it is done.
+template <int M> void joseph_update(double* P, const double* K, const double* U, const double* W) {
   constexpr int n = kStateDim;
-  int j = 0;
-  for (; j + 1 < n; j += 2) {
-    double a0[M], b0[M], a1[M], b1[M];
-    for (int k = 0; k < M; ++k) {
-      a0[k] = U[k * n + j];
-      b0[k] = K[k * n + j];
-      a1[k] = U[k * n + j + 1];
-      b1[k] = K[k * n + j + 1];
-    }
-    double* p0 = P + static_cast<std::ptrdiff_t>(j) * n;
-    double* p1 = p0 + n;
-    p0[j] -= joseph_term<M>(K, W, j, a0, b0);
-    for (int i = j + 1; i < n; ++i) {
-      double s00 = 0.0, s01 = 0.0, s10 = 0.0, s11 = 0.0;
-      for (int k = 0; k < M; ++k) {
-        const double kk = K[k * n + i], ww = W[k * n + i];
-        s00 += kk * a0[k];
-        s01 += ww * b0[k];
-        s10 += kk * a1[k];
-        s11 += ww * b1[k];
-      }
-      p0[i] -= s00 + s01;
-      p1[i] -= s10 + s11;
-      P[static_cast<std::ptrdiff_t>(i) * n + j] = p0[i]; // the upper triangle
-      P[static_cast<std::ptrdiff_t>(i) * n + j + 1] = p1[i];
-    }
-  }
-  for (; j < n; ++j) {
-    double a[M], b[M];
-    for (int k = 0; k < M; ++k) {
-      a[k] = U[k * n + j];
-      b[k] = K[k * n + j];
-    }
+  for (int j = 0; j < n; ++j) {
     double* pc = P + static_cast<std::ptrdiff_t>(j) * n;
-    for (int i = j; i < n; ++i) {
-      pc[i] -= joseph_term<M>(K, W, i, a, b);
+    joseph_column<M>(pc, K, W, U + j, K + j, j);
+    for (int i = j + 1; i < n; ++i)
       P[static_cast<std::ptrdiff_t>(i) * n + j] = pc[i];
-    }
   }
 }
 } // namespace
@@ -273,7 +247,7 @@ Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const Me
     ++counters_.covariance_repairs;
     return UpdateResult::kNumerical;
   }
-  joseph_lower<M>(P_.data(), K.data(), U.data(), W.data());
+  joseph_update<M>(P_.data(), K.data(), U.data(), W.data());
   x_ += dx;
   x_(S::kYaw) = core::wrap_angle(x_(S::kYaw));
   return UpdateResult::kAccepted;
