@@ -130,6 +130,32 @@ TEST(Ekf, GatesPositionAndHeadingOutliers) {
   EXPECT_LT(std::abs(e.x(S::kPos) - sim.back().x(S::kPos)), 3.0 * e.sigma(S::kPos));
 }
 
+TEST(Ekf, ZeroModelErrorSigmaFreezesThoseStatesAndKeepsUpdating) {
+  // Model-error sigmas of zero switch the model-error states off (zero covariance): every
+  // update must still be applied (a zero prior variance is no numerical failure), and the
+  // frozen states stay exactly zero.
+  EkfOptions o = test::matched_options();
+  o.model_error_accel_sigma_m_s2 = 0.0;
+  o.model_error_roll_pitch_sigma_rad_s2 = 0.0;
+  o.model_error_yaw_sigma_rad_s2 = 0.0;
+  test::SimConfig c;
+  c.duration_s = 5.0;
+  c.seed = 9;
+  const auto sim = test::simulate(o, c);
+  Ekf f = start_filter(o, sim[0], 9);
+  for (std::size_t k = 1; k < sim.size(); ++k)
+    test::feed(f, sim[k]);
+  EXPECT_EQ(f.counters().covariance_repairs, 0u);
+  EXPECT_EQ(f.counters().imu.applied, sim.size() - 1);
+  EXPECT_EQ(f.counters().gnss_position.rejected_invalid, 0u);
+  for (int i = 0; i < kModelErrorStates; ++i) {
+    // The initial draw (draw_initial regularises P0 by 1e-30 I) starts them at ~1e-15; the
+    // filter only lets them decay.
+    EXPECT_LT(std::abs(f.x()(S::kModelError + i)), 1e-14) << i;
+    EXPECT_EQ(f.P()(S::kModelError + i, S::kModelError + i), 0.0) << i;
+  }
+}
+
 TEST(Ekf, ReacquiresAfterPersistentJump) {
   // A persistent 10 m shift (e.g. a new RTK base) is rejected reacquire_after times, then
   // accepted: the gate must not lock out fixes for ever.

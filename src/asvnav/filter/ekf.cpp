@@ -235,8 +235,8 @@ Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const Me
   // Check the new diagonal before touching P_, so a failed update leaves P_ and x_ as they
   // were without copying P.
   for (int i = 0; i < n; ++i) {
-    if (!opt_.inclinometer_colored && (i == S::kInclRoll || i == S::kInclPitch))
-      continue; // frozen at zero with zero covariance
+    if (P_(i, i) == 0.0)
+      continue; // a state frozen with zero covariance (colored states off, a zero sigma) stays so
     const double d = P_(i, i) - K.row(i).dot(U.row(i)) - W.row(i).dot(K.row(i));
     if (!(d > 0.0) || !std::isfinite(d) || !std::isfinite(dx(i))) {
       ++counters_.covariance_repairs;
