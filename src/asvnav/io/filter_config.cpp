@@ -112,7 +112,8 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
     o.gravity_m_s2 = e->get_double_in("gravity_m_s2", 9.7, 9.9, o.gravity_m_s2);
     o.inclinometer_specific_force =
         e->get_bool("inclinometer_specific_force", o.inclinometer_specific_force);
-    o.inclinometer_delay_s = e->get_double_in("inclinometer_delay_s", 0.0, 1.0, o.inclinometer_delay_s);
+    o.inclinometer_delay_s =
+        e->get_double_in("inclinometer_delay_s", 0.0, 1.0, o.inclinometer_delay_s);
     o.midpoint_kinematics = e->get_bool("midpoint_kinematics", o.midpoint_kinematics);
     if (auto p = e->get_map_optional("process_noise")) {
       o.pos_noise_m_per_sqrt_s =
