@@ -29,6 +29,17 @@ ImuMeasurement imu_at(TimeNs t) {
   return m;
 }
 
+// An RTK-fixed epoch with position, heading and velocity (time set by the caller).
+GnssMeasurement rtk_fix() {
+  GnssMeasurement g;
+  g.quality = FixQuality::kRtkFixed;
+  g.has_position = g.has_heading = g.has_velocity = true;
+  g.p_n_m = Vector3d(0.01, 0.0, 0.0);
+  g.heading_rad = 0.5;
+  g.v_n_m_s = Vector2d(0.9, 0.5);
+  return g;
+}
+
 void BM_PredictPlusImuUpdate(benchmark::State& st) {
   Ekf f = make_filter();
   TimeNs t = 0;
@@ -82,12 +93,7 @@ void BM_GnssUpdate(benchmark::State& st) {
   Ekf f = make_filter();
   TimeNs t = 5'000'000;
   f.process(imu_at(t));
-  GnssMeasurement g;
-  g.quality = FixQuality::kRtkFixed;
-  g.has_position = g.has_heading = g.has_velocity = true;
-  g.p_n_m = Vector3d(0.01, 0.0, 0.0);
-  g.heading_rad = 0.5;
-  g.v_n_m_s = Vector2d(0.9, 0.5);
+  GnssMeasurement g = rtk_fix();
   for (auto _ : st) {
     st.PauseTiming();
     t += 5'000'000;
@@ -104,12 +110,7 @@ BENCHMARK(BM_GnssUpdate);
 void BM_PredictImuGnss(benchmark::State& st) {
   Ekf f = make_filter();
   TimeNs t = 0;
-  GnssMeasurement g;
-  g.quality = FixQuality::kRtkFixed;
-  g.has_position = g.has_heading = g.has_velocity = true;
-  g.p_n_m = Vector3d(0.01, 0.0, 0.0);
-  g.heading_rad = 0.5;
-  g.v_n_m_s = Vector2d(0.9, 0.5);
+  GnssMeasurement g = rtk_fix();
   for (auto _ : st) {
     t += 5'000'000;
     benchmark::DoNotOptimize(f.process(imu_at(t)));

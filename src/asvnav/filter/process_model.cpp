@@ -52,6 +52,20 @@ ProcessModel::ProcessModel(const vessel::VesselParams& params, const EkfOptions&
   structured_ = check_structure();
 }
 
+namespace {
+
+// The full transition F (dense fallback and reference).
+StateCov full_F(const vessel::ModelJacobian& Fm, const Eigen::Matrix<double, kAuxStates, 1>& aux) {
+  StateCov F = StateCov::Zero();
+  F.topLeftCorner<kModelStates, kModelStates>() = Fm;
+  F.block<6, 6>(S::kAcc, S::kModelError).setIdentity();
+  F(S::kAcc + 2, S::kHeaveRef) = -Fm(S::kAcc + 2, 2);
+  F.bottomRightCorner<kAuxStates, kAuxStates>().diagonal() = aux;
+  return F;
+}
+
+} // namespace
+
 void ProcessModel::step(const StateVector& x, const vessel::ThrusterInput& u, StateVector& x_next,
                         StateCov* F) const {
   const double zr = x(S::kHeaveRef);
@@ -61,11 +75,7 @@ void ProcessModel::step(const StateVector& x, const vessel::ThrusterInput& u, St
   if (F) {
     vessel::ModelJacobian Fm;
     model_.step_with_jacobian(xm, u, xm_next, Fm);
-    F->setZero();
-    F->topLeftCorner<kModelStates, kModelStates>() = Fm;
-    F->block<6, 6>(S::kAcc, S::kModelError).setIdentity();
-    (*F)(S::kAcc + 2, S::kHeaveRef) = -Fm(S::kAcc + 2, 2);
-    F->bottomRightCorner<kAuxStates, kAuxStates>().diagonal() = aux_;
+    *F = full_F(Fm, aux_);
   } else {
     xm_next = model_.step(xm, u);
   }
@@ -217,16 +227,6 @@ void times_Ft(const SparseRows& F, const StateCov& X, StateCov& Y, bool lower) {
       break;
     }
   }
-}
-
-// The full transition F (dense fallback and reference).
-StateCov full_F(const vessel::ModelJacobian& Fm, const Eigen::Matrix<double, kAuxStates, 1>& aux) {
-  StateCov F = StateCov::Zero();
-  F.topLeftCorner<kModelStates, kModelStates>() = Fm;
-  F.block<6, 6>(S::kAcc, S::kModelError).setIdentity();
-  F(S::kAcc + 2, S::kHeaveRef) = -Fm(S::kAcc + 2, 2);
-  F.bottomRightCorner<kAuxStates, kAuxStates>().diagonal() = aux;
-  return F;
 }
 
 } // namespace
