@@ -25,6 +25,8 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   c.ekf.inclinometer_delay_s = 0.004;
   c.ekf.midpoint_kinematics = false;
   c.ekf.inclinometer_specific_force = false;
+  c.ekf.inclinometer_colored_gain_now = 0.528;
+  c.ekf.inclinometer_colored_gain_previous = 0.428;
   YamlMap m = YamlMap::load_string(filter_config_to_yaml(c), "used.yaml");
   const FilterConfig r = filter_config_from_yaml(m);
   EXPECT_DOUBLE_EQ(r.ekf.gyro_noise_rad_s, 1.5e-3);
@@ -44,6 +46,8 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   EXPECT_DOUBLE_EQ(r.ekf.inclinometer_delay_s, 0.004);
   EXPECT_FALSE(r.ekf.midpoint_kinematics);
   EXPECT_FALSE(r.ekf.inclinometer_specific_force);
+  EXPECT_DOUBLE_EQ(r.ekf.inclinometer_colored_gain_now, 0.528);
+  EXPECT_DOUBLE_EQ(r.ekf.inclinometer_colored_gain_previous, 0.428);
   // Keys absent from a file keep the base given to the loader (the sensor-derived values).
   FilterConfig base;
   base.ekf.gyro_noise_rad_s = 7e-4;
@@ -69,6 +73,8 @@ TEST(FilterConfig, RejectsUnknownKeysAndBadValues) {
   EXPECT_THROW(load("ekf:\n  model_error:\n    tide: 1\n"), ConfigError);
   EXPECT_THROW(load("ekf:\n  inclinometer_delay_s: .nan\n"), ConfigError);
   EXPECT_THROW(load("ekf:\n  midpoint_kinematics: maybe\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  inclinometer_colored:\n    gain_now: .inf\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  inclinometer_colored:\n    gain_previous: x\n"), ConfigError);
   EXPECT_THROW(load("ekf:\n  heave_reference_time_s: 30\n"), ConfigError); // key removed
   try {
     load("ekf:\n\n  timing:\n    buffer_s: 99\n");

@@ -102,6 +102,8 @@ TEST(MeasurementJacobians, Inclinometer) {
       InclinometerModel m;
       m.specific_force = sf;
       m.colored = colored;
+      m.colored_gain_now = 0.53; // the exact block-noise model's weights (both states used)
+      m.colored_gain_previous = 0.43;
       m.r_b_m = sf ? Vector3d(0.3, -0.2, -0.5) : Vector3d::Zero();
       m.delay_s = sf ? 0.05 : 0.0; // exaggerated, so a wrong delay term shows
       for (int i = 0; i < kTrials; ++i) {
@@ -250,6 +252,9 @@ TEST(ProcessModel, QFromDensities) {
   EXPECT_DOUBLE_EQ(pm.colored_decay(), d);
   EXPECT_NEAR(pm.Q_diag()(S::kInclRoll),
               std::pow(o.inclinometer_colored_sigma_rad, 2) * (1 - d * d), 1e-20);
+  // The lag states are a copy: no noise of their own.
+  EXPECT_EQ(pm.Q_diag()(S::kInclRollPrev), 0.0);
+  EXPECT_EQ(pm.Q_diag()(S::kInclPitchPrev), 0.0);
   o.inclinometer_colored = false;
   const ProcessModel pm0(vessel::falcon360t_defaults(), o);
   EXPECT_EQ(pm0.Q_diag()(S::kInclRoll), 0.0);

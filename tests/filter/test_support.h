@@ -31,10 +31,11 @@ inline StateVector random_state(core::RandomStream& rs, int i) {
   x.segment<3>(S::kGyroBias) *= 1e-3;
   x.segment<3>(S::kAccelBias) *= 0.05;
   x.segment<2>(S::kInclRoll) *= 0.01;
+  x.segment<2>(S::kInclRollPrev) *= 0.01;
   return x;
 }
 
-/// Central-difference Jacobian of f: R^26 -> R^M. Output components listed in `angle_rows`
+/// Central-difference Jacobian of f: R^n -> R^M. Output components listed in `angle_rows`
 /// are differenced with wrap_angle (heading near +-180 deg).
 template <int M>
 Eigen::Matrix<double, M, kStateDim>

@@ -1,6 +1,7 @@
 // The estimator's noise model taken from the sensor files (io::filter_defaults_from_sensors):
-// closed forms for the IMU, and the inclinometer's colored-noise parameters checked against a
-// seeded run of the sensor model itself (the emulator's low pass and the 200 Hz averaging).
+// closed forms for the IMU, and the inclinometer's colored-noise model checked against the exact
+// covariance of the block means and a seeded run of the sensor model itself (the emulator's
+// low pass and the 200 Hz averaging).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -29,6 +30,58 @@ TEST(FilterDefaults, ImuNoiseAndGeometryFromTheSensorFiles) {
   EXPECT_TRUE(c.ekf.inclinometer_colored);
 }
 
+namespace {
+
+// Autocovariance at lags 0..L of the filter's inclinometer noise model: the measurement adds
+// A s_k + B s_{k-1} + zeta_k, s a Gauss-Markov state (phi, stationary variance v), zeta white.
+std::vector<double> model_autocovariance(const filter::EkfOptions& o, int L) {
+  const double phi = std::exp(-o.inclinometer_colored_rate_per_s * o.Ts_s);
+  const double v = o.inclinometer_colored_sigma_rad * o.inclinometer_colored_sigma_rad;
+  const double A = o.inclinometer_colored_gain_now, B = o.inclinometer_colored_gain_previous;
+  const double w = o.inclinometer_noise_rad * o.inclinometer_noise_rad;
+  // cov(s_i, s_j) = v phi^|i-j|
+  auto cs = [&](int d) { return v * std::pow(phi, std::abs(d)); };
+  std::vector<double> g(static_cast<std::size_t>(L + 1));
+  for (int l = 0; l <= L; ++l)
+    g[static_cast<std::size_t>(l)] = A * A * cs(l) + A * B * cs(l + 1) + B * A * cs(l - 1) +
+                                     B * B * cs(l) + (l == 0 ? w : 0.0);
+  return g;
+}
+
+} // namespace
+
+TEST(FilterDefaults, InclinometerNoiseModelIsTheExactBlockMeanCovariance) {
+  // The block mean of n raw samples of white noise (sigma s) through y_j = a y_{j-1} +
+  // (1 - a) u_j has, with the stationary low-pass variance v = s^2 (1 - a) / (1 + a),
+  //   g0 = v / n^2 sum_{i,j} a^|i-j|,  g1 = v / n^2 sum_{i,j} a^(n + j - i),  g_l = g1 a^(n(l-1)).
+  // The filter's state model (the colored state, its lag and a white part) must reproduce
+  // them exactly: rounding only.
+  const io::Stim300Config stim = io::default_stim300_config();
+  const filter::EkfOptions o =
+      io::filter_defaults_from_sensors(stim, io::default_gnss_config()).ekf;
+  const sensors::ImuModelOptions& m = stim.emulator.model;
+  const double fr = m.sample_rate_hz;
+  const int n = 10;
+  const double a = std::exp(-1.0 / (fr * m.incl_time_constant_s));
+  const double s = m.incl_vrw_m_per_s_per_sqrt_s * std::sqrt(fr) / kGravity;
+  const double v = s * s * (1.0 - a) / (1.0 + a);
+  double g0 = 0.0, g1 = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      g0 += std::pow(a, std::abs(i - j));
+      g1 += std::pow(a, n + j - i);
+    }
+  g0 *= v / (n * n);
+  g1 *= v / (n * n);
+  const std::vector<double> g = model_autocovariance(o, 4);
+  ASSERT_TRUE(o.inclinometer_colored);
+  EXPECT_NEAR(g[0], g0, 1e-12 * g0);
+  for (int l = 1; l <= 4; ++l)
+    EXPECT_NEAR(g[static_cast<std::size_t>(l)], g1 * std::pow(a, n * (l - 1)), 1e-12 * g0)
+        << "lag " << l;
+  EXPECT_GT(o.inclinometer_noise_rad, 0.0); // R stays positive definite
+}
+
 TEST(FilterDefaults, InclinometerNoiseMatchesTheSensorModel) {
   const io::Stim300Config stim = io::default_stim300_config();
   const io::FilterConfig c = io::filter_defaults_from_sensors(stim, io::default_gnss_config());
@@ -51,31 +104,25 @@ TEST(FilterDefaults, InclinometerNoiseMatchesTheSensorModel) {
   for (double v : y)
     mean += v;
   mean /= blocks;
-  std::vector<double> r(200, 0.0);
+  const int L = 60;
+  std::vector<double> r(static_cast<std::size_t>(L + 1), 0.0);
   for (std::size_t lag = 0; lag < r.size(); ++lag) {
     for (std::size_t k = 0; k + lag < y.size(); ++k)
       r[lag] += (y[k] - mean) * (y[k + lag] - mean);
     r[lag] /= static_cast<double>(y.size() - lag);
   }
-  // Model: colored sigma_c^2 plus white sigma_w^2 of the same total variance.
-  const double var_model = o.inclinometer_colored_sigma_rad * o.inclinometer_colored_sigma_rad +
-                           o.inclinometer_noise_rad * o.inclinometer_noise_rad;
-  // The variance estimate of a correlated series: SE ~ var sqrt(2 tau_int / N) with
-  // tau_int = sum of the autocorrelation (about 3.4 samples here); 5 SE.
-  const double tau_int = 3.4;
-  EXPECT_NEAR(r[0], var_model, 5.0 * var_model * std::sqrt(2.0 * tau_int / blocks));
-  // The low-frequency level: the sum of the autocovariance, which the Gauss-Markov state
-  // reproduces by construction: sigma_c^2 (1 + phi) / (1 - phi) + sigma_w^2.
-  const double phi = std::exp(-o.inclinometer_colored_rate_per_s * o.Ts_s);
-  const double sum_model =
-      o.inclinometer_colored_sigma_rad * o.inclinometer_colored_sigma_rad * (1 + phi) / (1 - phi) +
-      o.inclinometer_noise_rad * o.inclinometer_noise_rad;
-  double sum = r[0];
-  for (std::size_t lag = 1; lag < r.size(); ++lag)
-    sum += 2.0 * r[lag];
-  // Spectral level at zero frequency from a sample: relative SE ~ sqrt(4 L / N) for a sum
-  // over L lags (Bartlett); L = 200, N = 60000: 0.115; 4 SE.
-  EXPECT_NEAR(sum, sum_model, 4.0 * 0.115 * sum_model);
+  // The model's autocovariance at lags 0..3 against the sample's, 5 standard errors by
+  // Bartlett's formula var(r_l) = (1/N) sum_m (g_m^2 + g_{m+l} g_{m-l}) with the model's g.
+  // (The AR(1) plus white model this replaced had lag-1 correlation 0.49 against 0.62.)
+  const std::vector<double> g = model_autocovariance(o, 2 * L);
+  auto gm = [&](int k) { return g[static_cast<std::size_t>(std::abs(k))]; };
+  for (int l = 0; l <= 3; ++l) {
+    double v = 0.0;
+    for (int k = -L; k <= L; ++k)
+      v += gm(k) * gm(k) + gm(k + l) * gm(k - l);
+    const double se = std::sqrt(v / blocks);
+    EXPECT_NEAR(r[static_cast<std::size_t>(l)], gm(l), 5.0 * se) << "lag " << l;
+  }
 }
 
 TEST(FilterDefaults, ShippedDefaultFileEqualsTheBuiltInDefaults) {

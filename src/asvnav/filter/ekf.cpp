@@ -31,6 +31,8 @@ bool finite3(const Vector3d& v) {
 Ekf::Ekf(const vessel::VesselParams& params, const Options& opt) : opt_(opt), model_(params, opt) {
   incl_model_.specific_force = opt_.inclinometer_specific_force;
   incl_model_.colored = opt_.inclinometer_colored;
+  incl_model_.colored_gain_now = opt_.inclinometer_colored_gain_now;
+  incl_model_.colored_gain_previous = opt_.inclinometer_colored_gain_previous;
   incl_model_.r_b_m = opt_.imu_lever_arm_b_m;
   incl_model_.g_m_s2 = opt_.gravity_m_s2;
   incl_model_.delay_s = opt_.inclinometer_delay_s;
@@ -59,8 +61,9 @@ StateCov Ekf::initial_covariance() const {
   s.segment<3>(S::kAngAcc).setConstant(opt_.init_sigma_ang_accel_rad_s2);
   s.segment<3>(S::kGyroBias).setConstant(opt_.init_sigma_gyro_bias_rad_s);
   s.segment<3>(S::kAccelBias).setConstant(opt_.init_sigma_accel_bias_m_s2);
-  s.segment<2>(S::kInclRoll)
-      .setConstant(opt_.inclinometer_colored ? opt_.inclinometer_colored_sigma_rad : 0.0);
+  const double s_c = opt_.inclinometer_colored ? opt_.inclinometer_colored_sigma_rad : 0.0;
+  s.segment<kColoredStates>(S::kInclRoll).setConstant(s_c);
+  s.segment<kColoredLagStates>(S::kInclRollPrev).setConstant(s_c);
   s.segment<3>(S::kLinModelError).setConstant(opt_.model_error_accel_sigma_m_s2);
   s.segment<2>(S::kAngModelError).setConstant(opt_.model_error_roll_pitch_sigma_rad_s2);
   s(S::kAngModelError + 2) = opt_.model_error_yaw_sigma_rad_s2;
@@ -71,6 +74,10 @@ StateCov Ekf::initial_covariance() const {
   P(S::kHeaveRef, S::kHeaveRef) =
       s_z2 + opt_.init_sigma_heave_reference_m * opt_.init_sigma_heave_reference_m;
   P(S::kHeaveRef, S::kPos + 2) = P(S::kPos + 2, S::kHeaveRef) = s_z2;
+  // The stationary colored process at two successive steps: correlation exp(-beta Ts).
+  const double c1 = s_c * s_c * std::exp(-opt_.inclinometer_colored_rate_per_s * opt_.Ts_s);
+  for (int i = 0; i < kColoredStates; ++i)
+    P(S::kInclRoll + i, S::kInclRollPrev + i) = P(S::kInclRollPrev + i, S::kInclRoll + i) = c1;
   return P;
 }
 
@@ -81,8 +88,10 @@ void Ekf::predict_step(const vessel::ThrusterInput& u) {
 void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0) {
   x_ = x0;
   x_(S::kYaw) = core::wrap_angle(x_(S::kYaw));
-  if (!opt_.inclinometer_colored)
+  if (!opt_.inclinometer_colored) {
     x_.segment<kColoredStates>(S::kInclRoll).setZero();
+    x_.segment<kColoredLagStates>(S::kInclRollPrev).setZero();
+  }
   P_ = P0;
   t_ = t_ns;
   initialised_ = true;

@@ -125,10 +125,14 @@ Vector2d h_inclinometer(const StateVector& x, const InclinometerModel& model, Me
     }
   }
   if (model.colored) {
-    z += Vector2d(x(S::kInclRoll), x(S::kInclPitch));
+    const double a = model.colored_gain_now, b = model.colored_gain_previous;
+    z += a * Vector2d(x(S::kInclRoll), x(S::kInclPitch)) +
+         b * Vector2d(x(S::kInclRollPrev), x(S::kInclPitchPrev));
     if (H) {
-      (*H)(0, S::kInclRoll) = 1.0;
-      (*H)(1, S::kInclPitch) = 1.0;
+      (*H)(0, S::kInclRoll) = a;
+      (*H)(1, S::kInclPitch) = a;
+      (*H)(0, S::kInclRollPrev) = b;
+      (*H)(1, S::kInclPitchPrev) = b;
     }
   }
   return z;

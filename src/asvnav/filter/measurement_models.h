@@ -35,6 +35,8 @@ struct InclinometerModel {
   /// the attitude itself.
   bool specific_force = true;
   bool colored = false;              ///< add the Gauss-Markov states (thesis eq. 5.15)
+  double colored_gain_now = 1.0;      ///< weight of the colored state at this step
+  double colored_gain_previous = 0.0; ///< weight of the colored state one step earlier
   Vector3d r_b_m = Vector3d::Zero(); ///< IMU (inclinometer) position from the CG, {b}
   double g_m_s2 = 9.80665;
   /// Group delay of the sensor's internal low-pass [s] (specific-force row only): the angles

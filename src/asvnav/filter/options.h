@@ -63,11 +63,16 @@ struct EkfOptions {
   /// from the sensor file's time constant).
   double inclinometer_delay_s = 0.0;
 
-  // ---- Inclinometer colored noise (thesis eq. 5.14-5.18): first-order Gauss-Markov with rate
-  // beta = 1/tau and stationary sigma. Off by default (thesis 5.3 finds it negligible).
+  // ---- Inclinometer colored noise (thesis eq. 5.14-5.18): a first-order Gauss-Markov state s
+  // with rate beta = 1/tau and stationary sigma. Off by default (thesis 5.3 finds it
+  // negligible). The measurement adds gain_now s_k + gain_previous s_{k-1}: the thesis's model
+  // is (1, 0); io/filter_config derives both gains from the sensor's low pass so that the
+  // model is the exact ARMA(1,1) noise of the 200 Hz block means (docs/filter.md).
   bool inclinometer_colored = false;
   double inclinometer_colored_rate_per_s = 1.0 / 0.0025;
   double inclinometer_colored_sigma_rad = deg2rad(0.02);
+  double inclinometer_colored_gain_now = 1.0;
+  double inclinometer_colored_gain_previous = 0.0;
 
   // ---- Measurement noise (1 sigma of one 200 Hz sample; thesis app. D).
   double gyro_noise_rad_s = deg2rad(118.0 / 3600.0); ///< root Allan var at 5 ms, table D

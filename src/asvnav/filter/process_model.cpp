@@ -45,6 +45,7 @@ ProcessModel::ProcessModel(const vessel::VesselParams& params, const EkfOptions&
   };
   aux_.setOnes();
   aux_.segment<kColoredStates>(S::kInclRoll - kModelStates).setConstant(decay_);
+  aux_.segment<kColoredLagStates>(S::kInclRollPrev - kModelStates).setZero(); // a shift, below
   gm(S::kLinModelError, 3, o.model_error_accel_sigma_m_s2, o.model_error_accel_time_s);
   gm(S::kAngModelError, 2, o.model_error_roll_pitch_sigma_rad_s2, o.model_error_roll_pitch_time_s);
   gm(S::kAngModelError + 2, 1, o.model_error_yaw_sigma_rad_s2, o.model_error_yaw_time_s);
@@ -61,6 +62,7 @@ StateCov full_F(const vessel::ModelJacobian& Fm, const Eigen::Matrix<double, kAu
   F.block<6, 6>(S::kAcc, S::kModelError).setIdentity();
   F(S::kAcc + 2, S::kHeaveRef) = -Fm(S::kAcc + 2, 2);
   F.bottomRightCorner<kAuxStates, kAuxStates>().diagonal() = aux;
+  F.block<kColoredLagStates, kColoredStates>(S::kInclRollPrev, S::kInclRoll).setIdentity();
   return F;
 }
 
@@ -83,6 +85,7 @@ void ProcessModel::step(const StateVector& x, const vessel::ThrusterInput& u, St
   x_next.head<kModelStates>() = xm_next;
   x_next.segment<6>(S::kAcc) += x.segment<6>(S::kModelError);
   x_next.tail<kAuxStates>() = aux_.cwiseProduct(x.tail<kAuxStates>());
+  x_next.segment<kColoredLagStates>(S::kInclRollPrev) = x.segment<kColoredStates>(S::kInclRoll);
 }
 
 namespace {
@@ -123,9 +126,10 @@ constexpr std::array<PatternRow, kModelStates> kPattern = {{
     {1, {11}},
 }};
 
-// The rows of the full transition F (33x33) as (column, value) lists: the vessel rows through
+// The rows of the full transition F (35x35) as (column, value) lists: the vessel rows through
 // F_m's pattern, the model-error and heave-equilibrium columns of the nu_dot rows, and the
-// diagonal transition of the auxiliary states. Exact zeros are left out.
+// diagonal transition of the auxiliary states, and the shift of the colored states into their
+// lag states. Exact zeros are left out.
 struct SparseRows {
   std::array<int, kStateDim> n{};
   std::array<std::array<int, kMaxRowTerms>, kStateDim> col;
@@ -150,6 +154,8 @@ SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
   F.add(S::kAcc + 2, S::kHeaveRef, -Fm(S::kAcc + 2, 2));
   for (int i = kModelStates; i < kStateDim; ++i)
     F.add(i, i, aux(i - kModelStates));
+  for (int i = 0; i < kColoredLagStates; ++i)
+    F.add(S::kInclRollPrev + i, S::kInclRoll + i, 1.0);
   return F;
 }
 
@@ -260,7 +266,9 @@ void ProcessModel::predict(StateVector& x, StateCov& P, const vessel::ThrusterIn
   x.head<M>() = xm_next;
   x.segment<6>(S::kAcc) += e;
   x(S::kYaw) = core::wrap_angle(x(S::kYaw));
+  const Eigen::Matrix<double, kColoredStates, 1> s = x.segment<kColoredStates>(S::kInclRoll);
   x.tail<kAuxStates>() = aux_.cwiseProduct(x.tail<kAuxStates>());
+  x.segment<kColoredLagStates>(S::kInclRollPrev) = s;
 
   if (!structured_) {
     const StateCov F = full_F(Fm, aux_);

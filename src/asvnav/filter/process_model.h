@@ -2,7 +2,8 @@
 // The EKF's process model: the vessel's discrete model (thesis eq. 5.1-5.11) for
 // [eta, nu, nu_dot], random-walk IMU biases (eq. 5.21-5.22), the inclinometer's Gauss-Markov
 // states (eq. 5.17-5.18), the Gauss-Markov error of the model's nu_dot and the random-walk
-// heave equilibrium, one step of Ts. Q is diagonal and constant.
+// heave equilibrium, and the shift of the colored states into their one-step lag states, one
+// step of Ts. Q is diagonal and constant.
 #include "asvnav/filter/options.h"
 #include "asvnav/filter/state.h"
 #include "asvnav/vessel/discrete_model.h"
@@ -30,7 +31,7 @@ public:
   /// exp(-beta Ts) of the colored states (0 when disabled).
   double colored_decay() const { return decay_; }
   /// Diagonal of the transition of the states after the vessel model's (biases, colored,
-  /// model error, heave equilibrium).
+  /// model error, heave equilibrium; zero for the lag states, which copy the colored states).
   const Eigen::Matrix<double, kAuxStates, 1>& aux_transition() const { return aux_; }
   const vessel::DiscreteModel& vessel_model() const { return model_; }
 

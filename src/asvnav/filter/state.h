@@ -5,7 +5,8 @@
 // Gauss-Markov colored-noise states (thesis eq. 5.14-5.18). The colored states are always
 // present; when they are disabled they stay frozen at zero with zero covariance. Beyond the
 // thesis (docs/deviations.md): the vessel model's acceleration error as six Gauss-Markov
-// states, and the CG's equilibrium down position (the heave model's reference) as a state.
+// states, the CG's equilibrium down position (the heave model's reference) as a state, and the
+// colored states one step earlier (the exact noise of the inclinometer's block means).
 #include <Eigen/Core>
 
 namespace asvnav::filter {
@@ -31,6 +32,8 @@ struct StateID {
     kLinModelError = 26,
     kAngModelError = 29,
     kHeaveRef = 32,   ///< CG down position in {n} at the equilibrium draught [m]
+    kInclRollPrev = 33,  ///< the roll colored state one step earlier [rad] (exact block noise)
+    kInclPitchPrev = 34, ///< the pitch colored state one step earlier [rad]
   };
 };
 
@@ -40,14 +43,20 @@ inline constexpr int kBiasStates = 6;    ///< gyro + accelerometer bias (eq. 5.1
 inline constexpr int kColoredStates = 2; ///< inclinometer roll, pitch (eq. 5.14)
 inline constexpr int kModelErrorStates = 6; ///< Gauss-Markov error of the model's nu_dot
 inline constexpr int kHeaveRefStates = 1;   ///< heave equilibrium
-/// States after the vessel model's 18, all with a diagonal transition.
-inline constexpr int kAuxStates = kBiasStates + kColoredStates + kModelErrorStates + kHeaveRefStates;
-inline constexpr int kStateDim = kModelStates + kAuxStates; // 33
+/// The colored states delayed by one step: the inclinometer's block-mean noise is ARMA(1,1),
+/// which needs the state at both ends of the block (docs/filter.md, "Inclinometer noise").
+inline constexpr int kColoredLagStates = 2;
+/// States after the vessel model's 18, all with a diagonal transition except the lag states
+/// (a copy of the colored states).
+inline constexpr int kAuxStates =
+    kBiasStates + kColoredStates + kModelErrorStates + kHeaveRefStates + kColoredLagStates;
+inline constexpr int kStateDim = kModelStates + kAuxStates; // 35
 static_assert(StateID::kGyroBias == kModelStates);
 static_assert(StateID::kInclRoll == kModelStates + kBiasStates);
 static_assert(StateID::kModelError == StateID::kInclPitch + 1);
 static_assert(StateID::kHeaveRef == StateID::kModelError + kModelErrorStates);
-static_assert(StateID::kHeaveRef + 1 == kStateDim);
+static_assert(StateID::kInclRollPrev == StateID::kHeaveRef + 1);
+static_assert(StateID::kInclPitchPrev + 1 == kStateDim);
 
 using StateVector = Eigen::Matrix<double, kStateDim, 1>;
 using StateCov = Eigen::Matrix<double, kStateDim, kStateDim>;

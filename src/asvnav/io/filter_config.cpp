@@ -52,42 +52,49 @@ FilterConfig filter_defaults_from_sensors(const Stim300Config& stim300, const Gn
     o.init_sigma_gyro_bias_rad_s = imu.gyro_turn_on_bias_sigma_rad_per_s;
   if (imu.accel_turn_on_bias_sigma_m_per_s2 > 0)
     o.init_sigma_accel_bias_m_s2 = imu.accel_turn_on_bias_sigma_m_per_s2;
-  // Inclinometer: raw samples at rate f_r are white noise of density N through a first-order
-  // low pass (time constant tau, pole a = exp(-1/(f_r tau))), then averaged in blocks of n to
-  // the filter rate. Exact moments of the block means: variance g0 and lag-1 covariance g1,
-  // later lags decaying by a^n. The Gauss-Markov state takes the variance and the sum of the
-  // autocorrelation (the low-frequency noise level, which sets the attitude error), i.e. an
-  // AR(1) with (1 + phi) / (1 - phi) = 1 + 2 rho1 / (1 - a^n); a white part of 10 % of the
-  // variance keeps R positive definite.
+  // Inclinometer: raw samples at rate f_r are white noise u (sigma s_raw) through the first-order
+  // low pass y_j = a y_{j-1} + (1 - a) u_j, then averaged in blocks of n to the filter rate.
+  // With s_k the low-pass output at the end of block k, exactly
+  //   s_k = a^n s_{k-1} + xi_k,   m_k = c s_{k-1} + eta_k,   c = (1/n) sum_{i=1..n} a^i,
+  // where xi_k and eta_k are sums of block k's inputs, so correlated with each other and
+  // white across blocks. Writing eta_k = beta xi_k + zeta_k (zeta uncorrelated with xi) and
+  // xi_k = s_k - a^n s_{k-1}:
+  //   m_k = beta s_k + (c - beta a^n) s_{k-1} + zeta_k,
+  // the colored state and its lag with white zeta: the ARMA(1,1) noise of the block means
+  // without approximation (docs/filter.md, "Inclinometer noise").
   const double fr = imu.sample_rate_hz;
   const int n = std::max(1, static_cast<int>(std::lround(fr * o.Ts_s)));
   const double a =
       imu.incl_time_constant_s > 0 ? std::exp(-1.0 / (fr * imu.incl_time_constant_s)) : 0.0;
   const double s_raw = imu.incl_vrw_m_per_s_per_sqrt_s * std::sqrt(fr);
-  const double var_lp = s_raw * s_raw * (1.0 - a) / (1.0 + a);
-  double g0 = 0.0, g1 = 0.0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      g0 += std::pow(a, std::abs(i - j));
-      g1 += std::pow(a, n + j - i);
-    }
-  g0 *= var_lp / (n * n);
-  g1 *= var_lp / (n * n);
-  const double an = std::pow(a, n);
-  // Group delay of the low pass y_k = a y_{k-1} + (1 - a) u_k at low frequency: a / (1 - a)
-  // raw samples (the block mean's own delay is removed by its centred time stamp).
+  // Group delay of the low pass at low frequency: a / (1 - a) raw samples (the block mean's own
+  // delay is removed by its centred time stamp).
   o.inclinometer_delay_s = a > 0 ? a / (1.0 - a) / fr : 0.0;
-  const double ratio = 1.0 + 2.0 * (g1 / g0) / (1.0 - an);
-  const double phi = (ratio - 1.0) / (ratio + 1.0);
-  const double sigma_angle = std::sqrt(g0) / kGravity; // small-angle: d(angle) = df / g
-  if (phi > 1e-6) {
+  // Input u_j (j = 1..n, m = n - j samples before the block's end) enters
+  //   xi with weight (1 - a) a^m,   eta with weight (1 - a^{m+1}) / n.
+  double var_xi = 0.0, var_eta = 0.0, cov = 0.0, c_s = 0.0;
+  for (int m = 0; m < n; ++m) {
+    const double wx = (1.0 - a) * std::pow(a, m), we = (1.0 - std::pow(a, m + 1)) / n;
+    var_xi += wx * wx;
+    var_eta += we * we;
+    cov += wx * we;
+    c_s += std::pow(a, m + 1) / n;
+  }
+  const double an = std::pow(a, n);
+  const double g2 = kGravity * kGravity; // small-angle: d(angle) = df / g
+  if (an > 1e-6) {
+    const double beta = cov / var_xi;
     o.inclinometer_colored = true;
-    o.inclinometer_colored_rate_per_s = -std::log(phi) * fs;
-    o.inclinometer_colored_sigma_rad = std::sqrt(0.9) * sigma_angle;
-    o.inclinometer_noise_rad = std::sqrt(0.1) * sigma_angle;
+    o.inclinometer_colored_rate_per_s = -std::log(an) * fs;
+    // Stationary variance of s: var(xi) / (1 - a^{2n}) = s_raw^2 (1 - a) / (1 + a).
+    o.inclinometer_colored_sigma_rad = s_raw * std::sqrt(var_xi / (1.0 - an * an) / g2);
+    o.inclinometer_colored_gain_now = beta;
+    o.inclinometer_colored_gain_previous = c_s - beta * an;
+    o.inclinometer_noise_rad = s_raw * std::sqrt((var_eta - beta * cov) / g2);
   } else {
+    // No low pass to speak of: the block means are white.
     o.inclinometer_colored = false;
-    o.inclinometer_noise_rad = sigma_angle;
+    o.inclinometer_noise_rad = s_raw * std::sqrt((var_eta + c_s * c_s * var_xi / (1.0 - an * an)) / g2);
   }
   // GNSS: per-fix table (when an epoch has no GST), heading, velocity, lever arms.
   const sensors::GnssModelOptions& g = gnss.emulator.model;
@@ -157,6 +164,10 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
           q->get_double_in("rate_per_s", 1e-3, 1e5, o.inclinometer_colored_rate_per_s);
       o.inclinometer_colored_sigma_rad =
           deg2rad(q->get_double_in("sigma_deg", 0, 10, rad2deg(o.inclinometer_colored_sigma_rad)));
+      o.inclinometer_colored_gain_now =
+          q->get_double_in("gain_now", -10, 10, o.inclinometer_colored_gain_now);
+      o.inclinometer_colored_gain_previous =
+          q->get_double_in("gain_previous", -10, 10, o.inclinometer_colored_gain_previous);
       q->finish();
     }
     if (auto r = e->get_map_optional("measurement_noise")) {
@@ -290,6 +301,8 @@ std::string filter_config_to_yaml(const FilterConfig& c) {
   s += std::string("    enabled: ") + (o.inclinometer_colored ? "true" : "false") + "\n";
   s += "    rate_per_s: " + num(o.inclinometer_colored_rate_per_s) + "\n";
   s += "    sigma_deg: " + num(rad2deg(o.inclinometer_colored_sigma_rad)) + "\n";
+  s += "    gain_now: " + num(o.inclinometer_colored_gain_now) + "\n";
+  s += "    gain_previous: " + num(o.inclinometer_colored_gain_previous) + "\n";
   s += "  measurement_noise:\n";
   s += "    gyro_rad_s: " + num(o.gyro_noise_rad_s) + "\n";
   s += "    accel_m_s2: " + num(o.accel_noise_m_s2) + "\n";
