@@ -5,6 +5,7 @@
 #include <cstddef>
 
 #include "asvnav/core/rotation.h"
+#include "asvnav/core/simd.h"
 
 namespace asvnav::filter {
 
@@ -162,7 +163,7 @@ SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
 // Sums s(r) = sum_t v_t x_t(r), r0 <= r < n, in one pass (in the order of the terms), stored
 // into column i of Y (Y(r,i)) and/or row i of Y (Y(i,r)).
 template <int NT, bool kCol, bool kRow>
-void combine(double* __restrict Y, int i, const int* col, const double* val, const double* X,
+ASVNAV_ALWAYS_INLINE void combine(double* __restrict Y, int i, const int* col, const double* val, const double* X,
              int r0) {
   constexpr int n = kStateDim;
   constexpr int m = NT > 0 ? NT : 1;
@@ -189,7 +190,7 @@ void combine(double* __restrict Y, int i, const int* col, const double* val, con
 // (X F^T)(r,i), for r >= r0(i) with r0 = 0 or, for the lower triangle, r0 = i. Stored as
 // column i (Y = X F^T) and/or row i (Y = (X F^T)^T) of Y.
 template <bool kCol, bool kRow>
-void times_Ft(const SparseRows& F, const StateCov& X, StateCov& Y, bool lower) {
+ASVNAV_SIMD_CLONES void times_Ft(const SparseRows& F, const StateCov& X, StateCov& Y, bool lower) {
   constexpr int n = kStateDim;
   for (int i = 0; i < n; ++i) {
     const int r0 = lower ? i : 0;

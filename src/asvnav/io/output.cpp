@@ -29,12 +29,19 @@ void write_json(const std::string& path, const Json& j) {
 }
 
 std::string read_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f)
     throw FileError("cannot open '" + path + "'");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
+  // One read of the known size (a stringstream copy grows its buffer step by step: 5 % of
+  // `asvnav filter` on a 120 s recording went to reading the 3.8 MB index that way).
+  const std::streamoff size = f.tellg();
+  if (size < 0)
+    throw FileError("cannot read '" + path + "'");
+  std::string s(static_cast<std::size_t>(size), '\0');
+  f.seekg(0);
+  if (size > 0 && !f.read(s.data(), size))
+    throw FileError("cannot read '" + path + "'");
+  return s;
 }
 
 } // namespace asvnav::io
