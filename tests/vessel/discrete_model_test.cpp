@@ -42,8 +42,12 @@ ModelVector diff(const ModelVector& a, const ModelVector& b) {
 
 } // namespace
 
-TEST(DiscreteModel, JacobianMatchesCentralDifferences) {
-  const DiscreteModel model(falcon360t_defaults());
+class DiscreteModelJacobian : public ::testing::TestWithParam<bool> {};
+
+TEST_P(DiscreteModelJacobian, MatchesCentralDifferences) {
+  DiscreteModel::Options o;
+  o.midpoint_kinematics = GetParam(); // Euler step (eq. 5.6) or the midpoint rule
+  const DiscreteModel model(falcon360t_defaults(), o);
   core::RandomStream rng(20261213);
   const double h = 1e-6;
   for (int trial = 0; trial < 200; ++trial) {
@@ -66,6 +70,56 @@ TEST(DiscreteModel, JacobianMatchesCentralDifferences) {
       for (int j = 0; j < kModelDim; ++j)
         ASSERT_NEAR(F(i, j), Fn(i, j), tol) << "entry (" << i << "," << j << ") trial " << trial;
     }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EulerAndMidpoint, DiscreteModelJacobian, ::testing::Bool());
+
+namespace {
+
+// Attitude after one step of Ts at constant body rates, by RK4 with 2000 substeps (error
+// ~1e-20 rad here): the reference for the kinematic rows' order of accuracy.
+Vector3d attitude_reference(const Vector3d& eta0, const Vector3d& w, double Ts) {
+  auto f = [&](const Vector3d& e) -> Vector3d { return core::T_nb(e(0), e(1)) * w; };
+  Vector3d e = eta0;
+  const int n = 2000;
+  const double h = Ts / n;
+  for (int i = 0; i < n; ++i) {
+    const Vector3d k1 = f(e), k2 = f(e + 0.5 * h * k1), k3 = f(e + 0.5 * h * k2),
+                   k4 = f(e + h * k3);
+    e += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  return e;
+}
+
+} // namespace
+
+TEST(DiscreteModel, MidpointAttitudeStepIsSecondOrder) {
+  // Constant, correlated roll and pitch rates with yaw rate, 20 deg of roll and 10 deg of
+  // pitch: the Euler step's one-step attitude error is O(Ts^2) (halving Ts divides it by 4),
+  // the midpoint rule's O(Ts^3) (by 8). Ratios above 6 and below 5 separate the orders.
+  ModelVector x = ModelVector::Zero();
+  x(3) = deg2rad(20.0);
+  x(4) = deg2rad(10.0);
+  x(5) = 0.3;
+  x.segment<3>(9) = Vector3d(0.3, 0.25, 0.1);
+  const ThrusterInput u{0.0, 0.0};
+  for (bool midpoint : {false, true}) {
+    double err[2];
+    for (int k = 0; k < 2; ++k) {
+      DiscreteModel::Options o;
+      o.Ts_s = 0.02 / (1 << k);
+      o.midpoint_kinematics = midpoint;
+      o.wrap_heading = false;
+      const DiscreteModel m(falcon360t_defaults(), o);
+      const Vector3d ref = attitude_reference(x.segment<3>(3), x.segment<3>(9), o.Ts_s);
+      err[k] = (m.step(x, u).segment<3>(3) - ref).norm();
+    }
+    const double ratio = err[0] / err[1];
+    if (midpoint)
+      EXPECT_GT(ratio, 6.0) << "midpoint: " << err[0] << " -> " << err[1];
+    else
+      EXPECT_LT(ratio, 5.0) << "Euler: " << err[0] << " -> " << err[1];
   }
 }
 

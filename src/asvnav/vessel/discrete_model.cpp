@@ -29,6 +29,16 @@ Coeffs coeffs(const VesselParams& p, bool heave) {
   return c;
 }
 
+// T(phi, theta) (eta_dot_att = T omega) and its partial derivatives.
+void T_and_derivatives(double phi, double theta, Matrix3d& T, Matrix3d& dTf, Matrix3d& dTt) {
+  const double cf = std::cos(phi), sf = std::sin(phi);
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const double tt = st / ct, sec = 1.0 / ct;
+  T << 1, sf * tt, cf * tt, 0, cf, -sf, 0, sf * sec, cf * sec;
+  dTf << 0, cf * tt, -sf * tt, 0, -sf, -cf, 0, cf * sec, -sf * sec;
+  dTt << 0, sf * sec * sec, cf * sec * sec, 0, 0, 0, 0, sf * st * sec * sec, cf * st * sec * sec;
+}
+
 } // namespace
 
 DiscreteModel::DiscreteModel(const VesselParams& p, Options o) : p_(p), opt_(o) {}
@@ -64,18 +74,32 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
   const double cp = std::cos(psi), sp = std::sin(psi);
   if (!(std::abs(theta) < core::kMaxPitchForT))
     core::T_nb(phi, theta); // throws DomainError
-  const double tt = st / ct, sec = 1.0 / ct;
 
   Matrix3d R;
   R << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp, //
       ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,  //
       -st, sf * ct, cf * ct;
-  Matrix3d T;
-  T << 1, sf * tt, cf * tt, 0, cf, -sf, 0, sf * sec, cf * sec;
+  Matrix3d T, dTf, dTt;
+  T_and_derivatives(phi, theta, T, dTf, dTt);
+  // Attitude: with the midpoint rule, T is also taken at the step's midpoint attitude
+  // (phi, theta) + Ts/2 (T omega)_(phi, theta). T's change over the step is second order like
+  // nu_dot's, and in waves it does not average out: roll and pitch rates that are correlated
+  // (quartering seas) make the yaw of the start-of-step T drift by about Ts/2 p q (1 deg/h in
+  // the reference waves), which the gyro bias then absorbs.
+  Matrix3d Tm = T, dTfm = dTf, dTtm = dTt;
+  Eigen::Matrix2d dmid = Eigen::Matrix2d::Identity(); // d(phi_m, theta_m)/d(phi, theta)
+  if (h > 0.0) {
+    const Vector3d e0 = T * w0;
+    if (!(std::abs(theta + h * e0(1)) < core::kMaxPitchForT))
+      core::T_nb(phi, theta + h * e0(1)); // throws DomainError
+    T_and_derivatives(phi + h * e0(0), theta + h * e0(1), Tm, dTfm, dTtm);
+    dmid.col(0) += h * (dTf * w0).head<2>();
+    dmid.col(1) += h * (dTt * w0).head<2>();
+  }
 
   // Eq. 5.6 row 1: eta_k = eta + Ts J(eta) nu.
   x_next.segment<3>(0) = x.segment<3>(0) + Ts * (R * v);
-  x_next.segment<3>(3) = x.segment<3>(3) + Ts * (T * w);
+  x_next.segment<3>(3) = x.segment<3>(3) + Ts * (Tm * w);
   // Row 2: nu_k = nu + Ts nu_dot.
   x_next.segment<6>(6) = x.segment<6>(6) + Ts * x.segment<6>(12);
   // Row 3: nu_dot_k = G eta + D(nu) nu + b(alpha) f (eq. 5.8, 5.11), restoring -B*angle and
@@ -110,15 +134,14 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
   F.block<3, 1>(0, 5) = Ts * (dRp * v);
   F.block<3, 3>(0, 6) = Ts * R;
   F.block<3, 3>(0, 12) = (Ts * h) * R;
-  // d(T w)/d(phi, theta).
-  Matrix3d dTf, dTt;
-  dTf << 0, cf * tt, -sf * tt, 0, -sf, -cf, 0, cf * sec, -sf * sec;
-  dTt << 0, sf * sec * sec, cf * sec * sec, 0, 0, 0, 0, sf * st * sec * sec, cf * st * sec * sec;
+  // d(Tm w)/d(phi, theta), through the midpoint attitude; d/d omega also through it.
+  Eigen::Matrix<double, 3, 2> dTw;
+  dTw.col(0) = Ts * (dTfm * w);
+  dTw.col(1) = Ts * (dTtm * w);
   F.block<3, 3>(3, 3).setIdentity();
-  F.block<3, 1>(3, 3) += Ts * (dTf * w);
-  F.block<3, 1>(3, 4) += Ts * (dTt * w);
-  F.block<3, 3>(3, 9) = Ts * T;
-  F.block<3, 3>(3, 15) = (Ts * h) * T;
+  F.block<3, 2>(3, 3) += dTw * dmid;
+  F.block<3, 3>(3, 9) = Ts * Tm + h * dTw * T.topRows<2>();
+  F.block<3, 3>(3, 15) = (Ts * h) * Tm;
   F.block<6, 6>(6, 6).setIdentity();
   F.block<6, 6>(6, 12) = Ts * Matrix6d::Identity();
   F(12, 6) = -(c.dx + 2.0 * c.dxnl * uabs);
