@@ -19,6 +19,7 @@
 #include "asvnav/geo/local_ned.h"
 #include "asvnav/io/csv_writer.h"
 #include "asvnav/io/filter_config.h"
+#include "asvnav/io/numeric_table.h"
 #include "asvnav/io/output.h"
 #include "asvnav/io/recording.h"
 #include "asvnav/io/sensor_config.h"
@@ -42,28 +43,20 @@ struct Truth {
 };
 
 Truth read_truth(const std::string& path) {
-  std::ifstream in(path);
-  if (!in)
-    throw FileError("cannot open truth file " + path);
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("t_s,x_n_m,y_n_m,z_n_m,phi_rad,theta_rad,psi_rad", 0) != 0)
-    throw FileError(path + ": unexpected truth.csv header");
+  // Strict: a missing column, a non-numeric or non-finite cell, or a time that does not
+  // increase is a FileError naming the file and line (io::NumericTable).
+  const io::NumericTable tab = io::NumericTable::read(path);
+  static const char* cols[7] = {"t_s",     "x_n_m",     "y_n_m",  "z_n_m",
+                                "phi_rad", "theta_rad", "psi_rad"};
+  const std::vector<double>& t = tab.column(cols[0]);
+  io::check_time_column(tab, t, 0.0);
   Truth tr;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string cell;
-    double v[7];
-    int i = 0;
-    while (i < 7 && std::getline(ss, cell, ','))
-      v[i++] = std::stod(cell);
-    if (i < 7)
-      continue;
-    tr.t.push_back(v[0]);
-    Vector6d e;
-    for (int k = 0; k < 6; ++k)
-      e(k) = v[k + 1];
-    tr.eta.push_back(e);
+  tr.t = t;
+  tr.eta.resize(t.size());
+  for (int k = 0; k < 6; ++k) {
+    const std::vector<double>& c = tab.column(cols[k + 1]);
+    for (std::size_t r = 0; r < c.size(); ++r)
+      tr.eta[r](k) = c[r];
   }
   return tr;
 }
@@ -144,6 +137,16 @@ int run(const Options& o) {
       map[i] = 2;
   }
 
+  // Truth, when the recording is simulated; read first, so a bad truth file stops the run before
+  // any output is written.
+  Truth truth;
+  bool have_truth = false;
+  const io::Json& sim = rec.manifest().simulation;
+  if (sim.is_object() && sim.contains("truth_file") && sim["truth_file"].is_string()) {
+    truth = read_truth(rec.dir() + "/" + sim["truth_file"].get<std::string>());
+    have_truth = !truth.t.empty();
+  }
+
   io::make_dir(o.out);
   io::write_text(o.out + "/config.used.yaml",
                  "# asvnav filter on " + o.recording +
@@ -169,14 +172,6 @@ int run(const Options& o) {
     cols.push_back(n);
   io::CsvWriter csv(o.out + "/estimates.csv", cols);
 
-  // Truth, when the recording is simulated.
-  Truth truth;
-  bool have_truth = false;
-  const io::Json& sim = rec.manifest().simulation;
-  if (sim.is_object() && sim.contains("truth_file") && sim["truth_file"].is_string()) {
-    truth = read_truth(rec.dir() + "/" + sim["truth_file"].get<std::string>());
-    have_truth = !truth.t.empty();
-  }
   // The truth is in the simulation's {n}; the estimates are about the GNSS driver's reference
   // (the first fix unless a base station is configured): compare in the simulation's frame.
   std::optional<geo::LocalNed> sim_origin;

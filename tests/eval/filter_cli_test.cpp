@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <unistd.h>
@@ -80,6 +81,32 @@ TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
   const auto s2 = load(again + "/summary.json");
   for (const char* k : {"roll_error_p95_deg", "pitch_error_p95_deg", "horizontal_error_p95_m"})
     EXPECT_NEAR(s[k].get<double>(), s2[k].get<double>(), 1e-9 * s[k].get<double>()) << k;
+}
+
+TEST(FilterCli, CorruptTruthIsAClearErrorBeforeAnyOutput) {
+  // A copy of the simulated recording whose truth.csv has a non-numeric cell on line 3: exit 1
+  // with the file and line in the message, and no estimates written.
+  namespace fs = std::filesystem;
+  const std::string d = tmp("badtruth");
+  fs::create_directories(d);
+  fs::copy(disturbed_recording() + "/recording", d + "/recording", fs::copy_options::recursive);
+  {
+    std::ifstream in(disturbed_recording() + "/truth.csv");
+    std::ofstream outf(d + "/truth.csv");
+    std::string line;
+    for (int i = 1; std::getline(in, line) && i <= 10; ++i)
+      outf << (i == 3 ? "0.01,abc" + line.substr(line.find(',', line.find(',') + 1)) : line)
+           << "\n";
+  }
+  const std::string cmd =
+      kBin + " filter --recording " + d + "/recording --out " + d + "/o 2>" + d + "/err.txt";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 1);
+  std::ifstream ef(d + "/err.txt");
+  const std::string err((std::istreambuf_iterator<char>(ef)), std::istreambuf_iterator<char>());
+  EXPECT_NE(err.find("truth.csv:3"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(d + "/o/estimates.csv"));
 }
 
 TEST(FilterCli, BadInputExits) {

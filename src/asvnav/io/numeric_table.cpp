@@ -3,42 +3,40 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <string_view>
 
 #include "asvnav/core/error.h"
+#include "asvnav/io/output.h"
 
 namespace asvnav::io {
 
 namespace {
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool any_sep_char = line.find_first_of(",;\t") != std::string::npos;
-  auto flush = [&](bool keep_empty) {
-    // trim
-    const auto b = cur.find_first_not_of(" \r");
-    const auto e = cur.find_last_not_of(" \r");
-    std::string f = b == std::string::npos ? "" : cur.substr(b, e - b + 1);
+// Fields of one line as views into it (no copies: truth files have 10^5 lines).
+void split(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
+  const bool any_sep_char = line.find_first_of(",;\t") != std::string_view::npos;
+  std::size_t start = 0;
+  auto flush = [&](std::size_t end, bool keep_empty) {
+    std::string_view f = line.substr(start, end - start);
+    const auto b = f.find_first_not_of(" \r");
+    const auto e = f.find_last_not_of(" \r");
+    f = b == std::string_view::npos ? std::string_view{} : f.substr(b, e - b + 1);
     if (!f.empty() || keep_empty)
       out.push_back(f);
-    cur.clear();
+    start = end + 1;
   };
-  for (char ch : line) {
-    if (ch == ',' || ch == ';' || ch == '\t') {
-      flush(true);
-    } else if (ch == ' ' && !any_sep_char) {
-      flush(false);
-    } else {
-      cur += ch;
-    }
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    const char ch = line[k];
+    if (ch == ',' || ch == ';' || ch == '\t')
+      flush(k, true);
+    else if (ch == ' ' && !any_sep_char)
+      flush(k, false);
   }
-  flush(any_sep_char);
-  return out;
+  flush(line.size(), any_sep_char);
 }
 
-bool to_number(const std::string& s, double& v) {
+bool to_number(std::string_view s, double& v) {
   if (s.empty())
     return false;
   const char* b = s.data();
@@ -52,29 +50,27 @@ bool to_number(const std::string& s, double& v) {
 } // namespace
 
 NumericTable NumericTable::read(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f)
-    throw FileError("cannot open '" + path + "'");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse(ss.str(), path);
+  return parse(read_text(path), path);
 }
 
 NumericTable NumericTable::parse(const std::string& text, const std::string& name) {
   NumericTable t;
   t.file_ = name;
-  std::istringstream in(text);
-  std::string line;
   std::size_t lineno = 0;
   bool first = true;
-  while (std::getline(in, line)) {
+  std::vector<std::string_view> fields;
+  for (std::size_t pos = 0; pos < text.size();) {
+    const std::size_t nl = text.find('\n', pos);
+    const std::size_t end = nl == std::string::npos ? text.size() : nl;
+    std::string_view line(text.data() + pos, end - pos);
+    pos = end + 1;
     ++lineno;
     const auto hash = line.find('#');
-    if (hash != std::string::npos)
-      line.resize(hash);
-    if (line.find_first_not_of(" \t\r,;") == std::string::npos)
+    if (hash != std::string_view::npos)
+      line = line.substr(0, hash);
+    if (line.find_first_not_of(" \t\r,;") == std::string_view::npos)
       continue;
-    const auto fields = split(line);
+    split(line, fields);
     if (first) {
       first = false;
       bool numeric = true;
@@ -87,7 +83,7 @@ NumericTable NumericTable::parse(const std::string& text, const std::string& nam
           if (fields[i].empty())
             throw FileError(name + ":" + std::to_string(lineno) + ": header column " +
                             std::to_string(i + 1) + " has no name");
-          t.names_.push_back(fields[i]);
+          t.names_.emplace_back(fields[i]);
         }
         t.cols_.resize(t.names_.size());
         continue;
@@ -103,7 +99,7 @@ NumericTable NumericTable::parse(const std::string& text, const std::string& nam
       double v;
       if (!to_number(fields[i], v) || !std::isfinite(v))
         throw FileError(name + ":" + std::to_string(lineno) + ": column '" + t.names_[i] + "': '" +
-                        fields[i] + "' is not a finite number");
+                        std::string(fields[i]) + "' is not a finite number");
       t.cols_[i].push_back(v);
     }
     t.lines_.push_back(lineno);
