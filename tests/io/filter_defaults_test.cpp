@@ -43,8 +43,8 @@ std::vector<double> model_autocovariance(const filter::EkfOptions& o, int L) {
   auto cs = [&](int d) { return v * std::pow(phi, std::abs(d)); };
   std::vector<double> g(static_cast<std::size_t>(L + 1));
   for (int l = 0; l <= L; ++l)
-    g[static_cast<std::size_t>(l)] = A * A * cs(l) + A * B * cs(l + 1) + B * A * cs(l - 1) +
-                                     B * B * cs(l) + (l == 0 ? w : 0.0);
+    g[static_cast<std::size_t>(l)] =
+        A * A * cs(l) + A * B * cs(l + 1) + B * A * cs(l - 1) + B * B * cs(l) + (l == 0 ? w : 0.0);
   return g;
 }
 

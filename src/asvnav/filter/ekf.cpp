@@ -165,8 +165,9 @@ void P_times_Ht(const StateCov& P, const MeasJacobian<M>& H, const std::array<in
 // a = U(j,:), b = K(j,:) (K, W n x M column-major); two independent sums keep the dependency
 // chains short.
 template <int M>
-ASVNAV_ALWAYS_INLINE void joseph_column(double* __restrict pc, const double* __restrict K, const double* __restrict W,
-                   const double* a_in, const double* b_in, int j) {
+ASVNAV_ALWAYS_INLINE void joseph_column(double* __restrict pc, const double* __restrict K,
+                                        const double* __restrict W, const double* a_in,
+                                        const double* b_in, int j) {
   constexpr int n = kStateDim;
   double a[M], b[M];
   for (int k = 0; k < M; ++k) {
@@ -186,7 +187,8 @@ ASVNAV_ALWAYS_INLINE void joseph_column(double* __restrict pc, const double* __r
 // P - K U^T - W K^T (n x n column-major; K, U, W n x M): the lower triangle column by column,
 // each column mirrored into the upper triangle once it is done.
 template <int M>
-ASVNAV_SIMD_CLONES void joseph_update(double* P, const double* K, const double* U, const double* W) {
+ASVNAV_SIMD_CLONES void joseph_update(double* P, const double* K, const double* U,
+                                      const double* W) {
   constexpr int n = kStateDim;
   for (int j = 0; j < n; ++j) {
     double* pc = P + static_cast<std::ptrdiff_t>(j) * n;

@@ -34,10 +34,10 @@ struct InclinometerModel {
   /// tilts them as it tilts the real sensor (docs/deviations.md). false: thesis eq. 5.13,
   /// the attitude itself.
   bool specific_force = true;
-  bool colored = false;              ///< add the Gauss-Markov states (thesis eq. 5.15)
+  bool colored = false;               ///< add the Gauss-Markov states (thesis eq. 5.15)
   double colored_gain_now = 1.0;      ///< weight of the colored state at this step
   double colored_gain_previous = 0.0; ///< weight of the colored state one step earlier
-  Vector3d r_b_m = Vector3d::Zero(); ///< IMU (inclinometer) position from the CG, {b}
+  Vector3d r_b_m = Vector3d::Zero();  ///< IMU (inclinometer) position from the CG, {b}
   double g_m_s2 = 9.80665;
   /// Group delay of the sensor's internal low-pass [s] (specific-force row only): the angles
   /// are those of the specific force delay_s ago, its gravity part to first order,

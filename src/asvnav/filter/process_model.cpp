@@ -163,8 +163,8 @@ SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
 // Sums s(r) = sum_t v_t x_t(r), r0 <= r < n, in one pass (in the order of the terms), stored
 // into column i of Y (Y(r,i)) and/or row i of Y (Y(i,r)).
 template <int NT, bool kCol, bool kRow>
-ASVNAV_ALWAYS_INLINE void combine(double* __restrict Y, int i, const int* col, const double* val, const double* X,
-             int r0) {
+ASVNAV_ALWAYS_INLINE void combine(double* __restrict Y, int i, const int* col, const double* val,
+                                  const double* X, int r0) {
   constexpr int n = kStateDim;
   constexpr int m = NT > 0 ? NT : 1;
   const double* x[m] = {};

@@ -15,32 +15,32 @@ namespace asvnav::filter {
 /// the frame and unit.
 struct StateID {
   enum : int {
-    kPos = 0,        ///< eta(0..2): position of the CG in {n} [m]
-    kAtt = 3,        ///< eta(3..5): roll, pitch, yaw (ZYX Euler) [rad]
-    kRoll = 3,       ///< phi [rad]
-    kPitch = 4,      ///< theta [rad]
-    kYaw = 5,        ///< psi [rad], kept in (-pi, pi]
-    kVel = 6,        ///< nu(0..2): linear velocity in {b} [m/s]
-    kRate = 9,       ///< nu(3..5): angular velocity omega_b in {b} [rad/s]
-    kAcc = 12,       ///< nu_dot(0..2): d/dt of the body velocity [m/s^2]
-    kAngAcc = 15,    ///< nu_dot(3..5): angular acceleration [rad/s^2]
-    kGyroBias = 18,  ///< gyro bias in {b} [rad/s] (thesis eq. 5.19-5.21)
-    kAccelBias = 21, ///< accelerometer bias in {b} [m/s^2]
-    kInclRoll = 24,  ///< inclinometer colored noise on roll [rad] (thesis eq. 5.17)
-    kInclPitch = 25, ///< inclinometer colored noise on pitch [rad]
+    kPos = 0,         ///< eta(0..2): position of the CG in {n} [m]
+    kAtt = 3,         ///< eta(3..5): roll, pitch, yaw (ZYX Euler) [rad]
+    kRoll = 3,        ///< phi [rad]
+    kPitch = 4,       ///< theta [rad]
+    kYaw = 5,         ///< psi [rad], kept in (-pi, pi]
+    kVel = 6,         ///< nu(0..2): linear velocity in {b} [m/s]
+    kRate = 9,        ///< nu(3..5): angular velocity omega_b in {b} [rad/s]
+    kAcc = 12,        ///< nu_dot(0..2): d/dt of the body velocity [m/s^2]
+    kAngAcc = 15,     ///< nu_dot(3..5): angular acceleration [rad/s^2]
+    kGyroBias = 18,   ///< gyro bias in {b} [rad/s] (thesis eq. 5.19-5.21)
+    kAccelBias = 21,  ///< accelerometer bias in {b} [m/s^2]
+    kInclRoll = 24,   ///< inclinometer colored noise on roll [rad] (thesis eq. 5.17)
+    kInclPitch = 25,  ///< inclinometer colored noise on pitch [rad]
     kModelError = 26, ///< nu_dot model error (6): linear [m/s^2], then angular [rad/s^2], {b}
     kLinModelError = 26,
     kAngModelError = 29,
-    kHeaveRef = 32,   ///< CG down position in {n} at the equilibrium draught [m]
+    kHeaveRef = 32,      ///< CG down position in {n} at the equilibrium draught [m]
     kInclRollPrev = 33,  ///< the roll colored state one step earlier [rad] (exact block noise)
     kInclPitchPrev = 34, ///< the pitch colored state one step earlier [rad]
   };
 };
 
 inline constexpr int kEtaDim = 6;
-inline constexpr int kModelStates = 18;  ///< [eta, nu, nu_dot], the vessel model (eq. 5.3)
-inline constexpr int kBiasStates = 6;    ///< gyro + accelerometer bias (eq. 5.19)
-inline constexpr int kColoredStates = 2; ///< inclinometer roll, pitch (eq. 5.14)
+inline constexpr int kModelStates = 18;     ///< [eta, nu, nu_dot], the vessel model (eq. 5.3)
+inline constexpr int kBiasStates = 6;       ///< gyro + accelerometer bias (eq. 5.19)
+inline constexpr int kColoredStates = 2;    ///< inclinometer roll, pitch (eq. 5.14)
 inline constexpr int kModelErrorStates = 6; ///< Gauss-Markov error of the model's nu_dot
 inline constexpr int kHeaveRefStates = 1;   ///< heave equilibrium
 /// The colored states delayed by one step: the inclinometer's block-mean noise is ARMA(1,1),

@@ -94,7 +94,8 @@ FilterConfig filter_defaults_from_sensors(const Stim300Config& stim300, const Gn
   } else {
     // No low pass to speak of: the block means are white.
     o.inclinometer_colored = false;
-    o.inclinometer_noise_rad = s_raw * std::sqrt((var_eta + c_s * c_s * var_xi / (1.0 - an * an)) / g2);
+    o.inclinometer_noise_rad =
+        s_raw * std::sqrt((var_eta + c_s * c_s * var_xi / (1.0 - an * an)) / g2);
   }
   // GNSS: per-fix table (when an epoch has no GST), heading, velocity, lever arms.
   const sensors::GnssModelOptions& g = gnss.emulator.model;
@@ -139,8 +140,8 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
           p->get_double_in("gyro_bias_rw_rad_s_per_sqrt_s", 0, 1, o.gyro_bias_rw_rad_s_per_sqrt_s);
       o.accel_bias_rw_m_s2_per_sqrt_s =
           p->get_double_in("accel_bias_rw_m_s2_per_sqrt_s", 0, 1, o.accel_bias_rw_m_s2_per_sqrt_s);
-      o.heave_reference_rw_m_per_sqrt_s = p->get_double_in(
-          "heave_reference_rw_m_per_sqrt_s", 0, 1, o.heave_reference_rw_m_per_sqrt_s);
+      o.heave_reference_rw_m_per_sqrt_s = p->get_double_in("heave_reference_rw_m_per_sqrt_s", 0, 1,
+                                                           o.heave_reference_rw_m_per_sqrt_s);
       p->finish();
     }
     if (auto q = e->get_map_optional("model_error")) {
