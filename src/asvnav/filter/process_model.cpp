@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/simd.h"
@@ -69,24 +70,32 @@ StateCov full_F(const vessel::ModelJacobian& Fm, const Eigen::Matrix<double, kAu
 
 } // namespace
 
-void ProcessModel::step(const StateVector& x, const vessel::ThrusterInput& u, StateVector& x_next,
-                        StateCov* F) const {
+void ProcessModel::propagate(const StateVector& x, const vessel::ThrusterInput& u,
+                             StateVector& x_next, vessel::ModelJacobian* Fm) const {
   const double zr = x(S::kHeaveRef);
   vessel::ModelVector xm = x.head<kModelStates>();
   xm(2) -= zr; // the heave restoring acts on the displacement from the equilibrium
   vessel::ModelVector xm_next;
-  if (F) {
-    vessel::ModelJacobian Fm;
-    model_.step_with_jacobian(xm, u, xm_next, Fm);
-    *F = full_F(Fm, aux_);
-  } else {
+  if (Fm)
+    model_.step_with_jacobian(xm, u, xm_next, *Fm);
+  else
     xm_next = model_.step(xm, u);
-  }
   xm_next(2) += zr;
   x_next.head<kModelStates>() = xm_next;
   x_next.segment<6>(S::kAcc) += x.segment<6>(S::kModelError);
   x_next.tail<kAuxStates>() = aux_.cwiseProduct(x.tail<kAuxStates>());
   x_next.segment<kColoredLagStates>(S::kInclRollPrev) = x.segment<kColoredStates>(S::kInclRoll);
+}
+
+void ProcessModel::step(const StateVector& x, const vessel::ThrusterInput& u, StateVector& x_next,
+                        StateCov* F) const {
+  if (F) {
+    vessel::ModelJacobian Fm;
+    propagate(x, u, x_next, &Fm);
+    *F = full_F(Fm, aux_);
+  } else {
+    propagate(x, u, x_next, nullptr);
+  }
 }
 
 namespace {
@@ -186,6 +195,15 @@ ASVNAV_ALWAYS_INLINE void combine(double* __restrict Y, int i, const int* col, c
   }
 }
 
+// combine<NT> for a row of nt terms: one instantiation per count, so that each inner loop has a
+// fixed trip count (inlined, so compiled for the caller's target).
+template <bool kCol, bool kRow, int... NT>
+ASVNAV_ALWAYS_INLINE void combine_n(int nt, double* __restrict Y, int i, const int* col,
+                                    const double* val, const double* X, int r0,
+                                    std::integer_sequence<int, NT...>) {
+  (void)((nt == NT && (combine<NT, kCol, kRow>(Y, i, col, val, X, r0), true)) || ...);
+}
+
 // Products with F by contiguous column operations on X: Y_i(r) = sum_c F(i,c) X(r,c), i.e.
 // (X F^T)(r,i), for r >= r0(i) with r0 = 0 or, for the lower triangle, r0 = i. Stored as
 // column i (Y = X F^T) and/or row i (Y = (X F^T)^T) of Y.
@@ -198,41 +216,8 @@ ASVNAV_SIMD_CLONES void times_Ft(const SparseRows& F, const StateCov& X, StateCo
     const int* c = F.col[i].data();
     const double* v = F.val[i].data();
     const double* x = X.data();
-    switch (F.n[i]) {
-    case 0:
-      combine<0, kCol, kRow>(y, i, c, v, x, r0);
-      break;
-    case 1:
-      combine<1, kCol, kRow>(y, i, c, v, x, r0);
-      break;
-    case 2:
-      combine<2, kCol, kRow>(y, i, c, v, x, r0);
-      break;
-    case 3:
-      combine<3, kCol, kRow>(y, i, c, v, x, r0);
-      break;
-    case 4:
-      combine<4, kCol, kRow>(y, i, c, v, x, r0);
-      break;
-    case 5:
-      combine<5, kCol, kRow>(y, i, c, v, x, r0);
-      break;
-    case 6:
-      combine<6, kCol, kRow>(y, i, c, v, x, r0);
-      break;
-    case 7:
-      combine<7, kCol, kRow>(y, i, c, v, x, r0);
-      break;
-    case 8:
-      combine<8, kCol, kRow>(y, i, c, v, x, r0);
-      break;
-    case 9:
-      combine<9, kCol, kRow>(y, i, c, v, x, r0);
-      break;
-    default:
-      combine<kMaxRowTerms, kCol, kRow>(y, i, c, v, x, r0);
-      break;
-    }
+    combine_n<kCol, kRow>(F.n[i], y, i, c, v, x, r0,
+                          std::make_integer_sequence<int, kMaxRowTerms + 1>{});
   }
 }
 
@@ -255,21 +240,11 @@ bool ProcessModel::check_structure() const {
 }
 
 void ProcessModel::predict(StateVector& x, StateCov& P, const vessel::ThrusterInput& u) const {
-  constexpr int M = kModelStates;
-  const double zr = x(S::kHeaveRef);
-  vessel::ModelVector xm = x.head<M>();
-  xm(2) -= zr;
-  vessel::ModelVector xm_next;
+  StateVector x_next;
   vessel::ModelJacobian Fm;
-  model_.step_with_jacobian(xm, u, xm_next, Fm);
-  xm_next(2) += zr;
-  const Eigen::Matrix<double, 6, 1> e = x.segment<6>(S::kModelError);
-  x.head<M>() = xm_next;
-  x.segment<6>(S::kAcc) += e;
+  propagate(x, u, x_next, &Fm);
+  x = x_next;
   x(S::kYaw) = core::wrap_angle(x(S::kYaw));
-  const Eigen::Matrix<double, kColoredStates, 1> s = x.segment<kColoredStates>(S::kInclRoll);
-  x.tail<kAuxStates>() = aux_.cwiseProduct(x.tail<kAuxStates>());
-  x.segment<kColoredLagStates>(S::kInclRollPrev) = s;
 
   if (!structured_) {
     const StateCov F = full_F(Fm, aux_);

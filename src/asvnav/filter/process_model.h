@@ -39,6 +39,9 @@ public:
   bool structured() const { return structured_; }
 
 private:
+  /// x_next = f(x, u) (x_next must not be x); with Fm, also the vessel block's Jacobian.
+  void propagate(const StateVector& x, const vessel::ThrusterInput& u, StateVector& x_next,
+                 vessel::ModelJacobian* Fm) const;
   bool check_structure() const;
   vessel::DiscreteModel model_;
   bool structured_ = false;
