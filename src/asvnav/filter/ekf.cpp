@@ -138,34 +138,122 @@ int Ekf::find_epoch(TimeNs t) const {
 
 namespace {
 
-// The columns of H with a nonzero entry (most measurement rows observe only a few states).
-template <int M> int nonzero_columns(const MeasJacobian<M>& H, std::array<int, kStateDim>& nz) {
-  int n = 0;
+// The nonzero entries of H row by row (most measurement rows observe only a few states).
+template <int M> struct SparseH {
+  std::array<int, M> n{};
+  std::array<std::array<int, kStateDim>, M> col;
+  std::array<std::array<double, kStateDim>, M> val;
+};
+
+template <int M> void sparse_rows(const MeasJacobian<M>& H, SparseH<M>& h) {
   for (int c = 0; c < kStateDim; ++c)
-    if (!H.col(c).isZero(0.0))
-      nz[static_cast<std::size_t>(n++)] = c;
-  return n;
+    for (int r = 0; r < M; ++r)
+      if (H(r, c) != 0.0) {
+        const auto k = static_cast<std::size_t>(h.n[static_cast<std::size_t>(r)]++);
+        h.col[static_cast<std::size_t>(r)][k] = c;
+        h.val[static_cast<std::size_t>(r)][k] = H(r, c);
+      }
 }
 
-// U = P H^T over the nonzero entries of H, by contiguous column operations (P symmetric):
+// U = P H^T (n x M, column-major) by contiguous column operations (P symmetric):
 // U.col(r) = sum_c H(r,c) P.col(c).
 template <int M>
-void P_times_Ht(const StateCov& P, const MeasJacobian<M>& H, const std::array<int, kStateDim>& nz,
-                int nnz, Eigen::Matrix<double, kStateDim, M>& U) {
-  U.setZero();
-  for (int t = 0; t < nnz; ++t) {
-    const int c = nz[static_cast<std::size_t>(t)];
-    for (int r = 0; r < M; ++r)
-      if (H(r, c) != 0.0)
-        U.col(r) += H(r, c) * P.col(c);
+ASVNAV_SIMD_CLONES void P_times_Ht(const double* __restrict P, const SparseH<M>& h,
+                                   double* __restrict U) {
+  constexpr int n = kStateDim;
+  for (int r = 0; r < M; ++r) {
+    double* __restrict u = U + static_cast<std::ptrdiff_t>(r) * n;
+    const auto rr = static_cast<std::size_t>(r);
+    for (int i = 0; i < n; ++i)
+      u[i] = 0.0;
+    for (int t = 0; t < h.n[rr]; ++t) {
+      const double v = h.val[rr][static_cast<std::size_t>(t)];
+      const double* __restrict p = P + static_cast<std::ptrdiff_t>(h.col[rr][static_cast<std::size_t>(t)]) * n;
+      for (int i = 0; i < n; ++i)
+        u[i] += v * p[i];
+    }
   }
 }
 
-// Column j of the Joseph update's lower triangle: pc(i) -= K(i,:) a + W(i,:) b for i >= j,
-// a = U(j,:), b = K(j,:) (K, W n x M column-major); two independent sums keep the dependency
-// chains short.
+// From U = P H^T, S = L L^T and the innovation y: the gain K = U S^-1 (column substitutions
+// Z L^T = U, then K L = Z; thesis eq. 4.15), W = U - K S, dx = K y (eq. 4.16), and the check
+// that the new diagonal P_ii - K(i,:) U(i,:)^T - W(i,:) K(i,:)^T stays positive and finite
+// wherever P_ii is not zero (a state frozen with zero covariance stays so). All n x M
+// column-major; L and S are M x M column-major. Returns false when the check fails.
+// From U = P H^T, S = L L^T and the innovation y: the gain K = U S^-1 (column substitutions
+// Z L^T = U, then K L = Z; thesis eq. 4.15), W = U - K S, dx = K y (eq. 4.16), and the check
+// that the new diagonal P_ii - K(i,:) U(i,:)^T - W(i,:) K(i,:)^T stays positive and finite
+// wherever P_ii is not zero (a state frozen with zero covariance stays so). All n x M
+// column-major; L and S are M x M column-major. Returns false when the check fails.
 template <int M>
-ASVNAV_ALWAYS_INLINE void joseph_column(double* __restrict pc, const double* __restrict K,
+ASVNAV_SIMD_CLONES bool gain(const double* __restrict P, const double* __restrict U,
+                             const double* L, const double* Sm, const double* y,
+                             double* __restrict K, double* __restrict W, double* __restrict dx) {
+  constexpr int n = kStateDim;
+  for (int j = 0; j < M; ++j) {
+    double* __restrict kj = K + j * n;
+    const double* __restrict uj = U + j * n;
+    for (int i = 0; i < n; ++i)
+      kj[i] = uj[i];
+    for (int k = 0; k < j; ++k) {
+      const double l = L[k * M + j];
+      const double* __restrict kk = K + k * n;
+      for (int i = 0; i < n; ++i)
+        kj[i] -= l * kk[i];
+    }
+    const double inv = 1.0 / L[j * M + j];
+    for (int i = 0; i < n; ++i)
+      kj[i] *= inv;
+  }
+  for (int j = M - 1; j >= 0; --j) {
+    double* __restrict kj = K + j * n;
+    for (int k = j + 1; k < M; ++k) {
+      const double l = L[j * M + k];
+      const double* __restrict kk = K + k * n;
+      for (int i = 0; i < n; ++i)
+        kj[i] -= l * kk[i];
+    }
+    const double inv = 1.0 / L[j * M + j];
+    for (int i = 0; i < n; ++i)
+      kj[i] *= inv;
+  }
+  double d[n];
+  for (int i = 0; i < n; ++i) {
+    dx[i] = 0.0;
+    d[i] = P[i * (n + 1)];
+  }
+  for (int j = 0; j < M; ++j) {
+    double* __restrict wj = W + j * n;
+    const double* __restrict uj = U + j * n;
+    const double* __restrict kj = K + j * n;
+    for (int i = 0; i < n; ++i)
+      wj[i] = uj[i];
+    for (int k = 0; k < M; ++k) {
+      const double s = Sm[j * M + k];
+      const double* __restrict kk = K + k * n;
+      for (int i = 0; i < n; ++i)
+        wj[i] -= s * kk[i];
+    }
+    const double yj = y[j];
+    for (int i = 0; i < n; ++i) {
+      dx[i] += kj[i] * yj;
+      d[i] -= kj[i] * (uj[i] + wj[i]);
+    }
+  }
+  bool ok = true;
+  for (int i = 0; i < n; ++i) {
+    const double p = P[i * (n + 1)];
+    // (x - x == 0) is false for NaN and +-inf.
+    ok &= ((p == 0.0) | ((d[i] > 0.0) & (d[i] - d[i] == 0.0))) & (dx[i] - dx[i] == 0.0);
+  }
+  return ok;
+}
+
+// Column j of the Joseph update's lower triangle: out(i) = in(i) - K(i,:) a - W(i,:) b for
+// i >= j, a = U(j,:), b = K(j,:) (K, W n x M column-major); two independent sums keep the
+// dependency chains short. out may be in.
+template <int M>
+ASVNAV_ALWAYS_INLINE void joseph_column(double* out, const double* in, const double* __restrict K,
                                         const double* __restrict W, const double* a_in,
                                         const double* b_in, int j) {
   constexpr int n = kStateDim;
@@ -180,39 +268,42 @@ ASVNAV_ALWAYS_INLINE void joseph_column(double* __restrict pc, const double* __r
       s0 += K[k * n + i] * a[k];
       s1 += W[k * n + i] * b[k];
     }
-    pc[i] -= s0 + s1;
+    out[i] = in[i] - (s0 + s1);
   }
 }
 
-// P - K U^T - W K^T (n x n column-major; K, U, W n x M): the lower triangle column by column,
-// each column mirrored into the upper triangle once it is done.
+// P_out = P - K U^T - W K^T (n x n column-major; K, U, W n x M; P_out may be P): the lower
+// triangle column by column, each column mirrored into the upper triangle once it is done
+// (the mirror writes only above the diagonal of columns not yet read).
 template <int M>
-ASVNAV_SIMD_CLONES void joseph_update(double* P, const double* K, const double* U,
-                                      const double* W) {
+ASVNAV_SIMD_CLONES void joseph_update(double* P_out, const double* P, const double* K,
+                                      const double* U, const double* W) {
   constexpr int n = kStateDim;
   for (int j = 0; j < n; ++j) {
-    double* pc = P + static_cast<std::ptrdiff_t>(j) * n;
-    joseph_column<M>(pc, K, W, U + j, K + j, j);
+    double* pc = P_out + static_cast<std::ptrdiff_t>(j) * n;
+    joseph_column<M>(pc, P + static_cast<std::ptrdiff_t>(j) * n, K, W, U + j, K + j, j);
     for (int i = j + 1; i < n; ++i)
-      P[static_cast<std::ptrdiff_t>(i) * n + j] = pc[i];
+      P_out[static_cast<std::ptrdiff_t>(i) * n + j] = pc[i];
   }
 }
 } // namespace
 
 template <int M>
-Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobian<M>& H,
-                                  const Eigen::Matrix<double, M, M>& R, double gate, bool force,
-                                  double& nis) {
+Ekf::UpdateResult Ekf::try_update(const StateCov& P, const Eigen::Matrix<double, M, 1>& y,
+                                  const MeasJacobian<M>& H, const Eigen::Matrix<double, M, M>& R,
+                                  double gate, bool force, double& nis) {
   constexpr int n = kStateDim;
   using MatNM = Eigen::Matrix<double, n, M>;
-  std::array<int, n> nz;
-  const int nnz = nonzero_columns<M>(H, nz);
+  SparseH<M> h;
+  sparse_rows<M>(H, h);
   MatNM U;
-  P_times_Ht<M>(P_, H, nz, nnz, U);
+  P_times_Ht<M>(P.data(), h, U.data());
   Eigen::Matrix<double, M, M> Sm = R; // thesis eq. 4.14: S = H U + R
-  for (int t = 0; t < nnz; ++t) {
-    const int c = nz[static_cast<std::size_t>(t)];
-    Sm.noalias() += H.col(c) * U.row(c);
+  for (int r = 0; r < M; ++r) {
+    const auto rr = static_cast<std::size_t>(r);
+    for (int t = 0; t < h.n[rr]; ++t)
+      Sm.row(r) += h.val[rr][static_cast<std::size_t>(t)] *
+                   U.row(h.col[rr][static_cast<std::size_t>(t)]);
   }
   Eigen::LLT<Eigen::Matrix<double, M, M>> llt(Sm);
   if (llt.info() != Eigen::Success)
@@ -222,56 +313,34 @@ Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const Me
     return UpdateResult::kNumerical;
   if (!force && nis > gate)
     return UpdateResult::kGated;
-  // K = U S^-1 (eq. 4.15) from S = L L^T by column substitutions: Z L^T = U, then K L = Z.
-  const Eigen::Matrix<double, M, M> L = llt.matrixL();
-  MatNM K;
-  for (int j = 0; j < M; ++j) {
-    K.col(j) = U.col(j);
-    for (int k = 0; k < j; ++k)
-      K.col(j) -= L(j, k) * K.col(k);
-    K.col(j) /= L(j, j);
-  }
-  for (int j = M - 1; j >= 0; --j) {
-    for (int k = j + 1; k < M; ++k)
-      K.col(j) -= L(k, j) * K.col(k);
-    K.col(j) /= L(j, j);
-  }
   // Joseph form (I-KH) P (I-KH)^T + K R K^T (thesis eq. 4.17 in its stable form), evaluated
   // without forming I-KH: it equals P - K U^T - (U - K S) K^T for any gain K
   // (docs/filter.md). The result is symmetric, so only the lower triangle is computed:
-  // P - K U^T - W K^T with W = U - K S.
-  MatNM W = U;
-  for (int k = 0; k < M; ++k)
-    for (int j = 0; j < M; ++j)
-      W.col(j) -= Sm(k, j) * K.col(k);
-  const StateVector dx = K * y; // eq. 4.16
-  // Check the new diagonal before touching P_, so a failed update leaves P_ and x_ as they
-  // were without copying P.
-  for (int i = 0; i < n; ++i) {
-    if (P_(i, i) == 0.0)
-      continue; // a state frozen with zero covariance (colored states off, a zero sigma) stays so
-    const double d = P_(i, i) - K.row(i).dot(U.row(i)) - W.row(i).dot(K.row(i));
-    if (!(d > 0.0) || !std::isfinite(d) || !std::isfinite(dx(i))) {
-      ++counters_.covariance_repairs;
-      return UpdateResult::kNumerical;
-    }
-  }
-  if (!dx.allFinite()) {
+  // P - K U^T - W K^T with W = U - K S. The new diagonal is checked before P_ is written, so
+  // a failed update leaves P_ and x_ as they were.
+  const Eigen::Matrix<double, M, M> L = llt.matrixL();
+  MatNM K, W;
+  StateVector dx;
+  if (!gain<M>(P.data(), U.data(), L.data(), Sm.data(), y.data(), K.data(), W.data(),
+               dx.data())) {
     ++counters_.covariance_repairs;
     return UpdateResult::kNumerical;
   }
-  joseph_update<M>(P_.data(), K.data(), U.data(), W.data());
+  joseph_update<M>(P_.data(), P.data(), K.data(), U.data(), W.data());
   x_ += dx;
   x_(S::kYaw) = core::wrap_angle(x_(S::kYaw));
   return UpdateResult::kAccepted;
 }
 
 template <int M, class Inflate>
-Status Ekf::gated_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobian<M>& H,
-                         const Eigen::Matrix<double, M, M>& R, double gate, ChannelCounters& cnt,
-                         ChannelState& ch, bool first, double& nis_out, Inflate inflate) {
+Status Ekf::gated_update(const StateCov& P_src, const Eigen::Matrix<double, M, 1>& y,
+                         const MeasJacobian<M>& H, const Eigen::Matrix<double, M, M>& R,
+                         double gate, ChannelCounters& cnt, ChannelState& ch, bool first,
+                         double& nis_out, Inflate inflate) {
   double nis = kNaN;
-  UpdateResult r = try_update<M>(y, H, R, gate, false, nis);
+  UpdateResult r = try_update<M>(P_src, y, H, R, gate, false, nis);
+  if (r != UpdateResult::kAccepted && &P_src != &P_)
+    P_ = P_src; // not applied: the prior stands
   if (r == UpdateResult::kNumerical) {
     if (first)
       ++cnt.rejected_invalid;
@@ -290,7 +359,7 @@ Status Ekf::gated_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobia
     // the likelier culprit. Widen the observed states by the innovation and accept.
     const StateCov P_before = P_;
     inflate(y);
-    r = try_update<M>(y, H, R, gate, true, nis);
+    r = try_update<M>(P_, y, H, R, gate, true, nis);
     if (r != UpdateResult::kAccepted) {
       P_ = P_before;
       ++cnt.rejected_invalid;
@@ -308,7 +377,7 @@ Status Ekf::gated_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobia
   return Status::kApplied;
 }
 
-Status Ekf::apply_imu(const ImuMeasurement& m, bool first) {
+Status Ekf::apply_imu(const ImuMeasurement& m, bool first, const StateCov& P_src) {
   MeasJacobian<6> H;
   Eigen::Matrix<double, 6, 1> z;
   z << m.gyro_rad_s, m.accel_m_s2;
@@ -318,7 +387,7 @@ Status Ekf::apply_imu(const ImuMeasurement& m, bool first) {
   r.head<3>().setConstant(opt_.gyro_noise_rad_s * opt_.gyro_noise_rad_s);
   r.tail<3>().setConstant(opt_.accel_noise_m_s2 * opt_.accel_noise_m_s2);
   const Eigen::Matrix<double, 6, 6> R = r.asDiagonal();
-  return gated_update<6>(y, H, R, gate_imu_, counters_.imu, ch_imu_, first, nis_.nis_imu,
+  return gated_update<6>(P_src, y, H, R, gate_imu_, counters_.imu, ch_imu_, first, nis_.nis_imu,
                          [this](const Eigen::Matrix<double, 6, 1>& yy) {
                            for (int i = 0; i < 3; ++i) {
                              P_(S::kRate + i, S::kRate + i) += yy(i) * yy(i);
@@ -333,7 +402,7 @@ Status Ekf::apply_incl(const InclinometerMeasurement& m, bool first) {
   Vector2d y(core::wrap_angle(m.roll_rad - h(0)), m.pitch_rad - h(1));
   const double s2 = opt_.inclinometer_noise_rad * opt_.inclinometer_noise_rad;
   const Eigen::Matrix2d R = Eigen::Vector2d::Constant(s2).asDiagonal();
-  return gated_update<2>(y, H, R, gate_incl_, counters_.inclinometer, ch_incl_, first,
+  return gated_update<2>(P_, y, H, R, gate_incl_, counters_.inclinometer, ch_incl_, first,
                          nis_.nis_inclinometer, [this](const Vector2d& yy) {
                            P_(S::kRoll, S::kRoll) += yy(0) * yy(0);
                            P_(S::kPitch, S::kPitch) += yy(1) * yy(1);
@@ -363,7 +432,7 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
     const Eigen::Matrix3d R = sig.array().square().matrix().asDiagonal();
     MeasJacobian<3> H;
     const Vector3d y = m.p_n_m - h_gnss_position(x_, opt_.gnss_lever_arm_b_m, &H);
-    const Status s = gated_update<3>(y, H, R, gate_pos_, counters_.gnss_position, ch_pos_, first,
+    const Status s = gated_update<3>(P_, y, H, R, gate_pos_, counters_.gnss_position, ch_pos_, first,
                                      nis_.nis_gnss_position, [this](const Vector3d& yy) {
                                        for (int i = 0; i < 3; ++i)
                                          P_(S::kPos + i, S::kPos + i) += yy(i) * yy(i);
@@ -384,7 +453,7 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
     y(0) = core::wrap_angle(m.heading_rad - h_gnss_heading(x_, &H));
     R(0) = sh * sh;
     merge(gated_update<1>(
-        y, H, R, gate_head_, counters_.gnss_heading, ch_head_, first, nis_.nis_gnss_heading,
+        P_, y, H, R, gate_head_, counters_.gnss_heading, ch_head_, first, nis_.nis_gnss_heading,
         [this](const Eigen::Matrix<double, 1, 1>& yy) { P_(S::kYaw, S::kYaw) += yy(0) * yy(0); }));
   }
   if (m.has_velocity) {
@@ -394,7 +463,7 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
                           ? m.sigma_velocity_m_s
                           : opt_.gnss_velocity_noise_m_s;
     const Eigen::Matrix2d R = Eigen::Vector2d::Constant(sv * sv).asDiagonal();
-    merge(gated_update<2>(y, H, R, gate_vel_, counters_.gnss_velocity, ch_vel_, first,
+    merge(gated_update<2>(P_, y, H, R, gate_vel_, counters_.gnss_velocity, ch_vel_, first,
                           nis_.nis_gnss_velocity, [this](const Vector2d& yy) {
                             const double v2 = yy.squaredNorm();
                             for (int i = 0; i < 3; ++i)
@@ -430,23 +499,25 @@ Status Ekf::process(const ImuMeasurement& m) {
     ++counters_.imu_gaps;
   const auto max_steps = static_cast<long long>(opt_.max_prediction_gap_s / opt_.Ts_s);
   nsteps = std::clamp(nsteps, 1LL, std::max(1LL, max_steps));
-  for (long long k = 0; k < nsteps; ++k)
+  // The last step predicts straight into the new epoch's prior, and the IMU update reads it
+  // from there: the prior is kept for late measurements without a copy.
+  Epoch& e = push_epoch();
+  for (long long k = 0; k + 1 < nsteps; ++k)
     predict_step(u_);
+  model_.predict(x_, P_, u_, e.P_prior);
   counters_.predict_steps += static_cast<std::uint64_t>(nsteps);
   t_ = m.t_ns;
   nis_.nis_imu = nis_.nis_inclinometer = nis_.nis_gnss_position = nis_.nis_gnss_heading =
       nis_.nis_gnss_velocity = kNaN;
-  Epoch& e = push_epoch();
   e.t = t_;
   e.x_prior = x_;
-  e.P_prior = P_;
   e.u = u_;
   e.nsteps = static_cast<int>(nsteps);
   e.has_imu = true;
   e.imu = m;
   e.has_incl = false;
   e.n_gnss = 0;
-  const Status s = apply_imu(m, true);
+  const Status s = apply_imu(m, true, e.P_prior);
   apply_due_pending();
   update_mode(ns_to_s(dt));
   last_imu_ = m;
@@ -595,22 +666,25 @@ void Ekf::replay_from(int i) {
   // re-applied silently (no counters) on the way back to the present.
   ++counters_.replays;
   const bool late_is_incl = late_kind_incl_;
-  Epoch& e0 = epoch(i);
-  x_ = e0.x_prior;
-  P_ = e0.P_prior;
+  x_ = epoch(i).x_prior;
   const Estimate nis_keep = nis_;
   last_late_status_ = Status::kRejectedInvalid;
   for (int j = i; j < static_cast<int>(size_); ++j) {
     Epoch& e = epoch(j);
     if (j > i) {
-      for (int k = 0; k < e.nsteps; ++k)
+      for (int k = 0; k + 1 < e.nsteps; ++k)
         predict_step(e.u);
+      if (e.nsteps > 0)
+        model_.predict(x_, P_, e.u, e.P_prior);
+      else
+        e.P_prior = P_;
       e.x_prior = x_;
-      e.P_prior = P_;
     }
     const bool here = j == i;
     if (e.has_imu)
-      apply_imu(e.imu, false);
+      apply_imu(e.imu, false, e.P_prior);
+    else
+      P_ = e.P_prior;
     if (e.has_incl) {
       const bool first = here && late_is_incl;
       const Status s = apply_incl(e.incl, first);

@@ -81,16 +81,22 @@ private:
   };
   enum class UpdateResult { kAccepted, kGated, kNumerical };
 
+  // One update from the covariance P (P_ itself, or the epoch's prior in the buffer) into P_
+  // and x_; when it is not accepted, P_ and x_ are untouched.
   template <int M>
-  UpdateResult try_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobian<M>& H,
-                          const Eigen::Matrix<double, M, M>& R, double gate, bool force,
-                          double& nis);
+  UpdateResult try_update(const StateCov& P, const Eigen::Matrix<double, M, 1>& y,
+                          const MeasJacobian<M>& H, const Eigen::Matrix<double, M, M>& R,
+                          double gate, bool force, double& nis);
+  // Gate, count and, after too many rejections, re-acquire. P_src as in try_update; P_ holds
+  // the result either way.
   template <int M, class Inflate>
-  Status gated_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobian<M>& H,
-                      const Eigen::Matrix<double, M, M>& R, double gate, ChannelCounters& cnt,
-                      ChannelState& ch, bool first, double& nis_out, Inflate inflate);
+  Status gated_update(const StateCov& P_src, const Eigen::Matrix<double, M, 1>& y,
+                      const MeasJacobian<M>& H, const Eigen::Matrix<double, M, M>& R,
+                      double gate, ChannelCounters& cnt, ChannelState& ch, bool first,
+                      double& nis_out, Inflate inflate);
 
-  Status apply_imu(const ImuMeasurement& m, bool first);
+  // The IMU update from the epoch's prior P_src (which P_ need not hold yet).
+  Status apply_imu(const ImuMeasurement& m, bool first, const StateCov& P_src);
   Status apply_incl(const InclinometerMeasurement& m, bool first);
   Status apply_gnss(const GnssMeasurement& m, bool first);
   Status route_incl(const InclinometerMeasurement& m);

@@ -239,7 +239,8 @@ bool ProcessModel::check_structure() const {
   return E.isZero(0.0) && F.allFinite();
 }
 
-void ProcessModel::predict(StateVector& x, StateCov& P, const vessel::ThrusterInput& u) const {
+void ProcessModel::predict(StateVector& x, const StateCov& P, const vessel::ThrusterInput& u,
+                           StateCov& P_out) const {
   StateVector x_next;
   vessel::ModelJacobian Fm;
   propagate(x, u, x_next, &Fm);
@@ -249,18 +250,19 @@ void ProcessModel::predict(StateVector& x, StateCov& P, const vessel::ThrusterIn
   if (!structured_) {
     const StateCov F = full_F(Fm, aux_);
     const StateCov A = F * P;
-    P.noalias() = A * F.transpose();
-    P.diagonal() += q_;
+    P_out.noalias() = A * F.transpose();
+    P_out.diagonal() += q_;
     return;
   }
   // F P F^T with F's sparse rows, by column operations on the symmetric P:
   // A = (P F^T)^T = F P (stored transposed as it is computed), then the lower triangle of
-  // A F^T, stored into both triangles.
+  // A F^T, stored into both triangles of P_out (A holds all of P that is needed, so P_out may
+  // be P).
   const SparseRows F = sparse_rows(Fm, aux_);
   StateCov A;
   times_Ft<false, true>(F, P, A, false);
-  times_Ft<true, true>(F, A, P, true);
-  P.diagonal() += q_;
+  times_Ft<true, true>(F, A, P_out, true);
+  P_out.diagonal() += q_;
 }
 
 } // namespace asvnav::filter

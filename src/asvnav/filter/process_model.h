@@ -23,7 +23,13 @@ public:
   /// One prediction step in place: x <- f(x,u), P <- F P F^T + Q (thesis eq. 4.11-4.12),
   /// exploiting the sparsity of F (eq. 5.6, diagonal damping and restoring, diagonal
   /// transition of the other states); P must be symmetric.
-  void predict(StateVector& x, StateCov& P, const vessel::ThrusterInput& u) const;
+  void predict(StateVector& x, StateCov& P, const vessel::ThrusterInput& u) const {
+    predict(x, P, u, P);
+  }
+  /// The same step with the predicted covariance written to P_out (which may be P): the
+  /// filter predicts straight into its epoch buffer instead of copying the prior there.
+  void predict(StateVector& x, const StateCov& P, const vessel::ThrusterInput& u,
+               StateCov& P_out) const;
 
   /// diag(Q) of one step [SI units squared].
   const StateVector& Q_diag() const { return q_; }
