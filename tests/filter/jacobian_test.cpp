@@ -233,6 +233,7 @@ TEST_P(ProcessJacobian, StructuredPredictEqualsDenseProduct) {
     const StateCov expected = F * P * F.transpose() + StateCov(pm.Q_diag().asDiagonal());
     pm.predict(x, P, u);
     EXPECT_LT((P - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.cwiseAbs().maxCoeff());
+    EXPECT_TRUE(P == P.transpose()) << "the predicted covariance is not exactly symmetric";
     EXPECT_NEAR(core::wrap_angle(x(S::kYaw) - xn(S::kYaw)), 0.0, 1e-12);
     EXPECT_LT((x - xn).tail<kStateDim - 6>().cwiseAbs().maxCoeff(), 1e-12);
   }

@@ -15,3 +15,73 @@
 #else
 #define ASVNAV_ALWAYS_INLINE inline
 #endif
+
+#include <cstring>
+
+namespace asvnav::core {
+
+// Dense helpers for the kernels above, on n x n column-major matrices, to be inlined into a
+// kernel (GCC vector extensions: one AVX2 register per 4 doubles in the x86-64-v3 clone, two
+// SSE2 registers in the baseline one).
+#if defined(__GNUC__)
+using V4d = double __attribute__((vector_size(32)));
+using V4i = long long __attribute__((vector_size(32)));
+
+/// out(j..j+3, i..i+3) = in(i..i+3, j..j+3)^T for the 4 x 4 tiles at in and out (leading
+/// dimension n), in registers with two shuffle stages.
+template <int n> ASVNAV_ALWAYS_INLINE void transpose_tile(const double* in, double* out) {
+  V4d c0, c1, c2, c3;
+  std::memcpy(&c0, in, sizeof(V4d));
+  std::memcpy(&c1, in + n, sizeof(V4d));
+  std::memcpy(&c2, in + 2 * n, sizeof(V4d));
+  std::memcpy(&c3, in + 3 * n, sizeof(V4d));
+  const V4d t0 = __builtin_shuffle(c0, c1, V4i{0, 4, 2, 6});
+  const V4d t1 = __builtin_shuffle(c0, c1, V4i{1, 5, 3, 7});
+  const V4d t2 = __builtin_shuffle(c2, c3, V4i{0, 4, 2, 6});
+  const V4d t3 = __builtin_shuffle(c2, c3, V4i{1, 5, 3, 7});
+  const V4d r0 = __builtin_shuffle(t0, t2, V4i{0, 1, 4, 5});
+  const V4d r1 = __builtin_shuffle(t1, t3, V4i{0, 1, 4, 5});
+  const V4d r2 = __builtin_shuffle(t0, t2, V4i{2, 3, 6, 7});
+  const V4d r3 = __builtin_shuffle(t1, t3, V4i{2, 3, 6, 7});
+  std::memcpy(out, &r0, sizeof(V4d));
+  std::memcpy(out + n, &r1, sizeof(V4d));
+  std::memcpy(out + 2 * n, &r2, sizeof(V4d));
+  std::memcpy(out + 3 * n, &r3, sizeof(V4d));
+}
+#else
+template <int n> inline void transpose_tile(const double* in, double* out) {
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i)
+      out[j + i * n] = in[i + j * n];
+}
+#endif
+
+/// Y = X^T (Y must not be X).
+template <int n> ASVNAV_ALWAYS_INLINE void transpose(const double* X, double* __restrict Y) {
+  constexpr int nb = n / 4 * 4;
+  for (int j = 0; j < nb; j += 4)
+    for (int i = 0; i < nb; i += 4)
+      transpose_tile<n>(X + i + j * n, Y + j + i * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = nb; i < n; ++i) {
+      Y[j + i * n] = X[i + j * n];
+      Y[i + j * n] = X[j + i * n];
+    }
+}
+
+/// The upper triangle of Y from its lower triangle: Y is exactly symmetric afterwards.
+template <int n> ASVNAV_ALWAYS_INLINE void mirror_lower(double* Y) {
+  constexpr int nb = n / 4 * 4;
+  for (int j = 0; j < nb; j += 4) {
+    for (int a = 0; a < 4; ++a) // the diagonal tile
+      for (int b = a + 1; b < 4; ++b)
+        Y[(j + a) + (j + b) * n] = Y[(j + b) + (j + a) * n];
+    for (int i = j + 4; i < nb; i += 4)
+      transpose_tile<n>(Y + i + j * n, Y + j + i * n);
+  }
+  for (int i = nb; i < n; ++i)
+    for (int j = 0; j < i; ++j)
+      Y[j + i * n] = Y[i + j * n];
+}
+
+} // namespace asvnav::core

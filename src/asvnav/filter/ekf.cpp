@@ -273,18 +273,16 @@ ASVNAV_ALWAYS_INLINE void joseph_column(double* out, const double* in, const dou
 }
 
 // P_out = P - K U^T - W K^T (n x n column-major; K, U, W n x M; P_out may be P): the lower
-// triangle column by column, each column mirrored into the upper triangle once it is done
-// (the mirror writes only above the diagonal of columns not yet read).
+// triangle column by column (each column reads only the lower part of its own column of P),
+// then mirrored into the upper triangle.
 template <int M>
 ASVNAV_SIMD_CLONES void joseph_update(double* P_out, const double* P, const double* K,
                                       const double* U, const double* W) {
   constexpr int n = kStateDim;
-  for (int j = 0; j < n; ++j) {
-    double* pc = P_out + static_cast<std::ptrdiff_t>(j) * n;
-    joseph_column<M>(pc, P + static_cast<std::ptrdiff_t>(j) * n, K, W, U + j, K + j, j);
-    for (int i = j + 1; i < n; ++i)
-      P_out[static_cast<std::ptrdiff_t>(i) * n + j] = pc[i];
-  }
+  for (int j = 0; j < n; ++j)
+    joseph_column<M>(P_out + static_cast<std::ptrdiff_t>(j) * n,
+                     P + static_cast<std::ptrdiff_t>(j) * n, K, W, U + j, K + j, j);
+  core::mirror_lower<n>(P_out);
 }
 } // namespace
 

@@ -170,8 +170,8 @@ SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
 }
 
 // Sums s(r) = sum_t v_t x_t(r), r0 <= r < n, in one pass (in the order of the terms), stored
-// into column i of Y (Y(r,i)) and/or row i of Y (Y(i,r)).
-template <int NT, bool kCol, bool kRow>
+// into column i of Y (Y(r,i)).
+template <int NT>
 ASVNAV_ALWAYS_INLINE void combine(double* __restrict Y, int i, const int* col, const double* val,
                                   const double* X, int r0) {
   constexpr int n = kStateDim;
@@ -183,42 +183,46 @@ ASVNAV_ALWAYS_INLINE void combine(double* __restrict Y, int i, const int* col, c
     v[t] = val[t];
   }
   double* yc = Y + static_cast<std::ptrdiff_t>(i) * n;
-  double* yr = Y + i;
   for (int r = r0; r < n; ++r) {
     double s = NT > 0 ? v[0] * x[0][r] : 0.0;
     for (int t = 1; t < NT; ++t)
       s += v[t] * x[t][r];
-    if constexpr (kCol)
-      yc[r] = s;
-    if constexpr (kRow)
-      yr[static_cast<std::ptrdiff_t>(r) * n] = s;
+    yc[r] = s;
   }
 }
 
 // combine<NT> for a row of nt terms: one instantiation per count, so that each inner loop has a
 // fixed trip count (inlined, so compiled for the caller's target).
-template <bool kCol, bool kRow, int... NT>
+template <int... NT>
 ASVNAV_ALWAYS_INLINE void combine_n(int nt, double* __restrict Y, int i, const int* col,
                                     const double* val, const double* X, int r0,
                                     std::integer_sequence<int, NT...>) {
-  (void)((nt == NT && (combine<NT, kCol, kRow>(Y, i, col, val, X, r0), true)) || ...);
+  (void)((nt == NT && (combine<NT>(Y, i, col, val, X, r0), true)) || ...);
 }
 
-// Products with F by contiguous column operations on X: Y_i(r) = sum_c F(i,c) X(r,c), i.e.
-// (X F^T)(r,i), for r >= r0(i) with r0 = 0 or, for the lower triangle, r0 = i. Stored as
-// column i (Y = X F^T) and/or row i (Y = (X F^T)^T) of Y.
-template <bool kCol, bool kRow>
-ASVNAV_SIMD_CLONES void times_Ft(const SparseRows& F, const StateCov& X, StateCov& Y, bool lower) {
+// Products with F by contiguous column operations on X: Y(r,i) = sum_c F(i,c) X(r,c), i.e.
+// column i of X F^T, for r >= r0(i) with r0 = 0 or, for the lower triangle, r0 = i.
+ASVNAV_ALWAYS_INLINE void times_Ft(const SparseRows& F, const double* X, double* __restrict Y,
+                                   bool lower) {
   constexpr int n = kStateDim;
   for (int i = 0; i < n; ++i) {
     const int r0 = lower ? i : 0;
-    double* y = Y.data();
     const int* c = F.col[i].data();
     const double* v = F.val[i].data();
-    const double* x = X.data();
-    combine_n<kCol, kRow>(F.n[i], y, i, c, v, x, r0,
-                          std::make_integer_sequence<int, kMaxRowTerms + 1>{});
+    combine_n(F.n[i], Y, i, c, v, X, r0,
+                           std::make_integer_sequence<int, kMaxRowTerms + 1>{});
   }
+}
+
+// P_out = F P F^T for symmetric P (P_out may be P): B = P F^T and A = B^T = F P by column
+// operations and a tile transpose, then the lower triangle of A F^T, mirrored.
+ASVNAV_SIMD_CLONES void F_P_Ft(const SparseRows& F, const double* P, double* P_out) {
+  constexpr int n = kStateDim;
+  alignas(32) double B[n * n], A[n * n];
+  times_Ft(F, P, B, false);
+  core::transpose<n>(B, A);
+  times_Ft(F, A, P_out, true);
+  core::mirror_lower<n>(P_out);
 }
 
 } // namespace
@@ -254,14 +258,9 @@ void ProcessModel::predict(StateVector& x, const StateCov& P, const vessel::Thru
     P_out.diagonal() += q_;
     return;
   }
-  // F P F^T with F's sparse rows, by column operations on the symmetric P:
-  // A = (P F^T)^T = F P (stored transposed as it is computed), then the lower triangle of
-  // A F^T, stored into both triangles of P_out (A holds all of P that is needed, so P_out may
-  // be P).
+  // F P F^T with F's sparse rows, by column operations on the symmetric P (F_P_Ft).
   const SparseRows F = sparse_rows(Fm, aux_);
-  StateCov A;
-  times_Ft<false, true>(F, P, A, false);
-  times_Ft<true, true>(F, A, P_out, true);
+  F_P_Ft(F, P.data(), P_out.data());
   P_out.diagonal() += q_;
 }
 
