@@ -1,7 +1,9 @@
 #include "asvnav/io/recording.h"
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <set>
 
 #include "asvnav/core/error.h"
@@ -171,33 +173,47 @@ RecordingReader::RecordingReader(const std::string& dir) : dir_(dir) {
       throw FileError("recording: device '" + d.name + "': missing index file " + ipath);
     In in;
     in.size = fs::file_size(dpath);
-    const std::string idx = read_text(ipath);
     const auto bad = [&](const std::string& why) {
       return FileError("recording: device '" + d.name + "': corrupt index " + ipath + ": " + why);
     };
-    if (idx.size() < 8 || std::memcmp(idx.data(), kMagic, 8) != 0)
+    // The index is read in blocks straight into the (offset, time) table: no copy of the whole
+    // file is held beside it.
+    const std::uint64_t isize = fs::file_size(ipath);
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(open_or_throw(ipath, "rb"), &std::fclose);
+    unsigned char magic[8];
+    if (isize < 8 || std::fread(magic, 1, 8, f.get()) != 8 || std::memcmp(magic, kMagic, 8) != 0)
       throw bad("bad magic");
-    if ((idx.size() - 8) % 16 != 0)
+    if ((isize - 8) % 16 != 0)
       throw bad("truncated record");
-    const auto* p = reinterpret_cast<const unsigned char*>(idx.data()) + 8;
-    const std::size_t n = (idx.size() - 8) / 16;
+    const std::size_t n = (isize - 8) / 16;
     in.index.reserve(n);
-    for (std::size_t i = 0; i < n; ++i, p += 16) {
-      const std::uint64_t off = get_u64(p);
-      const auto t = static_cast<TimeNs>(get_u64(p + 8));
-      if (i == 0 && off != 0)
-        throw bad("first chunk does not start at offset 0");
-      if (i > 0 && off <= in.index.back().first)
-        throw bad("offsets not increasing at record " + std::to_string(i));
-      if (off >= in.size)
-        throw bad("offset beyond the data at record " + std::to_string(i));
-      if (i > 0 && t < in.index.back().second)
-        throw bad("receive time goes backwards at record " + std::to_string(i));
-      in.index.emplace_back(off, t);
+    constexpr std::size_t kBlock = 4096;
+    std::vector<unsigned char> buf(kBlock * 16);
+    for (std::size_t i = 0; i < n;) {
+      const std::size_t m = std::min(kBlock, n - i);
+      if (std::fread(buf.data(), 16, m, f.get()) != m)
+        throw FileError("recording: cannot read " + ipath);
+      const unsigned char* p = buf.data();
+      for (std::size_t e = i + m; i < e; ++i, p += 16) {
+        const std::uint64_t off = get_u64(p);
+        const auto t = static_cast<TimeNs>(get_u64(p + 8));
+        if (i == 0 && off != 0)
+          throw bad("first chunk does not start at offset 0");
+        if (i > 0 && off <= in.index.back().first)
+          throw bad("offsets not increasing at record " + std::to_string(i));
+        if (off >= in.size)
+          throw bad("offset beyond the data at record " + std::to_string(i));
+        if (i > 0 && t < in.index.back().second)
+          throw bad("receive time goes backwards at record " + std::to_string(i));
+        in.index.emplace_back(off, t);
+      }
     }
     if (n == 0 && in.size != 0)
       throw bad("no records for non-empty data");
     in.data = open_or_throw(dpath, "rb");
+    // Chunks are read in order, most of them a few tens of bytes: a large stream buffer makes
+    // that a few hundred read calls per device instead of one per 4 KiB.
+    std::setvbuf(in.data, nullptr, _IOFBF, std::size_t{1} << 18);
     in_.push_back(std::move(in));
   }
 }
