@@ -1,13 +1,19 @@
 // `asvnav filter --recording DIR [--config FILE] --out DIR`: the live pipeline on a recording
 // (frame and decode, average, convert, EKF + complementary filter). Writes estimates.csv,
 // summary.json and config.used.yaml; for simulated recordings (manifest "simulation" with a
-// truth_file) also the errors against the truth.
+// truth_file) also the errors against the truth. The truth comparison and estimates.csv run
+// on a second thread, fed with blocks of rows, beside the pipeline.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <exception>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "asvnav/core/error.h"
@@ -105,6 +111,63 @@ io::Json channel_json(const filter::ChannelCounters& c) {
                   {"reacquisitions", c.reacquisitions}};
 }
 
+// Blocks of estimate rows from the pipeline (producer) to the output thread (consumer); at
+// most `cap` blocks wait, so memory stays bounded when the output falls behind.
+struct RowBlock {
+  std::vector<double> rows;                 ///< row after row, kRow values each
+  std::optional<geo::GeodeticPoint> gnss_ref; ///< the GNSS driver's {n} reference, once known
+};
+
+class BlockQueue {
+public:
+  explicit BlockQueue(std::size_t cap) : cap_(cap) {}
+  /// False when the consumer has given up (abort()); the block is then dropped.
+  bool push(RowBlock&& b) {
+    std::unique_lock l(m_);
+    not_full_.wait(l, [&] { return q_.size() < cap_ || aborted_; });
+    if (aborted_)
+      return false;
+    q_.push_back(std::move(b));
+    not_empty_.notify_one();
+    return true;
+  }
+  /// False once the producer has closed the queue and it is empty.
+  bool pop(RowBlock& b) {
+    std::unique_lock l(m_);
+    not_empty_.wait(l, [&] { return !q_.empty() || closed_; });
+    if (q_.empty())
+      return false;
+    b = std::move(q_.front());
+    q_.pop_front();
+    not_full_.notify_one();
+    return true;
+  }
+  void close() {
+    std::lock_guard l(m_);
+    closed_ = true;
+    not_empty_.notify_all();
+  }
+  void abort() {
+    std::lock_guard l(m_);
+    aborted_ = true;
+    not_full_.notify_all();
+  }
+
+private:
+  std::size_t cap_;
+  std::mutex m_;
+  std::condition_variable not_full_, not_empty_;
+  std::deque<RowBlock> q_;
+  bool closed_ = false, aborted_ = false;
+};
+
+// Layout of one estimates.csv row (and of the rows handed to the output thread).
+constexpr std::size_t kColT = 0, kColEta = 1, kColCf = 32, kRow = 35;
+
+struct Errors {
+  std::vector<double> roll, pitch, head, hor, cf_roll, cf_pitch, cf_head;
+};
+
 int run(const Options& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   eval::PipelineOptions po;
@@ -134,23 +197,18 @@ int run(const Options& o) {
     else if (d.protocol.rfind("asvnav-enc", 0) == 0)
       map[i] = 2;
   }
-
-  // Truth, when the recording is simulated; read first, so a bad truth file stops the run before
-  // any output is written.
-  Truth truth;
-  bool have_truth = false;
   const io::Json& sim = rec.manifest().simulation;
-  if (sim.is_object() && sim.contains("truth_file") && sim["truth_file"].is_string()) {
-    truth = read_truth(rec.dir() + "/" + sim["truth_file"].get<std::string>());
-    have_truth = !truth.t.empty();
-  }
-
-  io::make_dir(o.out);
-  io::write_text(o.out + "/config.used.yaml",
-                 "# asvnav filter on " + o.recording +
-                     "\n# vessel: " + (o.vessel.empty() ? "defaults" : o.vessel) +
-                     ", stim300: " + (o.stim300.empty() ? "defaults" : o.stim300) + ", gnss: " +
-                     (o.gnss.empty() ? "defaults" : o.gnss) + "\n" + io::filter_config_to_yaml(fc));
+  std::string truth_path;
+  if (sim.is_object() && sim.contains("truth_file") && sim["truth_file"].is_string())
+    truth_path = rec.dir() + "/" + sim["truth_file"].get<std::string>();
+  // The truth is in the simulation's {n}; the estimates are about the GNSS driver's reference
+  // (the first fix unless a base station is configured): compare in the simulation's frame.
+  std::optional<geo::LocalNed> sim_origin;
+  if (!truth_path.empty() && sim.contains("origin_lat_deg") && sim.contains("origin_lon_deg") &&
+      sim.contains("origin_h_ellipsoid_m"))
+    sim_origin.emplace(geo::GeodeticPoint{sim["origin_lat_deg"].get<double>(),
+                                          sim["origin_lon_deg"].get<double>(),
+                                          sim["origin_h_ellipsoid_m"].get<double>()});
 
   std::vector<std::string> cols = {"t_s"};
   const char* eta_names[6] = {"x_n_m", "y_n_m", "z_n_m", "phi_rad", "theta_rad", "psi_rad"};
@@ -168,45 +226,92 @@ int run(const Options& o) {
        {"mode", "time_since_fix_s", "nis_imu", "nis_inclinometer", "nis_gnss_position",
         "nis_gnss_heading", "nis_gnss_velocity", "cf_phi_rad", "cf_theta_rad", "cf_psi_rad"})
     cols.push_back(n);
-  io::CsvWriter csv(o.out + "/estimates.csv", cols);
+  if (cols.size() != kRow || cols[kColCf] != "cf_phi_rad")
+    throw Error("asvnav filter: estimates.csv layout out of step with its columns");
 
-  // The truth is in the simulation's {n}; the estimates are about the GNSS driver's reference
-  // (the first fix unless a base station is configured): compare in the simulation's frame.
-  std::optional<geo::LocalNed> sim_origin;
-  if (have_truth && sim.contains("origin_lat_deg") && sim.contains("origin_lon_deg") &&
-      sim.contains("origin_h_ellipsoid_m"))
-    sim_origin.emplace(geo::GeodeticPoint{sim["origin_lat_deg"].get<double>(),
-                                          sim["origin_lon_deg"].get<double>(),
-                                          sim["origin_h_ellipsoid_m"].get<double>()});
-  std::vector<double> e_roll, e_pitch, e_head, e_hor, c_roll, c_pitch, c_head;
+  // The output thread: reads the truth (before writing anything, so a bad truth file stops the
+  // run with no output), writes config.used.yaml, then formats estimates.csv and compares with
+  // the truth while the pipeline runs on this thread.
+  const double t0 = ns_to_s(rec.manifest().start_host_ns);
+  BlockQueue queue(8);
+  Errors err;
+  bool have_truth = false;
+  std::exception_ptr out_error;
+  std::thread out_thread([&] {
+    try {
+      const Truth truth = truth_path.empty() ? Truth{} : read_truth(truth_path);
+      have_truth = !truth.t.empty();
+      io::make_dir(o.out);
+      io::write_text(o.out + "/config.used.yaml",
+                     "# asvnav filter on " + o.recording +
+                         "\n# vessel: " + (o.vessel.empty() ? "defaults" : o.vessel) +
+                         ", stim300: " + (o.stim300.empty() ? "defaults" : o.stim300) +
+                         ", gnss: " + (o.gnss.empty() ? "defaults" : o.gnss) + "\n" +
+                         io::filter_config_to_yaml(fc));
+      io::CsvWriter csv(o.out + "/estimates.csv", cols);
+      std::optional<geo::LocalNed> gnss_ref;
+      std::uint64_t n = 0;
+      RowBlock b;
+      while (queue.pop(b)) {
+        if (b.gnss_ref && !gnss_ref)
+          gnss_ref.emplace(*b.gnss_ref);
+        for (std::size_t r = 0; r + kRow <= b.rows.size(); r += kRow) {
+          const double* row = b.rows.data() + r;
+          Vector6d eta;
+          if (have_truth && truth_at(truth, row[kColT] - t0, eta)) {
+            const double* x = row + kColEta;
+            const double* c = row + kColCf;
+            err.roll.push_back(rad2deg(std::abs(core::wrap_angle(x[3] - eta(3)))));
+            err.pitch.push_back(rad2deg(std::abs(x[4] - eta(4))));
+            err.head.push_back(rad2deg(std::abs(core::wrap_angle(x[5] - eta(5)))));
+            Vector3d p_n(x[0], x[1], x[2]);
+            if (sim_origin && gnss_ref)
+              p_n = sim_origin->to_ned(gnss_ref->to_geodetic(p_n));
+            err.hor.push_back((p_n.head<2>() - eta.head<2>()).norm());
+            err.cf_roll.push_back(rad2deg(std::abs(core::wrap_angle(c[0] - eta(3)))));
+            err.cf_pitch.push_back(rad2deg(std::abs(c[1] - eta(4))));
+            err.cf_head.push_back(rad2deg(std::abs(core::wrap_angle(c[2] - eta(5)))));
+          }
+          if (n++ % static_cast<std::uint64_t>(o.decimate) == 0)
+            csv.row(row, kRow);
+        }
+      }
+      csv.close();
+    } catch (...) {
+      out_error = std::current_exception();
+      queue.abort();
+    }
+  });
+  // Joins the output thread on every way out of this scope.
+  struct Join {
+    BlockQueue& q;
+    std::thread& t;
+    ~Join() {
+      q.close();
+      if (t.joinable())
+        t.join();
+    }
+  } join{queue, out_thread};
 
   eval::Pipeline p(po);
   std::uint64_t n = 0;
-  std::vector<double> row(cols.size());
-  const double t0 = ns_to_s(rec.manifest().start_host_ns);
+  constexpr std::size_t kBlockRows = 1024;
+  RowBlock block;
+  block.rows.reserve(kBlockRows * kRow);
+  bool out_alive = true;
+  auto send = [&] {
+    if (const auto& ref = p.gnss_driver().reference())
+      block.gnss_ref = ref->reference();
+    out_alive = out_alive && queue.push(std::move(block));
+    block = RowBlock{};
+    block.rows.reserve(kBlockRows * kRow);
+  };
   p.set_epoch_sink([&](const eval::PipelineEpoch& e) {
     const filter::Estimate& k = e.ekf;
-    const double t = ns_to_s(k.t_ns);
-    if (have_truth) {
-      Vector6d eta;
-      if (truth_at(truth, t - t0, eta)) {
-        e_roll.push_back(rad2deg(std::abs(core::wrap_angle(k.x(S::kRoll) - eta(3)))));
-        e_pitch.push_back(rad2deg(std::abs(k.x(S::kPitch) - eta(4))));
-        e_head.push_back(rad2deg(std::abs(core::wrap_angle(k.x(S::kYaw) - eta(5)))));
-        Vector3d p_n = k.x.head<3>();
-        if (sim_origin && p.gnss_driver().reference())
-          p_n = sim_origin->to_ned(p.gnss_driver().reference()->to_geodetic(p_n));
-        e_hor.push_back((p_n.head<2>() - eta.head<2>()).norm());
-        const filter::Estimate& c = e.complementary;
-        c_roll.push_back(rad2deg(std::abs(core::wrap_angle(c.x(S::kRoll) - eta(3)))));
-        c_pitch.push_back(rad2deg(std::abs(c.x(S::kPitch) - eta(4))));
-        c_head.push_back(rad2deg(std::abs(core::wrap_angle(c.x(S::kYaw) - eta(5)))));
-      }
-    }
-    if (n++ % static_cast<std::uint64_t>(o.decimate) != 0)
-      return;
+    ++n;
+    double* row = &*block.rows.insert(block.rows.end(), kRow, 0.0);
     std::size_t i = 0;
-    row[i++] = t;
+    row[i++] = ns_to_s(k.t_ns);
     for (int s = 0; s < 12; ++s)
       row[i++] = k.x(s);
     for (int s = 0; s < 12; ++s)
@@ -220,17 +325,24 @@ int run(const Options& o) {
     row[i++] = k.nis_gnss_velocity;
     for (int s = 0; s < 3; ++s)
       row[i++] = e.complementary.x(S::kAtt + s);
-    csv.row(row);
+    if (block.rows.size() >= kBlockRows * kRow)
+      send();
   });
   io::RecordingChunk chunk;
-  while (rec.next(chunk)) {
+  while (out_alive && rec.next(chunk)) {
     const int d = map[chunk.device];
     if (d < 0)
       continue;
     p.feed(static_cast<eval::PipelineDevice>(d), chunk.bytes, chunk.t_ns);
   }
-  p.finish();
-  csv.close();
+  if (out_alive) {
+    p.finish();
+    send();
+  }
+  queue.close();
+  out_thread.join();
+  if (out_error)
+    std::rethrow_exception(out_error);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
@@ -266,18 +378,18 @@ int run(const Options& o) {
                           {"gnss_velocity", channel_json(c.gnss_velocity)},
                           {"thruster", channel_json(c.thruster)}};
   if (have_truth) {
-    j["truth_epochs"] = e_roll.size();
-    j["roll_error_p95_deg"] = percentile(e_roll, 0.95);
-    j["pitch_error_p95_deg"] = percentile(e_pitch, 0.95);
-    j["heading_error_p95_deg"] = percentile(e_head, 0.95);
-    j["horizontal_error_p95_m"] = percentile(e_hor, 0.95);
-    j["roll_error_rmse_deg"] = rmse(e_roll);
-    j["pitch_error_rmse_deg"] = rmse(e_pitch);
-    j["heading_error_rmse_deg"] = rmse(e_head);
-    j["horizontal_error_rmse_m"] = rmse(e_hor);
-    j["complementary_roll_error_p95_deg"] = percentile(c_roll, 0.95);
-    j["complementary_pitch_error_p95_deg"] = percentile(c_pitch, 0.95);
-    j["complementary_heading_error_p95_deg"] = percentile(c_head, 0.95);
+    j["truth_epochs"] = err.roll.size();
+    j["roll_error_p95_deg"] = percentile(err.roll, 0.95);
+    j["pitch_error_p95_deg"] = percentile(err.pitch, 0.95);
+    j["heading_error_p95_deg"] = percentile(err.head, 0.95);
+    j["horizontal_error_p95_m"] = percentile(err.hor, 0.95);
+    j["roll_error_rmse_deg"] = rmse(err.roll);
+    j["pitch_error_rmse_deg"] = rmse(err.pitch);
+    j["heading_error_rmse_deg"] = rmse(err.head);
+    j["horizontal_error_rmse_m"] = rmse(err.hor);
+    j["complementary_roll_error_p95_deg"] = percentile(err.cf_roll, 0.95);
+    j["complementary_pitch_error_p95_deg"] = percentile(err.cf_pitch, 0.95);
+    j["complementary_heading_error_p95_deg"] = percentile(err.cf_head, 0.95);
   }
   io::write_json(o.out + "/summary.json", j);
   std::printf("asvnav filter: %.1f s of data in %.3f s (%.0fx real time), %llu epochs\n", duration,
