@@ -81,14 +81,17 @@ bool truth_at(const Truth& tr, double t, Vector6d& out) {
   return true;
 }
 
+// Linear interpolation between order statistics (two partial sorts, not a full sort).
 double percentile(std::vector<double> v, double p) {
   if (v.empty())
     return std::nan("");
-  std::sort(v.begin(), v.end());
   const double r = p * static_cast<double>(v.size() - 1);
   const auto lo = static_cast<std::size_t>(std::floor(r));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (r - static_cast<double>(lo)) * (v[hi] - v[lo]);
+  const auto at = v.begin() + static_cast<std::ptrdiff_t>(lo);
+  std::nth_element(v.begin(), at, v.end());
+  const double v_lo = *at;
+  const double v_hi = lo + 1 < v.size() ? *std::min_element(at + 1, v.end()) : v_lo;
+  return v_lo + (r - static_cast<double>(lo)) * (v_hi - v_lo);
 }
 
 double rmse(const std::vector<double>& v) {
