@@ -117,7 +117,7 @@ io::Json channel_json(const filter::ChannelCounters& c) {
 // Blocks of estimate rows from the pipeline (producer) to the output thread (consumer); at
 // most `cap` blocks wait, so memory stays bounded when the output falls behind.
 struct RowBlock {
-  std::vector<double> rows;                 ///< row after row, kRow values each
+  std::vector<double> rows;                   ///< row after row, kRow values each
   std::optional<geo::GeodeticPoint> gnss_ref; ///< the GNSS driver's {n} reference, once known
 };
 

@@ -168,18 +168,14 @@ ASVNAV_SIMD_CLONES void P_times_Ht(const double* __restrict P, const SparseH<M>&
       u[i] = 0.0;
     for (int t = 0; t < h.n[rr]; ++t) {
       const double v = h.val[rr][static_cast<std::size_t>(t)];
-      const double* __restrict p = P + static_cast<std::ptrdiff_t>(h.col[rr][static_cast<std::size_t>(t)]) * n;
+      const double* __restrict p =
+          P + static_cast<std::ptrdiff_t>(h.col[rr][static_cast<std::size_t>(t)]) * n;
       for (int i = 0; i < n; ++i)
         u[i] += v * p[i];
     }
   }
 }
 
-// From U = P H^T, S = L L^T and the innovation y: the gain K = U S^-1 (column substitutions
-// Z L^T = U, then K L = Z; thesis eq. 4.15), W = U - K S, dx = K y (eq. 4.16), and the check
-// that the new diagonal P_ii - K(i,:) U(i,:)^T - W(i,:) K(i,:)^T stays positive and finite
-// wherever P_ii is not zero (a state frozen with zero covariance stays so). All n x M
-// column-major; L and S are M x M column-major. Returns false when the check fails.
 // From U = P H^T, S = L L^T and the innovation y: the gain K = U S^-1 (column substitutions
 // Z L^T = U, then K L = Z; thesis eq. 4.15), W = U - K S, dx = K y (eq. 4.16), and the check
 // that the new diagonal P_ii - K(i,:) U(i,:)^T - W(i,:) K(i,:)^T stays positive and finite
@@ -300,8 +296,8 @@ Ekf::UpdateResult Ekf::try_update(const StateCov& P, const Eigen::Matrix<double,
   for (int r = 0; r < M; ++r) {
     const auto rr = static_cast<std::size_t>(r);
     for (int t = 0; t < h.n[rr]; ++t)
-      Sm.row(r) += h.val[rr][static_cast<std::size_t>(t)] *
-                   U.row(h.col[rr][static_cast<std::size_t>(t)]);
+      Sm.row(r) +=
+          h.val[rr][static_cast<std::size_t>(t)] * U.row(h.col[rr][static_cast<std::size_t>(t)]);
   }
   Eigen::LLT<Eigen::Matrix<double, M, M>> llt(Sm);
   if (llt.info() != Eigen::Success)
@@ -319,8 +315,7 @@ Ekf::UpdateResult Ekf::try_update(const StateCov& P, const Eigen::Matrix<double,
   const Eigen::Matrix<double, M, M> L = llt.matrixL();
   MatNM K, W;
   StateVector dx;
-  if (!gain<M>(P.data(), U.data(), L.data(), Sm.data(), y.data(), K.data(), W.data(),
-               dx.data())) {
+  if (!gain<M>(P.data(), U.data(), L.data(), Sm.data(), y.data(), K.data(), W.data(), dx.data())) {
     ++counters_.covariance_repairs;
     return UpdateResult::kNumerical;
   }
@@ -430,8 +425,8 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
     const Eigen::Matrix3d R = sig.array().square().matrix().asDiagonal();
     MeasJacobian<3> H;
     const Vector3d y = m.p_n_m - h_gnss_position(x_, opt_.gnss_lever_arm_b_m, &H);
-    const Status s = gated_update<3>(P_, y, H, R, gate_pos_, counters_.gnss_position, ch_pos_, first,
-                                     nis_.nis_gnss_position, [this](const Vector3d& yy) {
+    const Status s = gated_update<3>(P_, y, H, R, gate_pos_, counters_.gnss_position, ch_pos_,
+                                     first, nis_.nis_gnss_position, [this](const Vector3d& yy) {
                                        for (int i = 0; i < 3; ++i)
                                          P_(S::kPos + i, S::kPos + i) += yy(i) * yy(i);
                                      });

@@ -91,9 +91,9 @@ private:
   // the result either way.
   template <int M, class Inflate>
   Status gated_update(const StateCov& P_src, const Eigen::Matrix<double, M, 1>& y,
-                      const MeasJacobian<M>& H, const Eigen::Matrix<double, M, M>& R,
-                      double gate, ChannelCounters& cnt, ChannelState& ch, bool first,
-                      double& nis_out, Inflate inflate);
+                      const MeasJacobian<M>& H, const Eigen::Matrix<double, M, M>& R, double gate,
+                      ChannelCounters& cnt, ChannelState& ch, bool first, double& nis_out,
+                      Inflate inflate);
 
   // The IMU update from the epoch's prior P_src (which P_ need not hold yet).
   Status apply_imu(const ImuMeasurement& m, bool first, const StateCov& P_src);

@@ -209,8 +209,7 @@ ASVNAV_ALWAYS_INLINE void times_Ft(const SparseRows& F, const double* X, double*
     const int r0 = lower ? i : 0;
     const int* c = F.col[i].data();
     const double* v = F.val[i].data();
-    combine_n(F.n[i], Y, i, c, v, X, r0,
-                           std::make_integer_sequence<int, kMaxRowTerms + 1>{});
+    combine_n(F.n[i], Y, i, c, v, X, r0, std::make_integer_sequence<int, kMaxRowTerms + 1>{});
   }
 }
 
