@@ -21,11 +21,10 @@
 namespace asvnav::core {
 
 // Dense helpers for the kernels above, on n x n column-major matrices, to be inlined into a
-// kernel (GCC vector extensions: one AVX2 register per 4 doubles in the x86-64-v3 clone, two
-// SSE2 registers in the baseline one).
+// kernel (GCC and clang vector extensions: one AVX2 register per 4 doubles in the x86-64-v3
+// clone, two SSE2 registers in the baseline one).
 #if defined(__GNUC__)
 using V4d = double __attribute__((vector_size(32)));
-using V4i = long long __attribute__((vector_size(32)));
 
 /// out(j..j+3, i..i+3) = in(i..i+3, j..j+3)^T for the 4 x 4 tiles at in and out (leading
 /// dimension n), in registers with two shuffle stages.
@@ -35,14 +34,14 @@ template <int n> ASVNAV_ALWAYS_INLINE void transpose_tile(const double* in, doub
   std::memcpy(&c1, in + n, sizeof(V4d));
   std::memcpy(&c2, in + 2 * n, sizeof(V4d));
   std::memcpy(&c3, in + 3 * n, sizeof(V4d));
-  const V4d t0 = __builtin_shuffle(c0, c1, V4i{0, 4, 2, 6});
-  const V4d t1 = __builtin_shuffle(c0, c1, V4i{1, 5, 3, 7});
-  const V4d t2 = __builtin_shuffle(c2, c3, V4i{0, 4, 2, 6});
-  const V4d t3 = __builtin_shuffle(c2, c3, V4i{1, 5, 3, 7});
-  const V4d r0 = __builtin_shuffle(t0, t2, V4i{0, 1, 4, 5});
-  const V4d r1 = __builtin_shuffle(t1, t3, V4i{0, 1, 4, 5});
-  const V4d r2 = __builtin_shuffle(t0, t2, V4i{2, 3, 6, 7});
-  const V4d r3 = __builtin_shuffle(t1, t3, V4i{2, 3, 6, 7});
+  const V4d t0 = __builtin_shufflevector(c0, c1, 0, 4, 2, 6);
+  const V4d t1 = __builtin_shufflevector(c0, c1, 1, 5, 3, 7);
+  const V4d t2 = __builtin_shufflevector(c2, c3, 0, 4, 2, 6);
+  const V4d t3 = __builtin_shufflevector(c2, c3, 1, 5, 3, 7);
+  const V4d r0 = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+  const V4d r1 = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+  const V4d r2 = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+  const V4d r3 = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
   std::memcpy(out, &r0, sizeof(V4d));
   std::memcpy(out + n, &r1, sizeof(V4d));
   std::memcpy(out + 2 * n, &r2, sizeof(V4d));
