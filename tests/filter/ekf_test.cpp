@@ -233,6 +233,36 @@ TEST(Ekf, RejectsAndCountsBadInput) {
   EXPECT_LT((e.x - sim.back().x).segment<2>(S::kPos).norm(), 0.1);
 }
 
+TEST(Ekf, GatedImuSampleLeavesThePredictedPrior) {
+  // The 200 Hz step predicts into the epoch buffer and the IMU update reads its prior from
+  // there; a gated IMU sample must leave exactly the prediction (state and covariance), not the
+  // previous epoch's posterior.
+  EkfOptions o = test::matched_options();
+  test::SimConfig c;
+  c.duration_s = 3.0;
+  c.seed = 12;
+  const auto sim = test::simulate(o, c);
+  Ekf f = start_filter(o, sim[0], 12);
+  const std::size_t k_spike = 400;
+  for (std::size_t k = 1; k < k_spike; ++k)
+    test::feed(f, sim[k]);
+  StateVector x = f.x();
+  StateCov P = f.P();
+  const auto& u = sim[k_spike - 1].thruster;
+  f.process_model().predict(x, P, vessel::ThrusterInput{u.f_N, u.alpha_rad});
+  ImuMeasurement m = sim[k_spike].imu;
+  m.accel_m_s2(2) += 50.0; // 5 g: far outside the gate
+  EXPECT_EQ(f.process(m), Status::kRejectedGate);
+  EXPECT_EQ(f.counters().imu.rejected_gate, 1u);
+  EXPECT_TRUE(f.P() == P) << "max diff " << (f.P() - P).cwiseAbs().maxCoeff();
+  EXPECT_TRUE(f.x() == x) << "max diff " << (f.x() - x).cwiseAbs().maxCoeff();
+  // And the filter goes on from there.
+  for (std::size_t k = k_spike + 1; k < sim.size(); ++k)
+    test::feed(f, sim[k]);
+  EXPECT_EQ(f.counters().imu.rejected_gate, 1u);
+  EXPECT_LT((f.x() - sim.back().x).segment<2>(S::kPos).norm(), 0.1);
+}
+
 TEST(Ekf, LateGnssIsAppliedAtItsOwnTime) {
   // The same data, GNSS delivered on time and 100 ms (20 steps) late: the buffer replays the
   // late fix at its own epoch, so both end in the same state (same operations, same order).
