@@ -57,6 +57,14 @@ TEST(MonteCarloCli, TableProducedAndEkfBeatsRawSensors) {
         "ekf_roll_error_p95_deg", "ekf_pitch_error_p95_deg", "ekf_heading_error_p95_deg",
         "ekf_horizontal_error_p95_m", "nees_fraction_inside"})
     EXPECT_TRUE(s[k].is_number()) << k;
+  // Per state, the EKF's rmse over its predicted sigma (1 = consistent).
+  ASSERT_FALSE(s["ekf_states"].empty());
+  for (const auto& st : s["ekf_states"]) {
+    ASSERT_TRUE(st["rmse_over_sigma"].is_number()) << st["name"];
+    EXPECT_DOUBLE_EQ(st["rmse_over_sigma"].get<double>(),
+                     st["rmse"].get<double>() / st["predicted_sigma"].get<double>())
+        << st["name"];
+  }
   // The filter must beat the sensors it fuses (thesis 5.6.3: 0.29 m vs 4.8 m THU99).
   EXPECT_LT(s["ekf_thu95_m"].get<double>(), s["raw_thu95_m"].get<double>());
   EXPECT_LT(s["ekf_thu99_m"].get<double>(), s["raw_thu99_m"].get<double>());
@@ -68,7 +76,9 @@ TEST(MonteCarloCli, TableProducedAndEkfBeatsRawSensors) {
   const std::string text((std::istreambuf_iterator<char>(so)), {});
   EXPECT_NE(text.find("| B |"), std::string::npos);
   EXPECT_NE(text.find("THU95"), std::string::npos);
-  EXPECT_TRUE(std::filesystem::exists(out + "/report.md"));
+  std::ifstream rf(out + "/report.md");
+  const std::string report((std::istreambuf_iterator<char>(rf)), {});
+  EXPECT_NE(report.find("| RMSE / sigma |"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(out + "/config.used.yaml"));
   EXPECT_TRUE(std::filesystem::exists(out + "/csv/error_orientation.csv"));
   EXPECT_TRUE(std::filesystem::exists(out + "/csv/thu_over_time.csv"));

@@ -129,6 +129,8 @@ TEST(Summary, ByHand) {
   EXPECT_DOUBLE_EQ(s.abs_max, 4.0);
   EXPECT_DOUBLE_EQ(s.abs_p95, 3.85); // |e| sorted 1 2 3 4, h = 2.85
   EXPECT_DOUBLE_EQ(s.predicted_sigma, std::sqrt(5.0));
+  EXPECT_DOUBLE_EQ(s.sigma_ratio, std::sqrt(7.5 / 5.0));
+  EXPECT_TRUE(std::isnan(summarize_errors({1.0, 2.0}, {}).sigma_ratio));
   // Sample standard deviation of -1, 2, -3, 4: mean 0.5, sum of squares of deviations 29.
   EXPECT_NEAR(s.stddev, std::sqrt(29.0 / 3), 1e-12);
 }

@@ -141,6 +141,7 @@ ErrorSummary summarize_errors(const std::vector<double>& e, const std::vector<do
       ++nv;
     }
   s.predicted_sigma = nv ? std::sqrt(vs / static_cast<double>(nv)) : kNaN;
+  s.sigma_ratio = s.predicted_sigma > 0.0 ? s.rmse / s.predicted_sigma : kNaN;
   return s;
 }
 

@@ -58,6 +58,9 @@ struct ErrorSummary {
   double abs_p99 = 0.0; ///< 99th percentile of |e|
   double abs_max = 0.0;
   double predicted_sigma = 0.0; ///< RMS of the filter's predicted sigma (NaN if none)
+  /// rmse / predicted_sigma: 1 for a consistent filter, below 1 when its covariance is
+  /// conservative, above when it is overconfident (NaN without a predicted sigma).
+  double sigma_ratio = 0.0;
 };
 /// Summary of errors `e` (NaN entries skipped) and predicted variances `var_pred` (may be
 /// empty).

@@ -70,7 +70,8 @@ Json states_json(const std::vector<ChannelResult>& ch) {
                      {"abs_error_p95", s.abs_p95},
                      {"abs_error_p99", s.abs_p99},
                      {"abs_error_max", s.abs_max},
-                     {"predicted_sigma", s.predicted_sigma}});
+                     {"predicted_sigma", s.predicted_sigma},
+                     {"rmse_over_sigma", s.sigma_ratio}});
   }
   return a;
 }
@@ -403,15 +404,16 @@ void write_montecarlo_outputs(const std::string& dir, const StudyResult& R, Mont
           fmt("%.4f", t->thu95.pitch_m) + " | " + fmt("%.4f", t->thu95.heading_m) + " | " +
           fmt("%.4f", t->thu95.position_m) + " | " + fmt("%.4f", t->thu95.total_m) + " |\n";
   md += "\n## EKF errors per state (after convergence, pooled over runs)\n\n"
-        "| state | unit | mean | std | RMSE | filter sigma | p95 abs | p99 abs |\n"
-        "|---|---|---:|---:|---:|---:|---:|---:|\n";
+        "| state | unit | mean | std | RMSE | filter sigma | RMSE / sigma | p95 abs | p99 abs |\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : R.ekf) {
     const double f = c.spec.display_scale;
     const auto& s = c.summary;
     md += std::string("| ") + c.spec.name + " | " + c.spec.display_unit + " | " +
           fmt("%.4g", s.mean * f) + " | " + fmt("%.4g", s.stddev * f) + " | " +
           fmt("%.4g", s.rmse * f) + " | " + fmt("%.4g", s.predicted_sigma * f) + " | " +
-          fmt("%.4g", s.abs_p95 * f) + " | " + fmt("%.4g", s.abs_p99 * f) + " |\n";
+          fmt("%.2f", s.sigma_ratio) + " | " + fmt("%.4g", s.abs_p95 * f) + " | " +
+          fmt("%.4g", s.abs_p99 * f) + " |\n";
   }
   md += "\n## Consistency (chi-square 95 % bounds for the average over runs)\n\n"
         "| quantity | dim | fraction of epochs inside | mean | bounds of the overall mean |\n"
