@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/simd.h"
@@ -176,6 +177,16 @@ ASVNAV_SIMD_CLONES void P_times_Ht(const double* __restrict P, const SparseH<M>&
   }
 }
 
+// y -= a x and y *= a over the n entries of one column (inlined into the kernels' clones).
+ASVNAV_ALWAYS_INLINE void sub_scaled(double* __restrict y, double a, const double* __restrict x) {
+  for (int i = 0; i < kStateDim; ++i)
+    y[i] -= a * x[i];
+}
+ASVNAV_ALWAYS_INLINE void scale(double* y, double a) {
+  for (int i = 0; i < kStateDim; ++i)
+    y[i] *= a;
+}
+
 // From U = P H^T, S = L L^T and the innovation y: the gain K = U S^-1 (column substitutions
 // Z L^T = U, then K L = Z; thesis eq. 4.15), W = U - K S, dx = K y (eq. 4.16), and the check
 // that the new diagonal P_ii - K(i,:) U(i,:)^T - W(i,:) K(i,:)^T stays positive and finite
@@ -186,50 +197,30 @@ ASVNAV_SIMD_CLONES bool gain(const double* __restrict P, const double* __restric
                              const double* L, const double* Sm, const double* y,
                              double* __restrict K, double* __restrict W, double* __restrict dx) {
   constexpr int n = kStateDim;
-  for (int j = 0; j < M; ++j) {
-    double* __restrict kj = K + j * n;
-    const double* __restrict uj = U + j * n;
-    for (int i = 0; i < n; ++i)
-      kj[i] = uj[i];
-    for (int k = 0; k < j; ++k) {
-      const double l = L[k * M + j];
-      const double* __restrict kk = K + k * n;
-      for (int i = 0; i < n; ++i)
-        kj[i] -= l * kk[i];
-    }
-    const double inv = 1.0 / L[j * M + j];
-    for (int i = 0; i < n; ++i)
-      kj[i] *= inv;
+  std::memcpy(K, U, sizeof(double) * n * M);
+  for (int j = 0; j < M; ++j) { // Z L^T = U, column by column (Z in K)
+    for (int k = 0; k < j; ++k)
+      sub_scaled(K + j * n, L[k * M + j], K + k * n);
+    scale(K + j * n, 1.0 / L[j * M + j]);
   }
-  for (int j = M - 1; j >= 0; --j) {
-    double* __restrict kj = K + j * n;
-    for (int k = j + 1; k < M; ++k) {
-      const double l = L[j * M + k];
-      const double* __restrict kk = K + k * n;
-      for (int i = 0; i < n; ++i)
-        kj[i] -= l * kk[i];
-    }
-    const double inv = 1.0 / L[j * M + j];
-    for (int i = 0; i < n; ++i)
-      kj[i] *= inv;
+  for (int j = M - 1; j >= 0; --j) { // K L = Z
+    for (int k = j + 1; k < M; ++k)
+      sub_scaled(K + j * n, L[j * M + k], K + k * n);
+    scale(K + j * n, 1.0 / L[j * M + j]);
   }
+  std::memcpy(W, U, sizeof(double) * n * M);
+  for (int j = 0; j < M; ++j) // W = U - K S
+    for (int k = 0; k < M; ++k)
+      sub_scaled(W + j * n, Sm[j * M + k], K + k * n);
   double d[n];
   for (int i = 0; i < n; ++i) {
     dx[i] = 0.0;
     d[i] = P[i * (n + 1)];
   }
   for (int j = 0; j < M; ++j) {
-    double* __restrict wj = W + j * n;
+    const double* __restrict wj = W + j * n;
     const double* __restrict uj = U + j * n;
     const double* __restrict kj = K + j * n;
-    for (int i = 0; i < n; ++i)
-      wj[i] = uj[i];
-    for (int k = 0; k < M; ++k) {
-      const double s = Sm[j * M + k];
-      const double* __restrict kk = K + k * n;
-      for (int i = 0; i < n; ++i)
-        wj[i] -= s * kk[i];
-    }
     const double yj = y[j];
     for (int i = 0; i < n; ++i) {
       dx[i] += kj[i] * yj;
