@@ -1,21 +1,20 @@
 // `asvnav filter --recording DIR [--config FILE] --out DIR`: the live pipeline on a recording
 // (frame and decode, average, convert, EKF + complementary filter). Writes estimates.csv,
 // summary.json and config.used.yaml; for simulated recordings (manifest "simulation" with a
-// truth_file) also the errors against the truth. The truth comparison and estimates.csv run
-// on a second thread, fed with blocks of rows, beside the pipeline.
+// truth_file) also the errors against the truth. Three threads: reading and decoding
+// (eval::run_threaded), the estimators, and the output (the truth comparison and
+// estimates.csv, fed with blocks of rows).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
-#include <deque>
 #include <exception>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "asvnav/core/bounded_queue.h"
 #include "asvnav/core/error.h"
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/units.h"
@@ -114,54 +113,11 @@ io::Json channel_json(const filter::ChannelCounters& c) {
                   {"reacquisitions", c.reacquisitions}};
 }
 
-// Blocks of estimate rows from the pipeline (producer) to the output thread (consumer); at
-// most `cap` blocks wait, so memory stays bounded when the output falls behind.
+// Blocks of estimate rows from the estimators (producer) to the output thread (consumer),
+// through a core::BoundedQueue.
 struct RowBlock {
   std::vector<double> rows;                   ///< row after row, kRow values each
   std::optional<geo::GeodeticPoint> gnss_ref; ///< the GNSS driver's {n} reference, once known
-};
-
-class BlockQueue {
-public:
-  explicit BlockQueue(std::size_t cap) : cap_(cap) {}
-  /// False when the consumer has given up (abort()); the block is then dropped.
-  bool push(RowBlock&& b) {
-    std::unique_lock l(m_);
-    not_full_.wait(l, [&] { return q_.size() < cap_ || aborted_; });
-    if (aborted_)
-      return false;
-    q_.push_back(std::move(b));
-    not_empty_.notify_one();
-    return true;
-  }
-  /// False once the producer has closed the queue and it is empty.
-  bool pop(RowBlock& b) {
-    std::unique_lock l(m_);
-    not_empty_.wait(l, [&] { return !q_.empty() || closed_; });
-    if (q_.empty())
-      return false;
-    b = std::move(q_.front());
-    q_.pop_front();
-    not_full_.notify_one();
-    return true;
-  }
-  void close() {
-    std::lock_guard l(m_);
-    closed_ = true;
-    not_empty_.notify_all();
-  }
-  void abort() {
-    std::lock_guard l(m_);
-    aborted_ = true;
-    not_full_.notify_all();
-  }
-
-private:
-  std::size_t cap_;
-  std::mutex m_;
-  std::condition_variable not_full_, not_empty_;
-  std::deque<RowBlock> q_;
-  bool closed_ = false, aborted_ = false;
 };
 
 // Layout of one estimates.csv row (and of the rows handed to the output thread).
@@ -236,7 +192,8 @@ int run(const Options& o) {
   // run with no output), writes config.used.yaml, then formats estimates.csv and compares with
   // the truth while the pipeline runs on this thread.
   const double t0 = ns_to_s(rec.manifest().start_host_ns);
-  BlockQueue queue(8);
+  core::BoundedQueue<RowBlock> queue(8);
+
   Errors err;
   bool have_truth = false;
   std::exception_ptr out_error;
@@ -287,7 +244,7 @@ int run(const Options& o) {
   });
   // Joins the output thread on every way out of this scope.
   struct Join {
-    BlockQueue& q;
+    core::BoundedQueue<RowBlock>& q;
     std::thread& t;
     ~Join() {
       q.close();
@@ -303,8 +260,7 @@ int run(const Options& o) {
   block.rows.reserve(kBlockRows * kRow);
   bool out_alive = true;
   auto send = [&] {
-    if (const auto& ref = p.gnss_driver().reference())
-      block.gnss_ref = ref->reference();
+    block.gnss_ref = p.gnss_reference();
     out_alive = out_alive && queue.push(std::move(block));
     block = RowBlock{};
     block.rows.reserve(kBlockRows * kRow);
@@ -331,17 +287,25 @@ int run(const Options& o) {
     if (block.rows.size() >= kBlockRows * kRow)
       send();
   });
-  io::RecordingChunk chunk;
-  while (out_alive && rec.next(chunk)) {
-    const int d = map[chunk.device];
-    if (d < 0)
-      continue;
-    p.feed(static_cast<eval::PipelineDevice>(d), chunk.bytes, chunk.t_ns);
-  }
-  if (out_alive) {
-    p.finish();
+  // Reading and decoding on a second thread, the estimators on this one (eval::run_threaded).
+  io::RecordingChunk rc;
+  eval::run_threaded(
+      p,
+      [&](eval::DeviceChunk& c) {
+        while (rec.next(rc)) {
+          const int d = map[rc.device];
+          if (d < 0)
+            continue;
+          c.device = static_cast<eval::PipelineDevice>(d);
+          c.t_ns = rc.t_ns;
+          c.bytes.swap(rc.bytes);
+          return true;
+        }
+        return false;
+      },
+      [&] { return !out_alive; });
+  if (out_alive)
     send();
-  }
   queue.close();
   out_thread.join();
   if (out_error)

@@ -2,14 +2,17 @@
 // as `asvnav simulate --raw` writes it and fed back through eval::Pipeline the way
 // `asvnav filter` reads a recording, give bit-identical EKF and complementary filter estimates
 // to those inside montecarlo_run (whose extra sinks for residuals, NIS and the raw sensors must
-// not change anything).
+// not change anything). The threaded pipeline (decoder on its own thread) gives the same.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "asvnav/core/error.h"
 #include "asvnav/eval/mc_run.h"
 #include "asvnav/io/recording.h"
 #include "asvnav/io/scenario_config.h"
@@ -22,7 +25,8 @@ namespace {
 
 MonteCarloSetup setup_30s() {
   MonteCarloSetup s;
-  s.scenario = io::load_scenario_file(std::string(ASVNAV_TEST_DATA_DIR) + "/montecarlo-30s.yaml");
+  s.scenario = io::load_scenario_file(
+      (std::filesystem::path(ASVNAV_TEST_DATA_DIR) / "montecarlo-30s.yaml").string());
   const auto stim = io::default_stim300_config();
   const auto gnss = io::default_gnss_config();
   s.sensors.stim300 = stim.emulator;
@@ -129,4 +133,123 @@ TEST(MonteCarloPipeline, ChunksMergedInReceiveOrderTiesByDevice) {
     order.push_back(b[0]);
   });
   EXPECT_EQ(order, (std::vector<int>{5, 1, 3, 4, 2, 6}));
+}
+
+namespace {
+
+struct PipelineRun {
+  std::vector<PipelineEpoch> epochs;
+  PipelineStats stats;
+  std::optional<geo::GeodeticPoint> gnss_reference;
+};
+
+void expect_same_runs(const PipelineRun& a, const PipelineRun& b) {
+  ASSERT_EQ(a.epochs.size(), b.epochs.size());
+  std::size_t first_bad = a.epochs.size();
+  for (std::size_t i = 0; i < a.epochs.size() && first_bad == a.epochs.size(); ++i)
+    if (!same_estimate(a.epochs[i].ekf, b.epochs[i].ekf) ||
+        !same_bits(a.epochs[i].complementary.x, b.epochs[i].complementary.x))
+      first_bad = i;
+  EXPECT_EQ(first_bad, a.epochs.size()) << "first differing epoch " << first_bad;
+  EXPECT_EQ(a.stats.imu_samples, b.stats.imu_samples);
+  EXPECT_EQ(a.stats.gnss_epochs, b.stats.gnss_epochs);
+  EXPECT_EQ(a.stats.encoder_lines, b.stats.encoder_lines);
+  for (int d = 0; d < 3; ++d)
+    EXPECT_EQ(a.stats.bytes[d], b.stats.bytes[d]);
+  EXPECT_EQ(a.stats.first_t_ns, b.stats.first_t_ns);
+  EXPECT_EQ(a.stats.last_t_ns, b.stats.last_t_ns);
+  ASSERT_TRUE(a.gnss_reference && b.gnss_reference);
+  EXPECT_EQ(a.gnss_reference->lat_deg, b.gnss_reference->lat_deg);
+  EXPECT_EQ(a.gnss_reference->lon_deg, b.gnss_reference->lon_deg);
+  EXPECT_EQ(a.gnss_reference->h_m, b.gnss_reference->h_m);
+}
+
+} // namespace
+
+// run_threaded (decoder on a second thread) gives the same estimates, bit for bit, and the
+// same counts as feed() on one thread; errors on either side come back to the caller.
+TEST(MonteCarloPipeline, ThreadedRunEqualsFeedAndPassesErrorsOn) {
+  const MonteCarloSetup S = setup_30s();
+  const RawStreams streams = montecarlo_simulate(S, 2);
+  std::vector<DeviceChunk> chunks;
+  streams.for_each_chunk([&](PipelineDevice d, TimeNs t, std::span<const std::uint8_t> b) {
+    chunks.push_back({d, t, std::vector<std::uint8_t>(b.begin(), b.end())});
+  });
+  ASSERT_GT(chunks.size(), 1000u);
+  const PipelineOptions po = montecarlo_pipeline_options(S, streams.origin);
+
+  PipelineRun a;
+  {
+    Pipeline p(po);
+    p.set_epoch_sink([&](const PipelineEpoch& e) { a.epochs.push_back(e); });
+    for (const DeviceChunk& c : chunks)
+      p.feed(c.device, c.bytes, c.t_ns);
+    p.finish();
+    a.stats = p.stats();
+    a.gnss_reference = p.gnss_reference();
+  }
+  ASSERT_GT(a.epochs.size(), 2000u);
+
+  auto source_from = [&](std::size_t& i, std::size_t throw_at) {
+    return [&chunks, &i, throw_at](DeviceChunk& c) {
+      if (i == throw_at)
+        throw FileError("test source: read failed");
+      if (i == chunks.size())
+        return false;
+      c = chunks[i++];
+      return true;
+    };
+  };
+  PipelineRun b;
+  {
+    Pipeline p(po);
+    std::optional<geo::GeodeticPoint> ref_in_sink;
+    p.set_epoch_sink([&](const PipelineEpoch& e) {
+      b.epochs.push_back(e);
+      if (p.gnss_reference())
+        ref_in_sink = p.gnss_reference();
+    });
+    std::size_t i = 0;
+    run_threaded(p, source_from(i, SIZE_MAX));
+    EXPECT_EQ(i, chunks.size());
+    b.stats = p.stats();
+    b.gnss_reference = p.gnss_reference();
+    // The reference reaches the estimator side with the events (read in the sink).
+    ASSERT_TRUE(ref_in_sink);
+    EXPECT_EQ(ref_in_sink->lat_deg, b.gnss_reference->lat_deg);
+  }
+  expect_same_runs(a, b);
+
+  // A failing source: its error is rethrown once the decoder thread has ended, after the
+  // events decoded before it were applied.
+  {
+    Pipeline p(po);
+    std::size_t n = 0, i = 0;
+    p.set_epoch_sink([&](const PipelineEpoch&) { ++n; });
+    EXPECT_THROW(run_threaded(p, source_from(i, chunks.size() / 2)), FileError);
+    EXPECT_EQ(i, chunks.size() / 2);
+    EXPECT_GT(n, a.epochs.size() / 4);
+    EXPECT_LT(n, a.epochs.size());
+  }
+  // A failing sink on the estimator side: its error is rethrown, the decoder stops.
+  {
+    Pipeline p(po);
+    std::size_t n = 0, i = 0;
+    p.set_epoch_sink([&](const PipelineEpoch&) {
+      if (++n == 100)
+        throw Error("test sink: output failed");
+    });
+    EXPECT_THROW(run_threaded(p, source_from(i, SIZE_MAX)), Error);
+    EXPECT_EQ(n, 100u);
+    EXPECT_LT(i, chunks.size());
+  }
+  // stop() ends the run early.
+  {
+    Pipeline p(po);
+    std::size_t n = 0, i = 0;
+    p.set_epoch_sink([&](const PipelineEpoch&) { ++n; });
+    run_threaded(p, source_from(i, SIZE_MAX), [&] { return n >= 500; });
+    EXPECT_GE(n, 500u);
+    EXPECT_LT(n, a.epochs.size());
+  }
 }

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <thread>
 
+#include "asvnav/core/bounded_queue.h"
 #include "asvnav/core/error.h"
 #include "asvnav/core/rotation.h"
 #include "asvnav/filter/measurement_models.h"
@@ -86,10 +89,88 @@ filter::GnssMeasurement to_measurement(const sensors::GnssSample& s) {
   return m;
 }
 
-Pipeline::Pipeline(const PipelineOptions& opt)
-    : opt_(opt), stim_(opt.stim300), gnss_(opt.gnss), enc_(encoder_options(opt)),
-      ekf_(opt.vessel, opt.ekf), cf_(opt.complementary) {
+PipelineDecoder::PipelineDecoder(const PipelineOptions& opt)
+    : stim_(opt.stim300), gnss_(opt.gnss), enc_(encoder_options(opt)) {
   enc_line_.reserve(128);
+}
+
+std::optional<geo::GeodeticPoint> PipelineDecoder::gnss_reference() const {
+  if (const auto& ref = gnss_.reference())
+    return ref->reference();
+  return std::nullopt;
+}
+
+void PipelineDecoder::on_encoder_line(std::string_view line, TimeNs t_ns,
+                                      std::vector<PipelineEvent>& out) {
+  const auto parsed = sensors::parse_encoder_line(line);
+  if (!parsed) {
+    ++stats_.encoder_lines_bad;
+    return;
+  }
+  ++stats_.encoder_lines;
+  const sensors::EncoderSample s = enc_.convert(t_ns, parsed->throttle_lever_rad, parsed->helm_rad);
+  out.emplace_back(filter::ThrusterMeasurement{s.t_ns, s.force_N, s.thruster_angle_rad});
+}
+
+void PipelineDecoder::feed(PipelineDevice device, std::span<const std::uint8_t> bytes, TimeNs t_ns,
+                           std::vector<PipelineEvent>& out) {
+  if (!any_chunk_) {
+    stats_.first_t_ns = t_ns;
+    any_chunk_ = true;
+  }
+  stats_.last_t_ns = std::max(stats_.last_t_ns, t_ns);
+  const auto d = static_cast<std::size_t>(device);
+  if (d < 3)
+    stats_.bytes[d] += bytes.size();
+  switch (device) {
+  case PipelineDevice::kStim300:
+    stim_.feed(bytes, t_ns,
+               [&out](const sensors::ImuSample& imu, const sensors::InclinometerSample& incl) {
+                 out.emplace_back(ImuEvent{imu, incl});
+               });
+    break;
+  case PipelineDevice::kGnss:
+    gnss_.feed(bytes, t_ns, [&out](const sensors::GnssSample& g) { out.emplace_back(g); });
+    break;
+  case PipelineDevice::kEncoders:
+    for (const std::uint8_t b : bytes) {
+      if (b == '\n') {
+        on_encoder_line(enc_line_, t_ns, out);
+        enc_line_.clear();
+      } else if (enc_line_.size() < 256) {
+        enc_line_.push_back(static_cast<char>(b));
+      } else {
+        ++stats_.encoder_bytes_dropped;
+      }
+    }
+    break;
+  }
+}
+
+void PipelineDecoder::finish(std::vector<PipelineEvent>& out) {
+  stim_.flush([&out](const sensors::ImuSample& imu, const sensors::InclinometerSample& incl) {
+    out.emplace_back(ImuEvent{imu, incl});
+  });
+  gnss_.flush([&out](const sensors::GnssSample& g) { out.emplace_back(g); });
+  if (!enc_line_.empty()) {
+    on_encoder_line(enc_line_, stats_.last_t_ns, out);
+    enc_line_.clear();
+  }
+}
+
+Pipeline::Pipeline(const PipelineOptions& opt)
+    : opt_(opt), dec_(opt), ekf_(opt.vessel, opt.ekf), cf_(opt.complementary) {
+  events_.reserve(64);
+}
+
+PipelineStats Pipeline::stats() const {
+  PipelineStats s = dec_.stats();
+  s.imu_samples = stats_.imu_samples;
+  s.imu_samples_invalid = stats_.imu_samples_invalid;
+  s.inclinometer_samples = stats_.inclinometer_samples;
+  s.gnss_epochs = stats_.gnss_epochs;
+  s.estimator_s = stats_.estimator_s;
+  return s;
 }
 
 void Pipeline::set_residual_sink(ResidualSink sink) {
@@ -206,15 +287,7 @@ void Pipeline::on_gnss(const sensors::GnssSample& g) {
   }
 }
 
-void Pipeline::on_encoder_line(std::string_view line, TimeNs t_ns) {
-  const auto parsed = sensors::parse_encoder_line(line);
-  if (!parsed) {
-    ++stats_.encoder_lines_bad;
-    return;
-  }
-  ++stats_.encoder_lines;
-  const sensors::EncoderSample s = enc_.convert(t_ns, parsed->throttle_lever_rad, parsed->helm_rad);
-  const filter::ThrusterMeasurement m{s.t_ns, s.force_N, s.thruster_angle_rad};
+void Pipeline::on_thruster(const filter::ThrusterMeasurement& m) {
   const double t0 = opt_.time_estimators ? clock() : 0.0;
   ekf_.process(m);
   if (opt_.run_complementary)
@@ -223,49 +296,93 @@ void Pipeline::on_encoder_line(std::string_view line, TimeNs t_ns) {
     stats_.estimator_s += clock() - t0;
 }
 
-void Pipeline::feed(PipelineDevice device, std::span<const std::uint8_t> bytes, TimeNs t_ns) {
-  if (!any_chunk_) {
-    stats_.first_t_ns = t_ns;
-    any_chunk_ = true;
-  }
-  stats_.last_t_ns = std::max(stats_.last_t_ns, t_ns);
-  const auto d = static_cast<std::size_t>(device);
-  if (d < 3)
-    stats_.bytes[d] += bytes.size();
-  switch (device) {
-  case PipelineDevice::kStim300:
-    stim_.feed(bytes, t_ns,
-               [this](const sensors::ImuSample& imu, const sensors::InclinometerSample& incl) {
-                 on_imu(imu, incl);
-               });
-    break;
-  case PipelineDevice::kGnss:
-    gnss_.feed(bytes, t_ns, [this](const sensors::GnssSample& g) { on_gnss(g); });
-    break;
-  case PipelineDevice::kEncoders:
-    for (const std::uint8_t b : bytes) {
-      if (b == '\n') {
-        on_encoder_line(enc_line_, t_ns);
-        enc_line_.clear();
-      } else if (enc_line_.size() < 256) {
-        enc_line_.push_back(static_cast<char>(b));
-      } else {
-        ++stats_.encoder_bytes_dropped;
-      }
-    }
-    break;
+void Pipeline::apply(std::span<const PipelineEvent> events,
+                     const std::optional<geo::GeodeticPoint>& gnss_reference) {
+  if (gnss_reference && !gnss_ref_)
+    gnss_ref_ = gnss_reference;
+  for (const PipelineEvent& e : events) {
+    if (const auto* imu = std::get_if<ImuEvent>(&e))
+      on_imu(imu->imu, imu->incl);
+    else if (const auto* g = std::get_if<sensors::GnssSample>(&e))
+      on_gnss(*g);
+    else
+      on_thruster(std::get<filter::ThrusterMeasurement>(e));
   }
 }
 
+void Pipeline::feed(PipelineDevice device, std::span<const std::uint8_t> bytes, TimeNs t_ns) {
+  events_.clear();
+  dec_.feed(device, bytes, t_ns, events_);
+  apply(events_, gnss_ref_ ? gnss_ref_ : dec_.gnss_reference());
+}
+
 void Pipeline::finish() {
-  stim_.flush([this](const sensors::ImuSample& imu, const sensors::InclinometerSample& incl) {
-    on_imu(imu, incl);
+  events_.clear();
+  dec_.finish(events_);
+  apply(events_, gnss_ref_ ? gnss_ref_ : dec_.gnss_reference());
+}
+
+namespace {
+
+// One block of decoded events on its way from the decoder thread to the estimators.
+struct EventBlock {
+  std::vector<PipelineEvent> events;
+  std::optional<geo::GeodeticPoint> gnss_reference;
+};
+
+} // namespace
+
+void run_threaded(Pipeline& p, const std::function<bool(DeviceChunk&)>& source,
+                  const std::function<bool()>& stop) {
+  // About 0.3 s of data per block at 200 Hz; at most 16 blocks wait.
+  constexpr std::size_t kBlockEvents = 64;
+  core::BoundedQueue<EventBlock> queue(16);
+  std::exception_ptr decoder_error;
+  PipelineDecoder& dec = p.decoder();
+  std::thread decoder([&] {
+    try {
+      EventBlock b;
+      DeviceChunk chunk;
+      auto send = [&] {
+        b.gnss_reference = dec.gnss_reference();
+        const bool alive = queue.push(std::move(b));
+        b = EventBlock{};
+        b.events.reserve(kBlockEvents + 16);
+        return alive;
+      };
+      b.events.reserve(kBlockEvents + 16);
+      bool alive = true;
+      while (alive && source(chunk)) {
+        dec.feed(chunk.device, chunk.bytes, chunk.t_ns, b.events);
+        if (b.events.size() >= kBlockEvents)
+          alive = send();
+      }
+      if (alive) {
+        dec.finish(b.events);
+        send();
+      }
+    } catch (...) {
+      decoder_error = std::current_exception();
+    }
+    queue.close();
   });
-  gnss_.flush([this](const sensors::GnssSample& g) { on_gnss(g); });
-  if (!enc_line_.empty()) {
-    on_encoder_line(enc_line_, stats_.last_t_ns);
-    enc_line_.clear();
+  std::exception_ptr estimator_error;
+  try {
+    EventBlock b;
+    while (queue.pop(b)) {
+      p.apply(b.events, b.gnss_reference);
+      if (stop && stop())
+        break;
+    }
+  } catch (...) {
+    estimator_error = std::current_exception();
   }
+  queue.abort(); // lets the decoder thread stop if this side ended early
+  decoder.join();
+  if (estimator_error)
+    std::rethrow_exception(estimator_error);
+  if (decoder_error)
+    std::rethrow_exception(decoder_error);
 }
 
 std::vector<PipelineEpoch> run_pipeline(const PipelineOptions& opt, std::vector<DeviceChunk> chunks,

@@ -4,11 +4,16 @@
 // averaging and inclinometer roll/pitch (sensors drivers) -> filter measurements -> EKF and
 // complementary filter. Used by `asvnav filter` on recordings and by the Monte Carlo runner on
 // in-memory streams; feeding the same chunks in the same order gives bit-identical estimates.
+// The pipeline is two stages: the decoder (bytes -> PipelineEvents, in arrival order) and the
+// estimators (events -> estimates). feed() runs both in turn; run_threaded() runs the decoder
+// on a second thread, with the same events in the same order, so the same estimates.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "asvnav/filter/complementary.h"
@@ -22,6 +27,13 @@ namespace asvnav::eval {
 
 /// Device indices; the order of sim::RawDevice and of simulated recordings.
 enum class PipelineDevice : std::size_t { kStim300 = 0, kGnss = 1, kEncoders = 2 };
+
+/// One chunk of one device's bytes with its host receive time.
+struct DeviceChunk {
+  PipelineDevice device = PipelineDevice::kStim300;
+  TimeNs t_ns = 0;
+  std::vector<std::uint8_t> bytes;
+};
 
 struct PipelineOptions {
   vessel::VesselParams vessel = vessel::falcon360t_defaults();
@@ -55,6 +67,45 @@ struct PipelineStats {
   /// Steady-clock seconds inside the EKF and complementary filter (process() calls and the
   /// epoch estimates), when PipelineOptions::time_estimators is set.
   double estimator_s = 0.0;
+};
+
+/// The drivers' 200 Hz IMU sample with its inclinometer sample.
+struct ImuEvent {
+  sensors::ImuSample imu;
+  sensors::InclinometerSample incl;
+};
+/// One decoded input of the estimators: what the decoder stage hands to the estimator stage.
+using PipelineEvent = std::variant<ImuEvent, sensors::GnssSample, filter::ThrusterMeasurement>;
+
+/// The decoder stage: framing and decoding of every device, 200 Hz averaging, inclinometer
+/// roll/pitch, GNSS fixes in local NED, encoder lines to thruster inputs. Appends its outputs
+/// to `out` in the order they complete. Touches no estimator, so it can run on its own thread.
+class PipelineDecoder {
+public:
+  /// Throws ConfigError for inconsistent options (e.g. an empty throttle table).
+  explicit PipelineDecoder(const PipelineOptions& opt);
+  /// Chunks must be fed in receive order across devices.
+  void feed(PipelineDevice device, std::span<const std::uint8_t> bytes, TimeNs t_ns,
+            std::vector<PipelineEvent>& out);
+  /// End of all streams: flushes the drivers' partial blocks and epochs.
+  void finish(std::vector<PipelineEvent>& out);
+
+  const sensors::Stim300Driver& stim300_driver() const { return stim_; }
+  const sensors::GnssDriver& gnss_driver() const { return gnss_; }
+  /// The GNSS driver's {n} reference, once it has one.
+  std::optional<geo::GeodeticPoint> gnss_reference() const;
+  /// The decoder's part of PipelineStats (bytes, chunk times, encoder lines).
+  const PipelineStats& stats() const { return stats_; }
+
+private:
+  void on_encoder_line(std::string_view line, TimeNs t_ns, std::vector<PipelineEvent>& out);
+
+  sensors::Stim300Driver stim_;
+  sensors::GnssDriver gnss_;
+  sensors::EncoderConverter enc_;
+  PipelineStats stats_;
+  std::string enc_line_;
+  bool any_chunk_ = false;
 };
 
 /// Measurement channels whose residuals the pipeline reports (ResidualSink).
@@ -106,25 +157,38 @@ public:
   /// End of all streams: flushes the drivers' partial blocks and epochs.
   void finish();
 
+  /// The decoder stage, for run_threaded(); feed() and finish() use it on the caller's thread.
+  PipelineDecoder& decoder() { return dec_; }
+  /// The estimator stage: applies decoded events in order (what feed() does after decoding).
+  /// `gnss_reference` is the decoder's {n} reference as of these events (kept for
+  /// gnss_reference()).
+  void apply(std::span<const PipelineEvent> events,
+             const std::optional<geo::GeodeticPoint>& gnss_reference);
+
   const filter::Ekf& ekf() const { return ekf_; }
   const filter::ComplementaryFilter& complementary() const { return cf_; }
-  const sensors::Stim300Driver& stim300_driver() const { return stim_; }
-  const sensors::GnssDriver& gnss_driver() const { return gnss_; }
-  const PipelineStats& stats() const { return stats_; }
+  /// The decoder's drivers: read them only while no run_threaded() is running.
+  const sensors::Stim300Driver& stim300_driver() const { return dec_.stim300_driver(); }
+  const sensors::GnssDriver& gnss_driver() const { return dec_.gnss_driver(); }
+  /// The GNSS driver's {n} reference as of the events applied so far (safe to read from an
+  /// epoch sink under run_threaded()).
+  const std::optional<geo::GeodeticPoint>& gnss_reference() const { return gnss_ref_; }
+  /// Decoder and estimator counts together (read them only while no run_threaded() runs).
+  PipelineStats stats() const;
   const PipelineOptions& options() const { return opt_; }
 
 private:
   void on_imu(const sensors::ImuSample& imu, const sensors::InclinometerSample& incl);
   void on_gnss(const sensors::GnssSample& g);
-  void on_encoder_line(std::string_view line, TimeNs t_ns);
+  void on_thruster(const filter::ThrusterMeasurement& m);
   /// Last kept EKF output with t < t_ns (strict) or t <= t_ns; nullptr if none.
   const filter::StateVector* prior_at(TimeNs t_ns, bool strict) const;
   double clock() const;
 
   PipelineOptions opt_;
-  sensors::Stim300Driver stim_;
-  sensors::GnssDriver gnss_;
-  sensors::EncoderConverter enc_;
+  PipelineDecoder dec_;
+  std::vector<PipelineEvent> events_; ///< feed()'s decoded events, applied at once
+  std::optional<geo::GeodeticPoint> gnss_ref_;
   filter::Ekf ekf_;
   filter::ComplementaryFilter cf_;
   EpochSink sink_;
@@ -135,10 +199,18 @@ private:
   // Ring of recent EKF outputs for the residuals (only with a residual sink).
   std::vector<std::pair<TimeNs, filter::StateVector>> recent_;
   std::size_t recent_head_ = 0, recent_size_ = 0;
-  PipelineStats stats_;
-  std::string enc_line_;
-  bool any_chunk_ = false;
+  PipelineStats stats_; ///< the estimator stage's counts
 };
+
+/// Runs the pipeline with the decoder on a second thread: `source` (called on that thread)
+/// fills the next chunk and returns false at the end of the streams; the decoder turns the
+/// chunks into events, handed over in blocks through a bounded queue; this thread applies them
+/// and calls the sinks. The events and their order are those of feed() and finish(), so the
+/// estimates are bit-identical. `stop` (optional, on this thread, after each block) ends the
+/// run early when it returns true. An exception on either side stops both; it is rethrown
+/// here once the decoder thread has ended (the estimator side's first).
+void run_threaded(Pipeline& p, const std::function<bool(DeviceChunk&)>& source,
+                  const std::function<bool()>& stop = {});
 
 /// Converters from the sensors layer's samples to the filter's measurements.
 filter::ImuMeasurement to_measurement(const sensors::ImuSample& s);
@@ -146,14 +218,8 @@ filter::InclinometerMeasurement to_measurement(const sensors::InclinometerSample
 filter::GnssMeasurement to_measurement(const sensors::GnssSample& s);
 filter::FixQuality to_filter_quality(sensors::FixQuality q);
 
-/// Convenience for in-memory runs: every chunk of every device, merged in receive order.
-struct DeviceChunk {
-  PipelineDevice device;
-  TimeNs t_ns;
-  std::vector<std::uint8_t> bytes;
-};
-/// Runs the pipeline over chunks (stable-sorted by receive time first) and returns every
-/// epoch (every `decimation`-th one).
+/// Convenience for in-memory runs: runs the pipeline over chunks (stable-sorted by receive time
+/// first) and returns every epoch (every `decimation`-th one).
 std::vector<PipelineEpoch> run_pipeline(const PipelineOptions& opt, std::vector<DeviceChunk> chunks,
                                         PipelineStats* stats = nullptr,
                                         filter::Counters* ekf_counters = nullptr,

@@ -1,0 +1,60 @@
+#pragma once
+// A bounded single-producer, single-consumer queue of blocks between two threads: push() waits
+// while `cap` blocks are queued, so memory stays bounded when the consumer falls behind.
+// close() ends the stream from the producer's side (pop() drains what is queued, then returns
+// false); abort() ends it from the consumer's side (push() then drops the block and returns
+// false, so the producer can stop).
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <mutex>
+#include <utility>
+
+namespace asvnav::core {
+
+template <class T> class BoundedQueue {
+public:
+  explicit BoundedQueue(std::size_t cap) : cap_(cap < 1 ? 1 : cap) {}
+
+  /// False when the consumer has aborted; the block is then dropped.
+  bool push(T&& b) {
+    std::unique_lock l(m_);
+    not_full_.wait(l, [&] { return q_.size() < cap_ || aborted_; });
+    if (aborted_)
+      return false;
+    q_.push_back(std::move(b));
+    not_empty_.notify_one();
+    return true;
+  }
+  /// False once the producer has closed the queue and it is empty, or after abort().
+  bool pop(T& b) {
+    std::unique_lock l(m_);
+    not_empty_.wait(l, [&] { return !q_.empty() || closed_ || aborted_; });
+    if (q_.empty() || aborted_)
+      return false;
+    b = std::move(q_.front());
+    q_.pop_front();
+    not_full_.notify_one();
+    return true;
+  }
+  void close() {
+    std::lock_guard l(m_);
+    closed_ = true;
+    not_empty_.notify_all();
+  }
+  void abort() {
+    std::lock_guard l(m_);
+    aborted_ = true;
+    not_full_.notify_all();
+    not_empty_.notify_all();
+  }
+
+private:
+  std::size_t cap_;
+  std::mutex m_;
+  std::condition_variable not_full_, not_empty_;
+  std::deque<T> q_;
+  bool closed_ = false, aborted_ = false;
+};
+
+} // namespace asvnav::core
