@@ -142,6 +142,7 @@ int run(const Options& o) {
     fc = io::load_filter_config(o.config, fc);
   po.ekf = fc.ekf;
   po.complementary = fc.complementary;
+  po.fusion_delay_s = fc.fusion_delay_s;
   if (!o.vessel.empty())
     po.vessel = io::load_vessel_file(o.vessel);
 
@@ -193,10 +194,15 @@ int run(const Options& o) {
   // the truth while the pipeline runs on this thread.
   const double t0 = ns_to_s(rec.manifest().start_host_ns);
   core::BoundedQueue<RowBlock> queue(8);
+  // Blocks the output thread is done with, back to the estimators for reuse (fresh pages for
+  // every block cost the estimator thread page faults). At most the 8 queued and the two in
+  // hand are in circulation, so this queue does not fill (it would drop a block if it did).
+  core::BoundedQueue<RowBlock> spent(16);
 
   Errors err;
   bool have_truth = false;
   std::exception_ptr out_error;
+  double out_cpu_s = 0.0;
   std::thread out_thread([&] {
     try {
       const Truth truth = truth_path.empty() ? Truth{} : read_truth(truth_path);
@@ -235,8 +241,10 @@ int run(const Options& o) {
           if (n++ % static_cast<std::uint64_t>(o.decimate) == 0)
             csv.row(row, kRow);
         }
+        spent.try_push(std::move(b));
       }
       csv.close();
+      out_cpu_s = eval::thread_cpu_time_s();
     } catch (...) {
       out_error = std::current_exception();
       queue.abort();
@@ -262,7 +270,10 @@ int run(const Options& o) {
   auto send = [&] {
     block.gnss_ref = p.gnss_reference();
     out_alive = out_alive && queue.push(std::move(block));
-    block = RowBlock{};
+    if (!spent.try_pop(block))
+      block = RowBlock{};
+    block.rows.clear();
+    block.gnss_ref.reset();
     block.rows.reserve(kBlockRows * kRow);
   };
   p.set_epoch_sink([&](const eval::PipelineEpoch& e) {
@@ -289,7 +300,7 @@ int run(const Options& o) {
   });
   // Reading and decoding on a second thread, the estimators on this one (eval::run_threaded).
   io::RecordingChunk rc;
-  eval::run_threaded(
+  const eval::ThreadedRunTimes times = eval::run_threaded(
       p,
       [&](eval::DeviceChunk& c) {
         while (rec.next(rc)) {
@@ -321,6 +332,9 @@ int run(const Options& o) {
   j["duration_s"] = duration;
   j["wall_time_s"] = wall;
   j["realtime_factor"] = wall > 0 ? duration / wall : 0.0;
+  j["cpu_time_s"] = io::Json{{"decoding", times.decoder_cpu_s},
+                             {"estimators", times.estimator_cpu_s},
+                             {"output", out_cpu_s}};
   j["epochs"] = n;
   j["initialised"] = p.ekf().initialised();
   j["final_mode"] = static_cast<int>(p.ekf().mode());

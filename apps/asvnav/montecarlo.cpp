@@ -101,6 +101,7 @@ int run(const Options& o) {
     fc = io::load_filter_config(o.filter, fc);
   setup.ekf = fc.ekf;
   setup.complementary = fc.complementary;
+  setup.fusion_delay_s = fc.fusion_delay_s;
   setup.seed = o.seed ? *o.seed : setup.scenario.seed;
   const std::size_t epochs = eval::montecarlo_epochs(setup);
 

@@ -81,6 +81,32 @@ TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
   const auto s2 = load(again + "/summary.json");
   for (const char* k : {"roll_error_p95_deg", "pitch_error_p95_deg", "horizontal_error_p95_m"})
     EXPECT_NEAR(s[k].get<double>(), s2[k].get<double>(), 1e-9 * s[k].get<double>()) << k;
+  // The CPU time of each of the three threads: positive, and none longer than the run.
+  const double wall = s["wall_time_s"].get<double>();
+  for (const char* k : {"decoding", "estimators", "output"}) {
+    const double c = s["cpu_time_s"][k].get<double>();
+    EXPECT_GT(c, 0.0) << k;
+    EXPECT_LE(c, wall) << k;
+  }
+  // Every fix is replayed in real time (each completes after its time of validity); with a
+  // fusion delay none is, and the results still meet the checks above.
+  EXPECT_GT(s["replays"].get<double>(), 0.9 * pos["applied"].get<double>());
+  const std::string cfg = tmp("delay.yaml");
+  std::ofstream(cfg) << "pipeline:\n  fusion_delay_s: 0.05\n";
+  const std::string delayed = tmp("delayed");
+  ASSERT_EQ(run("filter --recording " + disturbed_recording() + "/recording --config " + cfg +
+                " --out " + delayed),
+            0);
+  const auto s3 = load(delayed + "/summary.json");
+  EXPECT_EQ(s3["replays"], 0);
+  EXPECT_EQ(s3["updates"]["gnss_position"]["applied_late"], 0);
+  EXPECT_GE(s3["updates"]["gnss_position"]["applied"].get<double>(),
+            pos["applied"].get<double>());
+  EXPECT_LT(s3["roll_error_p95_deg"].get<double>(),
+            s3["complementary_roll_error_p95_deg"].get<double>());
+  EXPECT_LT(s3["pitch_error_p95_deg"].get<double>(),
+            s3["complementary_pitch_error_p95_deg"].get<double>());
+  EXPECT_LT(s3["horizontal_error_p95_m"].get<double>(), 2.4477 * 0.024);
 }
 
 TEST(FilterCli, CorruptTruthIsAClearErrorBeforeAnyOutput) {

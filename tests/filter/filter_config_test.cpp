@@ -27,6 +27,7 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   c.ekf.inclinometer_specific_force = false;
   c.ekf.inclinometer_colored_gain_now = 0.528;
   c.ekf.inclinometer_colored_gain_previous = 0.428;
+  c.fusion_delay_s = 0.05;
   YamlMap m = YamlMap::load_string(filter_config_to_yaml(c), "used.yaml");
   const FilterConfig r = filter_config_from_yaml(m);
   EXPECT_DOUBLE_EQ(r.ekf.gyro_noise_rad_s, 1.5e-3);
@@ -48,6 +49,7 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   EXPECT_FALSE(r.ekf.inclinometer_specific_force);
   EXPECT_DOUBLE_EQ(r.ekf.inclinometer_colored_gain_now, 0.528);
   EXPECT_DOUBLE_EQ(r.ekf.inclinometer_colored_gain_previous, 0.428);
+  EXPECT_DOUBLE_EQ(r.fusion_delay_s, 0.05);
   // Keys absent from a file keep the base given to the loader (the sensor-derived values).
   FilterConfig base;
   base.ekf.gyro_noise_rad_s = 7e-4;
@@ -76,6 +78,10 @@ TEST(FilterConfig, RejectsUnknownKeysAndBadValues) {
   EXPECT_THROW(load("ekf:\n  inclinometer_colored:\n    gain_now: .inf\n"), ConfigError);
   EXPECT_THROW(load("ekf:\n  inclinometer_colored:\n    gain_previous: x\n"), ConfigError);
   EXPECT_THROW(load("ekf:\n  heave_reference_time_s: 30\n"), ConfigError); // key removed
+  EXPECT_THROW(load("pipeline:\n  fusion_delay_s: -0.01\n"), ConfigError);
+  EXPECT_THROW(load("pipeline:\n  fusion_delay_s: 1.5\n"), ConfigError);
+  EXPECT_THROW(load("pipeline:\n  fusion_delay_s: .nan\n"), ConfigError);
+  EXPECT_THROW(load("pipeline:\n  delay: 0.05\n"), ConfigError);
   try {
     load("ekf:\n\n  timing:\n    buffer_s: 99\n");
     FAIL();
@@ -84,6 +90,7 @@ TEST(FilterConfig, RejectsUnknownKeysAndBadValues) {
   }
   const FilterConfig d = load("{}\n");
   EXPECT_EQ(d.ekf.Ts_s, filter::EkfOptions{}.Ts_s);
+  EXPECT_EQ(d.fusion_delay_s, 0.0);
 }
 
 } // namespace

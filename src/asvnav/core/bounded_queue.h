@@ -16,6 +16,15 @@ template <class T> class BoundedQueue {
 public:
   explicit BoundedQueue(std::size_t cap) : cap_(cap < 1 ? 1 : cap) {}
 
+  /// Like push() but never waits: false (the block dropped) when full or aborted.
+  bool try_push(T&& b) {
+    std::lock_guard l(m_);
+    if (aborted_ || q_.size() >= cap_)
+      return false;
+    q_.push_back(std::move(b));
+    not_empty_.notify_one();
+    return true;
+  }
   /// False when the consumer has aborted; the block is then dropped.
   bool push(T&& b) {
     std::unique_lock l(m_);
@@ -30,6 +39,16 @@ public:
   bool pop(T& b) {
     std::unique_lock l(m_);
     not_empty_.wait(l, [&] { return !q_.empty() || closed_ || aborted_; });
+    if (q_.empty() || aborted_)
+      return false;
+    b = std::move(q_.front());
+    q_.pop_front();
+    not_full_.notify_one();
+    return true;
+  }
+  /// Like pop() but never waits: false when nothing is queued (or after abort()).
+  bool try_pop(T& b) {
+    std::lock_guard l(m_);
     if (q_.empty() || aborted_)
       return false;
     b = std::move(q_.front());

@@ -87,6 +87,7 @@ PipelineOptions montecarlo_pipeline_options(const MonteCarloSetup& s,
   o.complementary = s.complementary;
   o.complementary.gnss_lever_arm_b_m = s.sensors.gnss.model.antenna_lever_b;
   o.run_complementary = true;
+  o.fusion_delay_s = s.fusion_delay_s;
   return o;
 }
 

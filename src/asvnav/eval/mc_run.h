@@ -32,6 +32,7 @@ struct MonteCarloSetup {
   sensors::GnssDriverOptions gnss_driver;
   filter::EkfOptions ekf;
   filter::ComplementaryOptions complementary;
+  double fusion_delay_s = 0.0; ///< PipelineOptions::fusion_delay_s
   StudyOptions study;
   std::uint64_t seed = 1;
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <exception>
 #include <thread>
 
@@ -91,7 +92,40 @@ filter::GnssMeasurement to_measurement(const sensors::GnssSample& s) {
 
 PipelineDecoder::PipelineDecoder(const PipelineOptions& opt)
     : stim_(opt.stim300), gnss_(opt.gnss), enc_(encoder_options(opt)) {
+  if (!(opt.fusion_delay_s >= 0.0 && opt.fusion_delay_s <= 1.0))
+    throw ConfigError("pipeline: fusion_delay_s must be in [0, 1] s");
+  delay_ns_ = s_to_ns(opt.fusion_delay_s);
   enc_line_.reserve(128);
+}
+
+namespace {
+
+TimeNs event_time(const PipelineEvent& e) {
+  if (const auto* imu = std::get_if<ImuEvent>(&e))
+    return imu->imu.t_ns;
+  if (const auto* g = std::get_if<sensors::GnssSample>(&e))
+    return g->t_ns;
+  return std::get<filter::ThrusterMeasurement>(e).t_ns;
+}
+
+} // namespace
+
+void PipelineDecoder::emit(PipelineEvent&& e, std::vector<PipelineEvent>& out) {
+  if (delay_ns_ == 0) {
+    out.push_back(std::move(e));
+  } else if (const auto* g = std::get_if<sensors::GnssSample>(&e)) {
+    release(g->t_ns, out);
+    out.push_back(std::move(e));
+  } else {
+    held_.push_back(std::move(e));
+  }
+}
+
+void PipelineDecoder::release(TimeNs t_ns, std::vector<PipelineEvent>& out) {
+  while (!held_.empty() && event_time(held_.front()) <= t_ns) {
+    out.push_back(std::move(held_.front()));
+    held_.pop_front();
+  }
 }
 
 std::optional<geo::GeodeticPoint> PipelineDecoder::gnss_reference() const {
@@ -109,7 +143,7 @@ void PipelineDecoder::on_encoder_line(std::string_view line, TimeNs t_ns,
   }
   ++stats_.encoder_lines;
   const sensors::EncoderSample s = enc_.convert(t_ns, parsed->throttle_lever_rad, parsed->helm_rad);
-  out.emplace_back(filter::ThrusterMeasurement{s.t_ns, s.force_N, s.thruster_angle_rad});
+  emit(filter::ThrusterMeasurement{s.t_ns, s.force_N, s.thruster_angle_rad}, out);
 }
 
 void PipelineDecoder::feed(PipelineDevice device, std::span<const std::uint8_t> bytes, TimeNs t_ns,
@@ -125,12 +159,12 @@ void PipelineDecoder::feed(PipelineDevice device, std::span<const std::uint8_t> 
   switch (device) {
   case PipelineDevice::kStim300:
     stim_.feed(bytes, t_ns,
-               [&out](const sensors::ImuSample& imu, const sensors::InclinometerSample& incl) {
-                 out.emplace_back(ImuEvent{imu, incl});
+               [&](const sensors::ImuSample& imu, const sensors::InclinometerSample& incl) {
+                 emit(ImuEvent{imu, incl}, out);
                });
     break;
   case PipelineDevice::kGnss:
-    gnss_.feed(bytes, t_ns, [&out](const sensors::GnssSample& g) { out.emplace_back(g); });
+    gnss_.feed(bytes, t_ns, [&](const sensors::GnssSample& g) { emit(g, out); });
     break;
   case PipelineDevice::kEncoders:
     for (const std::uint8_t b : bytes) {
@@ -145,16 +179,22 @@ void PipelineDecoder::feed(PipelineDevice device, std::span<const std::uint8_t> 
     }
     break;
   }
+  if (delay_ns_ > 0)
+    release(t_ns - delay_ns_, out);
 }
 
 void PipelineDecoder::finish(std::vector<PipelineEvent>& out) {
-  stim_.flush([&out](const sensors::ImuSample& imu, const sensors::InclinometerSample& incl) {
-    out.emplace_back(ImuEvent{imu, incl});
+  stim_.flush([&](const sensors::ImuSample& imu, const sensors::InclinometerSample& incl) {
+    emit(ImuEvent{imu, incl}, out);
   });
-  gnss_.flush([&out](const sensors::GnssSample& g) { out.emplace_back(g); });
+  gnss_.flush([&](const sensors::GnssSample& g) { emit(g, out); });
   if (!enc_line_.empty()) {
     on_encoder_line(enc_line_, stats_.last_t_ns, out);
     enc_line_.clear();
+  }
+  while (!held_.empty()) {
+    out.push_back(std::move(held_.front()));
+    held_.pop_front();
   }
 }
 
@@ -332,8 +372,16 @@ struct EventBlock {
 
 } // namespace
 
-void run_threaded(Pipeline& p, const std::function<bool(DeviceChunk&)>& source,
-                  const std::function<bool()>& stop) {
+double thread_cpu_time_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+ThreadedRunTimes run_threaded(Pipeline& p, const std::function<bool(DeviceChunk&)>& source,
+                              const std::function<bool()>& stop) {
+  ThreadedRunTimes times;
+  const double cpu0 = thread_cpu_time_s();
   // About 0.3 s of data per block at 200 Hz; at most 16 blocks wait.
   constexpr std::size_t kBlockEvents = 64;
   core::BoundedQueue<EventBlock> queue(16);
@@ -364,6 +412,7 @@ void run_threaded(Pipeline& p, const std::function<bool(DeviceChunk&)>& source,
     } catch (...) {
       decoder_error = std::current_exception();
     }
+    times.decoder_cpu_s = thread_cpu_time_s();
     queue.close();
   });
   std::exception_ptr estimator_error;
@@ -378,11 +427,13 @@ void run_threaded(Pipeline& p, const std::function<bool(DeviceChunk&)>& source,
     estimator_error = std::current_exception();
   }
   queue.abort(); // lets the decoder thread stop if this side ended early
+  times.estimator_cpu_s = thread_cpu_time_s() - cpu0;
   decoder.join();
   if (estimator_error)
     std::rethrow_exception(estimator_error);
   if (decoder_error)
     std::rethrow_exception(decoder_error);
+  return times;
 }
 
 std::vector<PipelineEpoch> run_pipeline(const PipelineOptions& opt, std::vector<DeviceChunk> chunks,

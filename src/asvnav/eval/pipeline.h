@@ -8,6 +8,7 @@
 // estimators (events -> estimates). feed() runs both in turn; run_threaded() runs the decoder
 // on a second thread, with the same events in the same order, so the same estimates.
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <optional>
 #include <span>
@@ -44,6 +45,13 @@ struct PipelineOptions {
   filter::EkfOptions ekf;
   filter::ComplementaryOptions complementary;
   bool run_complementary = true;
+  /// Fusion delay [s]: 0 fuses every sample the moment it is decoded (real time; a GNSS fix,
+  /// complete only some tens of ms after its time of validity, is then applied through the
+  /// EKF's buffer by replaying the epochs since). A delay D holds the IMU samples and thruster
+  /// inputs for D and hands each GNSS fix over before the samples that follow its time of
+  /// validity, so a fix that completes within D needs no replay; the estimates come out D
+  /// later. Finite, in [0, 1].
+  double fusion_delay_s = 0.0;
   /// Time the estimators (PipelineStats::estimator_s): a steady-clock read around each call.
   bool time_estimators = false;
 };
@@ -99,7 +107,15 @@ public:
 
 private:
   void on_encoder_line(std::string_view line, TimeNs t_ns, std::vector<PipelineEvent>& out);
+  // Routes one decoded event: straight to `out` without a fusion delay; else IMU samples and
+  // thruster inputs wait in held_, and a GNSS fix goes out after the held events up to its
+  // time of validity.
+  void emit(PipelineEvent&& e, std::vector<PipelineEvent>& out);
+  // Hands over the held events (in arrival order) while the oldest is at or before t_ns.
+  void release(TimeNs t_ns, std::vector<PipelineEvent>& out);
 
+  TimeNs delay_ns_ = 0;
+  std::deque<PipelineEvent> held_;
   sensors::Stim300Driver stim_;
   sensors::GnssDriver gnss_;
   sensors::EncoderConverter enc_;
@@ -209,8 +225,14 @@ private:
 /// estimates are bit-identical. `stop` (optional, on this thread, after each block) ends the
 /// run early when it returns true. An exception on either side stops both; it is rethrown
 /// here once the decoder thread has ended (the estimator side's first).
-void run_threaded(Pipeline& p, const std::function<bool(DeviceChunk&)>& source,
-                  const std::function<bool()>& stop = {});
+struct ThreadedRunTimes {
+  double decoder_cpu_s = 0.0;   ///< CPU time of the decoder thread (source and decoding)
+  double estimator_cpu_s = 0.0; ///< CPU time of the calling thread inside run_threaded
+};
+ThreadedRunTimes run_threaded(Pipeline& p, const std::function<bool(DeviceChunk&)>& source,
+                              const std::function<bool()>& stop = {});
+/// CPU time consumed so far by the calling thread [s].
+double thread_cpu_time_s();
 
 /// Converters from the sensors layer's samples to the filter's measurements.
 filter::ImuMeasurement to_measurement(const sensors::ImuSample& s);

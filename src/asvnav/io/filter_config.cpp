@@ -259,6 +259,10 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
         get_vec3(*cm, "gyro_bias_deg_per_h", k.gyro_bias_rad_s, deg_per_h_to_rad_per_s(1.0));
     cm->finish();
   }
+  if (auto pm = m.get_map_optional("pipeline")) {
+    c.fusion_delay_s = pm->get_double_in("fusion_delay_s", 0.0, 1.0, c.fusion_delay_s);
+    pm->finish();
+  }
   c.complementary.Ts_s = c.ekf.Ts_s;
   c.complementary.gnss_lever_arm_b_m = c.ekf.gnss_lever_arm_b_m;
   m.finish();
@@ -352,6 +356,8 @@ std::string filter_config_to_yaml(const FilterConfig& c) {
   s += "  kp_roll_pitch_s: " + num(k.kp_roll_pitch_s) + "\n";
   s += "  kp_heading_s: " + num(k.kp_heading_s) + "\n";
   s += "  gyro_bias_deg_per_h: " + vec(k.gyro_bias_rad_s, deg_per_h_to_rad_per_s(1.0)) + "\n";
+  s += "pipeline:\n";
+  s += "  fusion_delay_s: " + num(c.fusion_delay_s) + "\n";
   return s;
 }
 
