@@ -24,6 +24,15 @@ ekf:
     roll_pitch_time_s: 10.0
     yaw_sigma_rad_s2: 0.1
     yaw_time_s: 20.0
+  # Sea-state-adaptive wave noise (docs/filter.md, "Adaptive wave noise"): the densities above
+  # are for rough water; the variances of the position, velocity and roll/pitch/heave model
+  # error noise are scaled by the estimated roll/pitch model-error variance (mean of e^2 + P_ee
+  # over window_s) over full_fraction times its configured value, within [min_scale, 1].
+  adaptive_wave_noise:
+    enabled: true
+    window_s: 10.0
+    min_scale: 0.05
+    full_fraction: 0.5
   gating:
     probability_imu: 0.999999999
     probability_inclinometer: 0.9999

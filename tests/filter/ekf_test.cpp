@@ -318,6 +318,42 @@ TEST(Ekf, LateReplayMatchesOnTimeExactly) {
   EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
 }
 
+// The same with the wave noise adapting during the replayed epochs (calm truth, a short window
+// so the scale moves within the test): the replay recomputes the sea-state estimate epoch by
+// epoch as the on-time run had it.
+TEST(Ekf, LateReplayMatchesOnTimeExactlyWhileTheWaveNoiseAdapts) {
+  EkfOptions o = test::matched_options();
+  o.wave_noise_window_s = 0.2;
+  EkfOptions truth = o;
+  truth.model_error_roll_pitch_sigma_rad_s2 = 0.0;
+  test::SimConfig c;
+  c.duration_s = 3.0;
+  c.seed = 10;
+  const auto sim = test::simulate(truth, c);
+  Ekf on_time = start_filter(o, sim[0], 10), late = start_filter(o, sim[0], 10);
+  const std::size_t kg = 200, kend = 239;
+  ASSERT_TRUE(sim[kg].has_gnss);
+  double scale_at_fix = 0.0;
+  for (std::size_t k = 1; k <= kend; ++k) {
+    test::feed(on_time, sim[k]);
+    if (k == kg)
+      scale_at_fix = on_time.wave_noise_scale();
+    late.process(sim[k].imu);
+    late.process(sim[k].incl);
+    if (sim[k].has_gnss && k != kg)
+      late.process(sim[k].gnss);
+    if (k == kg + 15) {
+      EXPECT_EQ(late.process(sim[kg].gnss), Status::kAppliedLate);
+    }
+    late.process(sim[k].thruster);
+  }
+  EXPECT_LT(scale_at_fix, 1.0);
+  EXPECT_GT(scale_at_fix, o.wave_noise_min_scale); // still moving
+  EXPECT_EQ(on_time.wave_noise_scale(), late.wave_noise_scale());
+  EXPECT_LT((on_time.x() - late.x()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
+}
+
 TEST(Ekf, RejectsMeasurementOlderThanBuffer) {
   EkfOptions o = test::matched_options();
   o.buffer_s = 0.5;
@@ -390,6 +426,64 @@ TEST(Ekf, FixQualitySetsPositionNoise) {
     const Status s = f.process(g);
     EXPECT_EQ(s, q == FixQuality::kRtkFloat ? Status::kApplied : Status::kRejectedGate);
   }
+}
+
+// The sea-state-adaptive wave noise (EkfOptions::adaptive_wave_noise). Its estimate rests on
+// E[e^2] = E[e_hat^2] + E[P_ee] for a consistent filter. Without roll/pitch model error in the
+// truth (calm water) the estimate falls and the wave-driven noise goes to its floor; with the
+// configured model error (sigma 1 rad/s^2, T = 10 s, as rough water) it stays near 1. There the
+// estimate, a 10 s mean of two Gauss-Markov axes with T = 10 s, has about 4 degrees of freedom:
+// below half its mean (the knee, where the scale leaves 1) with chi2_4 probability P(X < 2) =
+// 0.26, which gives a mean scale of about 0.9; 0.75 leaves room for the filter's own error.
+TEST(Ekf, AdaptiveWaveNoiseFallsInCalmWaterAndStaysInWaves) {
+  const EkfOptions o = test::matched_options();
+  ASSERT_TRUE(o.adaptive_wave_noise);
+  auto run = [&](double truth_sigma) {
+    EkfOptions truth = o;
+    truth.model_error_roll_pitch_sigma_rad_s2 = truth_sigma;
+    test::SimConfig c;
+    c.duration_s = 90.0;
+    c.seed = 12;
+    c.disturbed = true;
+    const auto sim = test::simulate(truth, c);
+    Ekf f = start_filter(o, sim[0], 12);
+    double sum = 0.0, last = 0.0;
+    std::size_t n = 0;
+    for (std::size_t k = 1; k < sim.size(); ++k) {
+      test::feed(f, sim[k]);
+      if (sim[k].t_ns >= s_to_ns(30.0)) {
+        sum += f.wave_noise_scale();
+        ++n;
+      }
+      last = f.wave_noise_scale();
+    }
+    // Q follows the scale on exactly the wave-driven states.
+    const ProcessModel& pm = f.process_model();
+    const ProcessModel ref(vessel::falcon360t_defaults(), o);
+    for (int i = 0; i < kStateDim; ++i) {
+      const bool wave = (i >= S::kPos && i < S::kPos + 3) || (i >= S::kVel && i < S::kVel + 3) ||
+                        i == S::kLinModelError + 2 || i == S::kAngModelError ||
+                        i == S::kAngModelError + 1;
+      EXPECT_DOUBLE_EQ(pm.Q_diag()(i), (wave ? last : 1.0) * ref.Q_diag()(i)) << i;
+    }
+    return std::pair{sum / static_cast<double>(n), last};
+  };
+  const auto [calm_mean, calm_last] = run(0.0);
+  EXPECT_EQ(calm_last, o.wave_noise_min_scale);
+  EXPECT_LT(calm_mean, 2.0 * o.wave_noise_min_scale);
+  const auto [rough_mean, rough_last] = run(o.model_error_roll_pitch_sigma_rad_s2);
+  EXPECT_GT(rough_mean, 0.75);
+  EXPECT_LE(rough_last, 1.0);
+  // Off: the configured noise throughout.
+  EkfOptions off = o;
+  off.adaptive_wave_noise = false;
+  test::SimConfig c;
+  c.duration_s = 20.0;
+  const auto sim = test::simulate(o, c);
+  Ekf f = start_filter(off, sim[0], 3);
+  for (std::size_t k = 1; k < sim.size(); ++k)
+    test::feed(f, sim[k]);
+  EXPECT_EQ(f.wave_noise_scale(), 1.0);
 }
 
 } // namespace

@@ -28,6 +28,10 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   c.ekf.inclinometer_colored_gain_now = 0.528;
   c.ekf.inclinometer_colored_gain_previous = 0.428;
   c.fusion_delay_s = 0.05;
+  c.ekf.adaptive_wave_noise = false;
+  c.ekf.wave_noise_window_s = 7.0;
+  c.ekf.wave_noise_min_scale = 0.1;
+  c.ekf.wave_noise_full_fraction = 0.4;
   YamlMap m = YamlMap::load_string(filter_config_to_yaml(c), "used.yaml");
   const FilterConfig r = filter_config_from_yaml(m);
   EXPECT_DOUBLE_EQ(r.ekf.gyro_noise_rad_s, 1.5e-3);
@@ -50,6 +54,10 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   EXPECT_DOUBLE_EQ(r.ekf.inclinometer_colored_gain_now, 0.528);
   EXPECT_DOUBLE_EQ(r.ekf.inclinometer_colored_gain_previous, 0.428);
   EXPECT_DOUBLE_EQ(r.fusion_delay_s, 0.05);
+  EXPECT_FALSE(r.ekf.adaptive_wave_noise);
+  EXPECT_DOUBLE_EQ(r.ekf.wave_noise_window_s, 7.0);
+  EXPECT_DOUBLE_EQ(r.ekf.wave_noise_min_scale, 0.1);
+  EXPECT_DOUBLE_EQ(r.ekf.wave_noise_full_fraction, 0.4);
   // Keys absent from a file keep the base given to the loader (the sensor-derived values).
   FilterConfig base;
   base.ekf.gyro_noise_rad_s = 7e-4;
@@ -79,6 +87,12 @@ TEST(FilterConfig, RejectsUnknownKeysAndBadValues) {
   EXPECT_THROW(load("ekf:\n  inclinometer_colored:\n    gain_previous: x\n"), ConfigError);
   EXPECT_THROW(load("ekf:\n  heave_reference_time_s: 30\n"), ConfigError); // key removed
   EXPECT_THROW(load("pipeline:\n  fusion_delay_s: -0.01\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  adaptive_wave_noise:\n    window_s: 0\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  adaptive_wave_noise:\n    min_scale: 0\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  adaptive_wave_noise:\n    min_scale: 1.5\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  adaptive_wave_noise:\n    full_fraction: .nan\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  adaptive_wave_noise:\n    enabled: sometimes\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  adaptive_wave_noise:\n    gain: 1\n"), ConfigError);
   EXPECT_THROW(load("pipeline:\n  fusion_delay_s: 1.5\n"), ConfigError);
   EXPECT_THROW(load("pipeline:\n  fusion_delay_s: .nan\n"), ConfigError);
   EXPECT_THROW(load("pipeline:\n  delay: 0.05\n"), ConfigError);

@@ -87,7 +87,23 @@ void Ekf::predict_step(const vessel::ThrusterInput& u) {
   model_.predict(x_, P_, u);
 }
 
+void Ekf::adapt_wave_noise(double dt_s) {
+  const double s2 =
+      opt_.model_error_roll_pitch_sigma_rad_s2 * opt_.model_error_roll_pitch_sigma_rad_s2;
+  if (!opt_.adaptive_wave_noise || !(s2 > 0.0))
+    return;
+  const int a = S::kAngModelError;
+  const double m = 0.5 * (x_(a) * x_(a) + x_(a + 1) * x_(a + 1) + P_(a, a) + P_(a + 1, a + 1));
+  wave_moment_ += std::min(1.0, dt_s / opt_.wave_noise_window_s) * (m - wave_moment_);
+  model_.set_wave_scale(std::clamp(wave_moment_ / (opt_.wave_noise_full_fraction * s2),
+                                   opt_.wave_noise_min_scale, 1.0));
+}
+
 void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0) {
+  // The sea state starts as rough water: the configured noise, until the data say otherwise.
+  wave_moment_ =
+      opt_.model_error_roll_pitch_sigma_rad_s2 * opt_.model_error_roll_pitch_sigma_rad_s2;
+  model_.set_wave_scale(1.0);
   x_ = x0;
   x_(S::kYaw) = core::wrap_angle(x_(S::kYaw));
   if (!opt_.inclinometer_colored) {
@@ -485,7 +501,9 @@ Status Ekf::process(const ImuMeasurement& m) {
   nsteps = std::clamp(nsteps, 1LL, std::max(1LL, max_steps));
   // The last step predicts straight into the new epoch's prior, and the IMU update reads it
   // from there: the prior is kept for late measurements without a copy.
+  adapt_wave_noise(static_cast<double>(nsteps) * opt_.Ts_s);
   Epoch& e = push_epoch();
+  e.wave_moment = wave_moment_;
   for (long long k = 0; k + 1 < nsteps; ++k)
     predict_step(u_);
   model_.predict(x_, P_, u_, e.P_prior);
@@ -651,11 +669,15 @@ void Ekf::replay_from(int i) {
   ++counters_.replays;
   const bool late_is_incl = late_kind_incl_;
   x_ = epoch(i).x_prior;
+  wave_moment_ = epoch(i).wave_moment;
   const Estimate nis_keep = nis_;
   last_late_status_ = Status::kRejectedInvalid;
   for (int j = i; j < static_cast<int>(size_); ++j) {
     Epoch& e = epoch(j);
     if (j > i) {
+      // The sea-state estimate as the on-time run had it: from the posterior of epoch j - 1.
+      adapt_wave_noise(static_cast<double>(e.nsteps) * opt_.Ts_s);
+      e.wave_moment = wave_moment_;
       for (int k = 0; k + 1 < e.nsteps; ++k)
         predict_step(e.u);
       if (e.nsteps > 0)

@@ -52,6 +52,9 @@ public:
   const StateCov& P() const { return P_; }
   TimeNs time_ns() const { return t_; }
   Mode mode() const { return mode_; }
+  /// The factor on the wave-driven process noise variances (1 = as configured; always 1 unless
+  /// EkfOptions::adaptive_wave_noise).
+  double wave_noise_scale() const { return model_.wave_scale(); }
   const Options& options() const { return opt_; }
   const ProcessModel& process_model() const { return model_; }
   /// The inclinometer measurement model these options give (for residual analysis).
@@ -78,6 +81,7 @@ private:
     InclinometerMeasurement incl;
     int n_gnss = 0;
     std::array<GnssMeasurement, 2> gnss;
+    double wave_moment = 0.0; // the wave-noise estimate that set this epoch's prediction
   };
   enum class UpdateResult { kAccepted, kGated, kNumerical };
 
@@ -110,6 +114,9 @@ private:
   bool try_initialise(const GnssMeasurement& m);
   bool gnss_fix_usable(const GnssMeasurement& m) const;
   void update_mode(double dt_s);
+  // One step of the sea-state estimate from the current (posterior) state over dt_s, and the
+  // process noise it sets for the next prediction (EkfOptions::adaptive_wave_noise).
+  void adapt_wave_noise(double dt_s);
   void predict_step(const vessel::ThrusterInput& u);
 
   Options opt_;
@@ -121,6 +128,7 @@ private:
   StateCov P_;
   vessel::ThrusterInput u_;
   Mode mode_ = Mode::kUninitialised;
+  double wave_moment_ = 0.0; // running mean of e^2 + P_ee, roll and pitch model error
   TimeNs last_fix_t_ = 0;
   TimeNs last_incl_t_ = 0;
   TimeNs last_gnss_t_ = 0;

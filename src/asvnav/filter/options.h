@@ -47,6 +47,16 @@ struct EkfOptions {
   double model_error_roll_pitch_time_s = 10.0;
   double model_error_yaw_sigma_rad_s2 = 0.1;
   double model_error_yaw_time_s = 20.0;
+  // Sea-state-adaptive wave noise (docs/filter.md, "Adaptive wave noise"). The densities above
+  // are the rough-water values. The filter estimates the variance of the roll/pitch model error
+  // as the average of e^2 + P_ee over `wave_noise_window_s` (E[e^2] = E[e_hat^2] + E[P_ee] for
+  // a consistent filter) and scales the variances of the wave-driven noise (position, velocity,
+  // roll/pitch and heave model error) by that variance over `wave_noise_full_fraction` times
+  // the configured one, between `wave_noise_min_scale` (calm water) and 1 (waves).
+  bool adaptive_wave_noise = true;
+  double wave_noise_window_s = 10.0;
+  double wave_noise_min_scale = 0.05;
+  double wave_noise_full_fraction = 0.5;
   /// Gyro bias random walk (thesis eq. 5.21) [rad/s/sqrt(s)].
   double gyro_bias_rw_rad_s_per_sqrt_s = 5e-7;
   /// Accelerometer bias random walk (thesis eq. 5.21) [m/s^2/sqrt(s)].

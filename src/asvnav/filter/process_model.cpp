@@ -52,6 +52,7 @@ ProcessModel::ProcessModel(const vessel::VesselParams& params, const EkfOptions&
   gm(S::kAngModelError, 2, o.model_error_roll_pitch_sigma_rad_s2, o.model_error_roll_pitch_time_s);
   gm(S::kAngModelError + 2, 1, o.model_error_yaw_sigma_rad_s2, o.model_error_yaw_time_s);
   q_(S::kHeaveRef) = o.heave_reference_rw_m_per_sqrt_s * o.heave_reference_rw_m_per_sqrt_s * Ts;
+  q_base_ = q_;
   structured_ = check_structure();
 }
 
@@ -261,6 +262,14 @@ void ProcessModel::predict(StateVector& x, const StateCov& P, const vessel::Thru
   const SparseRows F = sparse_rows(Fm, aux_);
   F_P_Ft(F, P.data(), P_out.data());
   P_out.diagonal() += q_;
+}
+
+void ProcessModel::set_wave_scale(double s) {
+  wave_scale_ = s;
+  q_.segment<3>(S::kPos) = s * q_base_.segment<3>(S::kPos);
+  q_.segment<3>(S::kVel) = s * q_base_.segment<3>(S::kVel);
+  q_.segment<2>(S::kAngModelError) = s * q_base_.segment<2>(S::kAngModelError);
+  q_(S::kLinModelError + 2) = s * q_base_(S::kLinModelError + 2);
 }
 
 } // namespace asvnav::filter

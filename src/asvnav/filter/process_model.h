@@ -3,7 +3,7 @@
 // [eta, nu, nu_dot], random-walk IMU biases (eq. 5.21-5.22), the inclinometer's Gauss-Markov
 // states (eq. 5.17-5.18), the Gauss-Markov error of the model's nu_dot and the random-walk
 // heave equilibrium, and the shift of the colored states into their one-step lag states, one
-// step of Ts. Q is diagonal and constant.
+// step of Ts. Q is diagonal; its wave-driven part can be scaled (set_wave_scale).
 #include "asvnav/filter/options.h"
 #include "asvnav/filter/state.h"
 #include "asvnav/vessel/discrete_model.h"
@@ -31,6 +31,10 @@ public:
   void predict(StateVector& x, const StateCov& P, const vessel::ThrusterInput& u,
                StateCov& P_out) const;
 
+  /// Scales the variances of the wave-driven process noise: position, velocity, and the roll,
+  /// pitch and heave model error (EkfOptions::adaptive_wave_noise); 1 = as configured.
+  void set_wave_scale(double s);
+  double wave_scale() const { return wave_scale_; }
   /// diag(Q) of one step [SI units squared].
   const StateVector& Q_diag() const { return q_; }
   double Ts() const { return model_.Ts(); }
@@ -51,7 +55,8 @@ private:
   bool check_structure() const;
   vessel::DiscreteModel model_;
   bool structured_ = false;
-  StateVector q_;
+  StateVector q_, q_base_; ///< Q as used, and as configured
+  double wave_scale_ = 1.0;
   double decay_;
   Eigen::Matrix<double, kAuxStates, 1> aux_;
 };

@@ -159,6 +159,14 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
           q->get_double_in("yaw_time_s", 1e-3, 1e6, o.model_error_yaw_time_s);
       q->finish();
     }
+    if (auto q = e->get_map_optional("adaptive_wave_noise")) {
+      o.adaptive_wave_noise = q->get_bool("enabled", o.adaptive_wave_noise);
+      o.wave_noise_window_s = q->get_double_in("window_s", 1e-2, 1e5, o.wave_noise_window_s);
+      o.wave_noise_min_scale = q->get_double_in("min_scale", 1e-6, 1.0, o.wave_noise_min_scale);
+      o.wave_noise_full_fraction =
+          q->get_double_in("full_fraction", 1e-3, 1e3, o.wave_noise_full_fraction);
+      q->finish();
+    }
     if (auto q = e->get_map_optional("inclinometer_colored")) {
       o.inclinometer_colored = q->get_bool("enabled", o.inclinometer_colored);
       o.inclinometer_colored_rate_per_s =
@@ -302,6 +310,11 @@ std::string filter_config_to_yaml(const FilterConfig& c) {
   s += "    roll_pitch_time_s: " + num(o.model_error_roll_pitch_time_s) + "\n";
   s += "    yaw_sigma_rad_s2: " + num(o.model_error_yaw_sigma_rad_s2) + "\n";
   s += "    yaw_time_s: " + num(o.model_error_yaw_time_s) + "\n";
+  s += "  adaptive_wave_noise:\n";
+  s += std::string("    enabled: ") + (o.adaptive_wave_noise ? "true" : "false") + "\n";
+  s += "    window_s: " + num(o.wave_noise_window_s) + "\n";
+  s += "    min_scale: " + num(o.wave_noise_min_scale) + "\n";
+  s += "    full_fraction: " + num(o.wave_noise_full_fraction) + "\n";
   s += "  inclinometer_colored:\n";
   s += std::string("    enabled: ") + (o.inclinometer_colored ? "true" : "false") + "\n";
   s += "    rate_per_s: " + num(o.inclinometer_colored_rate_per_s) + "\n";
