@@ -293,18 +293,17 @@ TEST(Ekf, LateGnssIsAppliedAtItsOwnTime) {
     EXPECT_LT(std::abs(a.x(i) - b.x(i)), 3.0 * b.sigma(i));
 }
 
-TEST(Ekf, LateReplayMatchesOnTimeExactly) {
-  EkfOptions o = test::matched_options();
-  test::SimConfig c;
-  c.duration_s = 3.0;
-  c.seed = 10;
-  const auto sim = test::simulate(o, c);
-  Ekf on_time = start_filter(o, sim[0], 10), late = start_filter(o, sim[0], 10);
-  // Deliver the fix of epoch 200 (t = 1 s) 15 steps late; stop comparing before the next fix.
+// Runs two filters from the same start over the simulation to epoch 239: `on_time` gets every
+// measurement on time, `late` the fix of epoch 200 (t = 1 s) 15 steps late, before the next fix.
+// Returns on_time's wave-noise scale at the fix.
+double run_with_a_late_fix(Ekf& on_time, Ekf& late, const std::vector<test::SimEpoch>& sim) {
   const std::size_t kg = 200, kend = 239;
-  ASSERT_TRUE(sim[kg].has_gnss);
+  EXPECT_TRUE(sim[kg].has_gnss);
+  double scale_at_fix = 0.0;
   for (std::size_t k = 1; k <= kend; ++k) {
     test::feed(on_time, sim[k]);
+    if (k == kg)
+      scale_at_fix = on_time.wave_noise_scale();
     late.process(sim[k].imu);
     late.process(sim[k].incl);
     if (sim[k].has_gnss && k != kg)
@@ -314,6 +313,17 @@ TEST(Ekf, LateReplayMatchesOnTimeExactly) {
     }
     late.process(sim[k].thruster);
   }
+  return scale_at_fix;
+}
+
+TEST(Ekf, LateReplayMatchesOnTimeExactly) {
+  EkfOptions o = test::matched_options();
+  test::SimConfig c;
+  c.duration_s = 3.0;
+  c.seed = 10;
+  const auto sim = test::simulate(o, c);
+  Ekf on_time = start_filter(o, sim[0], 10), late = start_filter(o, sim[0], 10);
+  run_with_a_late_fix(on_time, late, sim);
   EXPECT_LT((on_time.x() - late.x()).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
 }
@@ -331,22 +341,7 @@ TEST(Ekf, LateReplayMatchesOnTimeExactlyWhileTheWaveNoiseAdapts) {
   c.seed = 10;
   const auto sim = test::simulate(truth, c);
   Ekf on_time = start_filter(o, sim[0], 10), late = start_filter(o, sim[0], 10);
-  const std::size_t kg = 200, kend = 239;
-  ASSERT_TRUE(sim[kg].has_gnss);
-  double scale_at_fix = 0.0;
-  for (std::size_t k = 1; k <= kend; ++k) {
-    test::feed(on_time, sim[k]);
-    if (k == kg)
-      scale_at_fix = on_time.wave_noise_scale();
-    late.process(sim[k].imu);
-    late.process(sim[k].incl);
-    if (sim[k].has_gnss && k != kg)
-      late.process(sim[k].gnss);
-    if (k == kg + 15) {
-      EXPECT_EQ(late.process(sim[kg].gnss), Status::kAppliedLate);
-    }
-    late.process(sim[k].thruster);
-  }
+  const double scale_at_fix = run_with_a_late_fix(on_time, late, sim);
   EXPECT_LT(scale_at_fix, 1.0);
   EXPECT_GT(scale_at_fix, o.wave_noise_min_scale); // still moving
   EXPECT_EQ(on_time.wave_noise_scale(), late.wave_noise_scale());
