@@ -111,7 +111,9 @@ private:
   // thruster inputs wait in held_, and a GNSS fix goes out after the held events up to its
   // time of validity.
   void emit(PipelineEvent&& e, std::vector<PipelineEvent>& out);
-  // Hands over the held events (in arrival order) while the oldest is at or before t_ns.
+  // Hands over the held events (in arrival order) while the oldest is at or before t_ns. Every
+  // event's time is at or before the receive time of its chunk (the drivers subtract latencies),
+  // so nothing is held longer than D after it arrived.
   void release(TimeNs t_ns, std::vector<PipelineEvent>& out);
 
   TimeNs delay_ns_ = 0;
