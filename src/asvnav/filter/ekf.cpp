@@ -95,8 +95,10 @@ void Ekf::adapt_wave_noise(double dt_s) {
   const int a = S::kAngModelError;
   const double m = 0.5 * (x_(a) * x_(a) + x_(a + 1) * x_(a + 1) + P_(a, a) + P_(a + 1, a + 1));
   wave_moment_ += std::min(1.0, dt_s / opt_.wave_noise_window_s) * (m - wave_moment_);
-  model_.set_wave_scale(std::clamp(wave_moment_ / (opt_.wave_noise_full_fraction * s2),
-                                   opt_.wave_noise_min_scale, 1.0));
+  // min/max rather than std::clamp: no undefined behaviour for options that skipped the
+  // loader's checks (min_scale > 1 then gives 1).
+  const double r = wave_moment_ / (opt_.wave_noise_full_fraction * s2);
+  model_.set_wave_scale(std::min(1.0, std::max(opt_.wave_noise_min_scale, r)));
 }
 
 void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0) {
