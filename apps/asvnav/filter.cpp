@@ -17,6 +17,7 @@
 #include "asvnav/core/bounded_queue.h"
 #include "asvnav/core/error.h"
 #include "asvnav/core/rotation.h"
+#include "asvnav/core/time.h"
 #include "asvnav/core/units.h"
 #include "asvnav/eval/pipeline.h"
 #include "asvnav/geo/local_ned.h"
@@ -244,7 +245,7 @@ int run(const Options& o) {
         spent.try_push(std::move(b));
       }
       csv.close();
-      out_cpu_s = eval::thread_cpu_time_s();
+      out_cpu_s = thread_cpu_time_s();
     } catch (...) {
       out_error = std::current_exception();
       queue.abort();

@@ -263,13 +263,6 @@ TEST(MonteCarloPipeline, FusionDelayFusesGnssInTimeOrderWithoutReplays) {
   const MonteCarloSetup S = setup_30s();
   const RawStreams streams = montecarlo_simulate(S, 4);
   const TimeNs D = s_to_ns(0.05);
-  auto time_of = [](const PipelineEvent& e) {
-    if (const auto* i = std::get_if<ImuEvent>(&e))
-      return i->imu.t_ns;
-    if (const auto* g = std::get_if<sensors::GnssSample>(&e))
-      return g->t_ns;
-    return std::get<filter::ThrusterMeasurement>(e).t_ns;
-  };
   // The decoder's events, and for each fix the receive time of the chunk that completed it.
   struct Decoded {
     std::vector<PipelineEvent> fixes, others;
@@ -308,21 +301,21 @@ TEST(MonteCarloPipeline, FusionDelayFusesGnssInTimeOrderWithoutReplays) {
   ASSERT_EQ(late.fixes.size(), now.fixes.size());
   ASSERT_EQ(late.others.size(), now.others.size());
   for (std::size_t i = 0; i < now.others.size(); ++i)
-    ASSERT_EQ(time_of(late.others[i]), time_of(now.others[i])) << i;
+    ASSERT_EQ(event_time(late.others[i]), event_time(now.others[i])) << i;
   for (std::size_t i = 0; i < now.fixes.size(); ++i)
-    ASSERT_EQ(time_of(late.fixes[i]), time_of(now.fixes[i])) << i;
+    ASSERT_EQ(event_time(late.fixes[i]), event_time(now.fixes[i])) << i;
   // Each fix that completed within D of its time of validity sits in time order: after every
   // sample at or before its time, before every sample after it. In real time most do not.
   auto out_of_order = [&](const Decoded& d, bool only_within_delay) {
     std::size_t bad = 0, checked = 0;
     for (std::size_t k = 0; k < d.fixes.size(); ++k) {
-      const TimeNs tg = time_of(d.fixes[k]);
+      const TimeNs tg = event_time(d.fixes[k]);
       if (only_within_delay && d.completed[k] - tg > D)
         continue;
       ++checked;
       const std::size_t before = d.fix_pos[k] - k; // samples ahead of this fix
-      const bool ok = (before == 0 || time_of(d.others[before - 1]) <= tg) &&
-                      (before == d.others.size() || time_of(d.others[before]) > tg);
+      const bool ok = (before == 0 || event_time(d.others[before - 1]) <= tg) &&
+                      (before == d.others.size() || event_time(d.others[before]) > tg);
       bad += ok ? 0 : 1;
     }
     EXPECT_GT(checked, d.fixes.size() / 2);

@@ -19,42 +19,24 @@ public:
   /// Like push() but never waits: false (the block dropped) when full or aborted.
   bool try_push(T&& b) {
     std::lock_guard l(m_);
-    if (aborted_ || q_.size() >= cap_)
-      return false;
-    q_.push_back(std::move(b));
-    not_empty_.notify_one();
-    return true;
+    return enqueue(std::move(b));
   }
   /// False when the consumer has aborted; the block is then dropped.
   bool push(T&& b) {
     std::unique_lock l(m_);
     not_full_.wait(l, [&] { return q_.size() < cap_ || aborted_; });
-    if (aborted_)
-      return false;
-    q_.push_back(std::move(b));
-    not_empty_.notify_one();
-    return true;
+    return enqueue(std::move(b));
   }
   /// False once the producer has closed the queue and it is empty, or after abort().
   bool pop(T& b) {
     std::unique_lock l(m_);
     not_empty_.wait(l, [&] { return !q_.empty() || closed_ || aborted_; });
-    if (q_.empty() || aborted_)
-      return false;
-    b = std::move(q_.front());
-    q_.pop_front();
-    not_full_.notify_one();
-    return true;
+    return dequeue(b);
   }
   /// Like pop() but never waits: false when nothing is queued (or after abort()).
   bool try_pop(T& b) {
     std::lock_guard l(m_);
-    if (q_.empty() || aborted_)
-      return false;
-    b = std::move(q_.front());
-    q_.pop_front();
-    not_full_.notify_one();
-    return true;
+    return dequeue(b);
   }
   void close() {
     std::lock_guard l(m_);
@@ -69,6 +51,23 @@ public:
   }
 
 private:
+  // With the lock held.
+  bool enqueue(T&& b) {
+    if (aborted_ || q_.size() >= cap_)
+      return false;
+    q_.push_back(std::move(b));
+    not_empty_.notify_one();
+    return true;
+  }
+  bool dequeue(T& b) {
+    if (q_.empty() || aborted_)
+      return false;
+    b = std::move(q_.front());
+    q_.pop_front();
+    not_full_.notify_one();
+    return true;
+  }
+
   std::size_t cap_;
   std::mutex m_;
   std::condition_variable not_full_, not_empty_;

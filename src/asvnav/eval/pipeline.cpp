@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <exception>
 #include <thread>
 
 #include "asvnav/core/bounded_queue.h"
 #include "asvnav/core/error.h"
 #include "asvnav/core/rotation.h"
+#include "asvnav/core/time.h"
 #include "asvnav/filter/measurement_models.h"
 
 namespace asvnav::eval {
@@ -98,8 +98,6 @@ PipelineDecoder::PipelineDecoder(const PipelineOptions& opt)
   enc_line_.reserve(128);
 }
 
-namespace {
-
 TimeNs event_time(const PipelineEvent& e) {
   if (const auto* imu = std::get_if<ImuEvent>(&e))
     return imu->imu.t_ns;
@@ -107,8 +105,6 @@ TimeNs event_time(const PipelineEvent& e) {
     return g->t_ns;
   return std::get<filter::ThrusterMeasurement>(e).t_ns;
 }
-
-} // namespace
 
 void PipelineDecoder::emit(PipelineEvent&& e, std::vector<PipelineEvent>& out) {
   if (delay_ns_ == 0) {
@@ -371,12 +367,6 @@ struct EventBlock {
 };
 
 } // namespace
-
-double thread_cpu_time_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 ThreadedRunTimes run_threaded(Pipeline& p, const std::function<bool(DeviceChunk&)>& source,
                               const std::function<bool()>& stop) {

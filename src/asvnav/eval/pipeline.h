@@ -84,6 +84,8 @@ struct ImuEvent {
 };
 /// One decoded input of the estimators: what the decoder stage hands to the estimator stage.
 using PipelineEvent = std::variant<ImuEvent, sensors::GnssSample, filter::ThrusterMeasurement>;
+/// The event's time stamp (time of validity; for a thruster input its receive time).
+TimeNs event_time(const PipelineEvent& e);
 
 /// The decoder stage: framing and decoding of every device, 200 Hz averaging, inclinometer
 /// roll/pitch, GNSS fixes in local NED, encoder lines to thruster inputs. Appends its outputs
@@ -233,8 +235,6 @@ struct ThreadedRunTimes {
 };
 ThreadedRunTimes run_threaded(Pipeline& p, const std::function<bool(DeviceChunk&)>& source,
                               const std::function<bool()>& stop = {});
-/// CPU time consumed so far by the calling thread [s].
-double thread_cpu_time_s();
 
 /// Converters from the sensors layer's samples to the filter's measurements.
 filter::ImuMeasurement to_measurement(const sensors::ImuSample& s);
