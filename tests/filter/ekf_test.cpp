@@ -316,6 +316,80 @@ double run_with_a_late_fix(Ekf& on_time, Ekf& late, const std::vector<test::SimE
   return scale_at_fix;
 }
 
+// The update kernels (U = P H^T over H's nonzeros, Z = U L^-T, dx = Z L^-1 y, P - Z Z^T on the
+// lower triangle) against the textbook update of thesis eq. 4.14-4.17 with dense Eigen
+// products, from a dense random covariance: the inclinometer (M = 2, the even path of the
+// downdate) and a GNSS position fix (M = 3, the odd path). The tolerance is rounding: each entry
+// is a sum of 35 products, S's condition is below 1e3 here, so the two evaluations agree to
+// about 35 * 2.2e-16 * 1e3 < 1e-11 relative to the largest entry of P.
+TEST(Ekf, UpdateEqualsTheTextbookFormula) {
+  const EkfOptions o = test::matched_options();
+  Ekf f(vessel::falcon360t_defaults(), o);
+  core::RandomStream rs(21, 1);
+  StateVector x0 = StateVector::Zero();
+  x0.head<12>() << 3.0, -2.0, 0.1, 0.05, -0.03, 2.9, 1.2, 0.1, 0.02, 0.01, -0.02, 0.05;
+  x0(S::kHeaveRef) = 0.08;
+  // P0 = D (A A^T / n + I) D with D the configured initial sigmas: correlated, positive definite.
+  Eigen::Matrix<double, kStateDim, kStateDim> A;
+  for (int i = 0; i < kStateDim; ++i)
+    for (int j = 0; j < kStateDim; ++j)
+      A(i, j) = rs.normal();
+  const StateVector d = f.initial_covariance().diagonal().cwiseSqrt();
+  const StateCov C = A * A.transpose() / kStateDim + StateCov::Identity();
+  const StateCov P0 = d.asDiagonal() * C * d.asDiagonal();
+  auto textbook = [](const StateVector& x, const StateCov& P, const auto& y, const auto& H,
+                     const auto& R, StateVector& x_out, StateCov& P_out) {
+    const auto S_ = (H * P * H.transpose() + R).eval();
+    const auto K = (P * H.transpose() * S_.inverse()).eval();
+    x_out = x + K * y;
+    P_out = (StateCov::Identity() - K * H) * P;
+    P_out = (0.5 * (P_out + P_out.transpose())).eval();
+  };
+  auto expect_close = [](const StateVector& x, const StateCov& P, const StateVector& xr,
+                         const StateCov& Pr) {
+    const double tol = 1e-11 * Pr.cwiseAbs().maxCoeff();
+    EXPECT_LT((P - Pr).cwiseAbs().maxCoeff(), tol);
+    EXPECT_LT((x - xr).cwiseAbs().maxCoeff(), 1e-11 * x.cwiseAbs().maxCoeff());
+    EXPECT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0); // exactly symmetric
+  };
+  const TimeNs t0 = s_to_ns(10.0);
+  {
+    f.initialise(t0, x0, P0);
+    MeasJacobian<2> H;
+    const Vector2d h = h_inclinometer(x0, f.inclinometer_model(), &H);
+    InclinometerMeasurement m;
+    m.t_ns = t0;
+    m.roll_rad = h(0) + 0.002;
+    m.pitch_rad = h(1) - 0.001;
+    ASSERT_EQ(f.process(m), Status::kApplied);
+    const double s2 = o.inclinometer_noise_rad * o.inclinometer_noise_rad;
+    StateVector xr;
+    StateCov Pr;
+    textbook(x0, P0, Vector2d(0.002, -0.001), H,
+             Eigen::Matrix2d(Vector2d::Constant(s2).asDiagonal()), xr, Pr);
+    expect_close(f.x(), f.P(), xr, Pr);
+  }
+  {
+    f.initialise(t0, x0, P0);
+    MeasJacobian<3> H;
+    const Vector3d h = h_gnss_position(x0, o.gnss_lever_arm_b_m, &H);
+    GnssMeasurement m;
+    m.t_ns = t0;
+    m.quality = FixQuality::kRtkFixed;
+    m.has_position = true;
+    const Vector3d dy(0.03, -0.02, 0.05);
+    m.p_n_m = h + dy;
+    m.sigma_north_m = m.sigma_east_m = 0.05;
+    m.sigma_down_m = 0.08;
+    ASSERT_EQ(f.process(m), Status::kApplied);
+    const Eigen::Matrix3d R = Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.08 * 0.08).asDiagonal();
+    StateVector xr;
+    StateCov Pr;
+    textbook(x0, P0, dy, H, R, xr, Pr);
+    expect_close(f.x(), f.P(), xr, Pr);
+  }
+}
+
 TEST(Ekf, LateReplayMatchesOnTimeExactly) {
   EkfOptions o = test::matched_options();
   test::SimConfig c;
