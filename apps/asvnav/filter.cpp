@@ -48,17 +48,18 @@ struct Truth {
 
 Truth read_truth(const std::string& path) {
   // Strict: a missing column, a non-numeric or non-finite cell, or a time that does not
-  // increase is a FileError naming the file and line (io::NumericTable).
-  const io::NumericTable tab = io::NumericTable::read(path);
-  static const char* cols[7] = {"t_s",     "x_n_m",     "y_n_m",  "z_n_m",
-                                "phi_rad", "theta_rad", "psi_rad"};
+  // increase is a FileError naming the file and line (io::NumericTable), for the columns read:
+  // the time and eta (a truth file has many more, which are counted but not parsed).
+  static const std::vector<std::string> cols = {"t_s",     "x_n_m",     "y_n_m",  "z_n_m",
+                                                "phi_rad", "theta_rad", "psi_rad"};
+  const io::NumericTable tab = io::NumericTable::read(path, cols);
   const std::vector<double>& t = tab.column(cols[0]);
   io::check_time_column(tab, t, 0.0);
   Truth tr;
   tr.t = t;
   tr.eta.resize(t.size());
   for (int k = 0; k < 6; ++k) {
-    const std::vector<double>& c = tab.column(cols[k + 1]);
+    const std::vector<double>& c = tab.column(cols[static_cast<std::size_t>(k) + 1]);
     for (std::size_t r = 0; r < c.size(); ++r)
       tr.eta[r](k) = c[r];
   }
@@ -216,12 +217,14 @@ int run(const Options& o) {
                          ", gnss: " + (o.gnss.empty() ? "defaults" : o.gnss) + "\n" +
                          io::filter_config_to_yaml(fc));
       io::CsvWriter csv(o.out + "/estimates.csv", cols);
-      std::optional<geo::LocalNed> gnss_ref;
+      // The GNSS driver's {n} to the simulation's, once the reference is known (exact: both
+      // are Earth-fixed Cartesian frames).
+      std::optional<geo::NedTransform> to_sim;
       std::uint64_t n = 0;
       RowBlock b;
       while (queue.pop(b)) {
-        if (b.gnss_ref && !gnss_ref)
-          gnss_ref.emplace(*b.gnss_ref);
+        if (b.gnss_ref && sim_origin && !to_sim)
+          to_sim.emplace(geo::LocalNed(*b.gnss_ref), *sim_origin);
         for (std::size_t r = 0; r + kRow <= b.rows.size(); r += kRow) {
           const double* row = b.rows.data() + r;
           Vector6d eta;
@@ -232,8 +235,8 @@ int run(const Options& o) {
             err.pitch.push_back(rad2deg(std::abs(x[4] - eta(4))));
             err.head.push_back(rad2deg(std::abs(core::wrap_angle(x[5] - eta(5)))));
             Vector3d p_n(x[0], x[1], x[2]);
-            if (sim_origin && gnss_ref)
-              p_n = sim_origin->to_ned(gnss_ref->to_geodetic(p_n));
+            if (to_sim)
+              p_n = (*to_sim)(p_n);
             err.hor.push_back((p_n.head<2>() - eta.head<2>()).norm());
             err.cf_roll.push_back(rad2deg(std::abs(core::wrap_angle(c[0] - eta(3)))));
             err.cf_pitch.push_back(rad2deg(std::abs(c[1] - eta(4))));

@@ -1,5 +1,7 @@
 #include "asvnav/geo/local_ned.h"
 
+#include "asvnav/core/random.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,9 +9,12 @@
 #include <sstream>
 #include <string>
 
+using asvnav::Matrix3d;
 using asvnav::Vector3d;
+using asvnav::core::RandomStream;
 using asvnav::geo::GeodeticPoint;
 using asvnav::geo::LocalNed;
+using asvnav::geo::NedTransform;
 
 namespace {
 
@@ -81,6 +86,26 @@ TEST(LocalNed, OriginMapsToZeroAndDownIsMinusUp) {
   EXPECT_LT(ned.to_ned(ref).norm(), 1e-9);
   const Vector3d up = ned.to_ned({ref.lat_deg, ref.lon_deg, ref.h_m + 5.0});
   EXPECT_NEAR(up.z(), -5.0, 1e-9);
+}
+
+// The NED-to-NED map as a rotation and translation against the two geodetic conversions it
+// replaces, for frames 3 km apart (their axes differ by about 3 km / 6400 km = 5e-4 rad, so a
+// map that only translated would be off by metres at 5 km). The tolerance is rounding: each
+// conversion rounds ECEF coordinates of 6.4e6 m at 1e-9 m, and R's columns come from 1 km
+// differences (1e-12 relative, 5e-9 m at 5 km); 1e-6 m leaves a wide margin.
+TEST(NedTransform, EqualsTheGeodeticRoundTrip) {
+  const LocalNed a({57.05, 9.92, 40.0});
+  const LocalNed b({57.07, 9.95, 12.0});
+  const NedTransform T(a, b);
+  EXPECT_LT((T.R.transpose() * T.R - Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_GT((T.R - Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-4); // really rotated
+  RandomStream rs(31);
+  for (int k = 0; k < 200; ++k) {
+    const Vector3d p(rs.uniform(-5000, 5000), rs.uniform(-5000, 5000), rs.uniform(-50, 50));
+    EXPECT_LT((T(p) - b.to_ned(a.to_geodetic(p))).norm(), 1e-6) << p.transpose();
+  }
+  const NedTransform I(a, a);
+  EXPECT_LT((I(Vector3d(100, -200, 3)) - Vector3d(100, -200, 3)).norm(), 1e-6);
 }
 
 TEST(VelocityFromSogCog, CourseEastGivesEastVelocity) {

@@ -23,6 +23,15 @@ GeodeticPoint LocalNed::to_geodetic(const Vector3d& p_n) const {
   return g;
 }
 
+NedTransform::NedTransform(const LocalNed& from, const LocalNed& to) {
+  // The images of the origin and of points 1 km along each axis give t and the columns of R
+  // (the map is affine; 1 km keeps the rounding of the differences at 1e-12 relative).
+  constexpr double L = 1000.0;
+  t = to.to_ned(from.to_geodetic(Vector3d::Zero()));
+  for (int i = 0; i < 3; ++i)
+    R.col(i) = (to.to_ned(from.to_geodetic(L * Vector3d::Unit(i))) - t) / L;
+}
+
 Vector2d velocity_ne_from_sog_cog(double speed_m_per_s, double course_rad) {
   return {speed_m_per_s * std::cos(course_rad), speed_m_per_s * std::sin(course_rad)};
 }

@@ -32,6 +32,19 @@ private:
   GeographicLib::LocalCartesian lc_;
 };
 
+/// The map from the NED coordinates of one LocalNed frame to those of another. Both frames are
+/// Cartesian frames fixed to the Earth (ECEF rotated and shifted), so the map is exactly a
+/// rotation and a translation: p_to = R p_from + t. Evaluating it costs a few multiplications
+/// instead of the two geodetic conversions of to.to_ned(from.to_geodetic(p)), and agrees with
+/// them to rounding.
+struct NedTransform {
+  Matrix3d R = Matrix3d::Identity();
+  Vector3d t = Vector3d::Zero();
+  NedTransform() = default;
+  NedTransform(const LocalNed& from, const LocalNed& to);
+  Vector3d operator()(const Vector3d& p_from) const { return R * p_from + t; }
+};
+
 /// Horizontal velocity in NED [m/s] from speed over ground [m/s] and course over ground [rad]
 /// (clockwise from true north).
 Vector2d velocity_ne_from_sog_cog(double speed_m_per_s, double course_rad);

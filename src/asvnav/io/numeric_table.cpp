@@ -53,7 +53,12 @@ NumericTable NumericTable::read(const std::string& path) {
   return parse(read_text(path), path);
 }
 
-NumericTable NumericTable::parse(const std::string& text, const std::string& name) {
+NumericTable NumericTable::read(const std::string& path, const std::vector<std::string>& only) {
+  return parse(read_text(path), path, &only);
+}
+
+NumericTable NumericTable::parse(const std::string& text, const std::string& name,
+                                 const std::vector<std::string>* only) {
   NumericTable t;
   t.file_ = name;
   std::size_t lineno = 0;
@@ -85,17 +90,24 @@ NumericTable NumericTable::parse(const std::string& text, const std::string& nam
                             std::to_string(i + 1) + " has no name");
           t.names_.emplace_back(fields[i]);
         }
-        t.cols_.resize(t.names_.size());
-        continue;
+      } else {
+        for (std::size_t i = 0; i < fields.size(); ++i)
+          t.names_.push_back(std::to_string(i + 1));
       }
-      for (std::size_t i = 0; i < fields.size(); ++i)
-        t.names_.push_back(std::to_string(i + 1));
       t.cols_.resize(t.names_.size());
+      t.parsed_.resize(t.names_.size(), 1);
+      if (only)
+        for (std::size_t i = 0; i < t.names_.size(); ++i)
+          t.parsed_[i] = std::find(only->begin(), only->end(), t.names_[i]) != only->end();
+      if (t.has_header_)
+        continue;
     }
     if (fields.size() != t.names_.size())
       throw FileError(name + ":" + std::to_string(lineno) + ": " + std::to_string(fields.size()) +
                       " values, expected " + std::to_string(t.names_.size()));
     for (std::size_t i = 0; i < fields.size(); ++i) {
+      if (!t.parsed_[i])
+        continue;
       double v;
       if (!to_number(fields[i], v) || !std::isfinite(v))
         throw FileError(name + ":" + std::to_string(lineno) + ": column '" + t.names_[i] + "': '" +
@@ -122,7 +134,7 @@ const std::vector<double>& NumericTable::column(const std::string& n) const {
       all += (all.empty() ? "" : ", ") + s;
     throw FileError(file_ + ": no column '" + n + "' (columns: " + all + ")");
   }
-  return cols_[static_cast<std::size_t>(it - names_.begin())];
+  return column(static_cast<std::size_t>(it - names_.begin()));
 }
 
 const std::vector<double>& NumericTable::column_any(const std::vector<std::string>& ns) const {
@@ -141,6 +153,8 @@ const std::vector<double>& NumericTable::column(std::size_t index) const {
   if (index >= cols_.size())
     throw FileError(file_ + ": has " + std::to_string(cols_.size()) + " columns, column " +
                     std::to_string(index + 1) + " requested");
+  if (!parsed_[index])
+    throw FileError(file_ + ": column '" + names_[index] + "' was not read");
   return cols_[index];
 }
 

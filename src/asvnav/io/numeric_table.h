@@ -14,8 +14,13 @@ public:
   /// header (column names); otherwise columns are named "1", "2", ... Throws FileError if the
   /// file is absent, empty, has rows of different lengths or a non-numeric / non-finite value.
   static NumericTable read(const std::string& path);
-  /// Same from text (`name` is used in messages).
-  static NumericTable parse(const std::string& text, const std::string& name);
+  /// Reads only the named columns' values (the others are counted, for the row length, but not
+  /// parsed or checked; column() of one of them throws FileError). For wide files of which a
+  /// few columns are needed, such as a truth file.
+  static NumericTable read(const std::string& path, const std::vector<std::string>& only);
+  /// Same from text (`name` is used in messages); `only` as above, null for every column.
+  static NumericTable parse(const std::string& text, const std::string& name,
+                            const std::vector<std::string>* only = nullptr);
 
   std::size_t rows() const { return rows_; }
   std::size_t cols() const { return names_.size(); }
@@ -35,6 +40,7 @@ private:
   std::string file_;
   std::vector<std::string> names_;
   std::vector<std::vector<double>> cols_;
+  std::vector<char> parsed_; ///< per column: its values were read
   std::vector<std::size_t> lines_;
   std::size_t rows_ = 0;
   bool has_header_ = false;

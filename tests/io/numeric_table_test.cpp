@@ -1,0 +1,88 @@
+// io::NumericTable: the strict reader of the numeric CSV/whitespace tables (truth files, sensor
+// logs, thrust tables), with and without a column subset.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "asvnav/core/error.h"
+#include "asvnav/io/numeric_table.h"
+
+using namespace asvnav;
+
+namespace {
+
+// Runs f and returns the FileError's message ("" if nothing was thrown).
+template <class F> std::string file_error(F f) {
+  try {
+    f();
+  } catch (const FileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+} // namespace
+
+TEST(NumericTable, ReadsHeaderCommentsAndColumns) {
+  const std::string text = "# a comment\n"
+                           "t_s, x, y\n"
+                           "0.0, 1.5, -2\n"
+                           "\n"
+                           "0.1, +2.5, 3e-3 # trailing comment\n";
+  const io::NumericTable t = io::NumericTable::parse(text, "mem.csv");
+  ASSERT_TRUE(t.has_header());
+  EXPECT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.cols(), 3u);
+  EXPECT_EQ(t.column("x"), (std::vector<double>{1.5, 2.5}));
+  EXPECT_EQ(t.column("y"), (std::vector<double>{-2.0, 3e-3}));
+  EXPECT_EQ(t.line_of(1), 5u);
+  const io::NumericTable w = io::NumericTable::parse("1 2\n3 4\n", "mem.txt");
+  EXPECT_FALSE(w.has_header());
+  EXPECT_EQ(w.column("2"), (std::vector<double>{2.0, 4.0}));
+}
+
+TEST(NumericTable, BadInputIsAFileErrorNamingTheLine) {
+  const auto parse = [](const std::string& text) {
+    return file_error([&] { (void)io::NumericTable::parse(text, "bad.csv"); });
+  };
+  EXPECT_NE(parse("t,x\n0,1\n1,abc\n").find("bad.csv:3: column 'x': 'abc'"), std::string::npos);
+  EXPECT_NE(parse("t,x\n0,1\n1,nan\n").find("bad.csv:3"), std::string::npos);
+  EXPECT_NE(parse("t,x\n0,1\n1,inf\n").find("not a finite number"), std::string::npos);
+  EXPECT_NE(parse("t,x\n0,1,2\n").find("bad.csv:2: 3 values, expected 2"), std::string::npos);
+  EXPECT_NE(parse("t,x\n0,\n").find("bad.csv:2"), std::string::npos);
+  EXPECT_NE(parse("t,,x\n0,1,2\n").find("header column 2 has no name"), std::string::npos);
+  EXPECT_NE(parse("t,x\n# only a comment\n").find("no data rows"), std::string::npos);
+  EXPECT_NE(file_error([] { (void)io::NumericTable::read("/nonexistent/truth.csv"); }), "");
+  const io::NumericTable t = io::NumericTable::parse("t,x\n0,1\n", "ok.csv");
+  EXPECT_NE(file_error([&] { (void)t.column("z"); }).find("no column 'z' (columns: t, x)"),
+            std::string::npos);
+}
+
+TEST(NumericTable, ColumnSubsetParsesOnlyThoseColumns) {
+  const std::string text = "t_s,x,note,y\n"
+                           "0,1,junk,2\n"
+                           "1,3,,4\n";
+  const std::vector<std::string> only = {"t_s", "y"};
+  const io::NumericTable t = io::NumericTable::parse(text, "sub.csv", &only);
+  EXPECT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.column("t_s"), (std::vector<double>{0.0, 1.0}));
+  EXPECT_EQ(t.column("y"), (std::vector<double>{2.0, 4.0}));
+  // A column not asked for is not read, and asking for it later says so.
+  EXPECT_NE(file_error([&] { (void)t.column("x"); }).find("column 'x' was not read"),
+            std::string::npos);
+  // The full read rejects the junk the subset skipped.
+  EXPECT_NE(file_error([&] {
+              (void)io::NumericTable::parse(text, "sub.csv");
+            }).find("sub.csv:2: column 'note'"),
+            std::string::npos);
+  // The columns read stay strict, and every row still needs all its fields.
+  EXPECT_NE(file_error([&] {
+              (void)io::NumericTable::parse("t_s,x,y\n0,1,2\n1,2,oops\n", "s.csv", &only);
+            }).find("s.csv:3: column 'y'"),
+            std::string::npos);
+  EXPECT_NE(file_error([&] {
+              (void)io::NumericTable::parse("t_s,x,y\n0,1,2\n1,2\n", "s.csv", &only);
+            }).find("s.csv:3: 2 values, expected 3"),
+            std::string::npos);
+}
