@@ -267,7 +267,7 @@ int run(const Options& o) {
 
   eval::Pipeline p(po);
   std::uint64_t n = 0;
-  constexpr std::size_t kBlockRows = 1024;
+  constexpr std::size_t kBlockRows = 256;
   RowBlock block;
   block.rows.reserve(kBlockRows * kRow);
   bool out_alive = true;

@@ -35,14 +35,14 @@ struct Written {
   std::vector<TimeNs> times[2];
 };
 
-Written write_random(const std::string& dir, std::uint64_t seed) {
+Written write_random(const std::string& dir, std::uint64_t seed, int n_chunks = 500) {
   Written w;
   RecordingManifest m = two_devices();
   m.simulation = {{"scenario", "x.yaml"}, {"seed", 7}, {"truth_file", "../truth.csv"}};
   RecordingWriter wr(dir, m);
   core::RandomStream rng(seed);
   TimeNs t[2] = {0, 0};
-  for (int k = 0; k < 500; ++k) {
+  for (int k = 0; k < n_chunks; ++k) {
     const std::size_t d = rng.uniform() < 0.7 ? 0 : 1;
     std::vector<std::uint8_t> b(1 + rng.next_u64() % 100);
     for (auto& x : b)
@@ -58,15 +58,20 @@ Written write_random(const std::string& dir, std::uint64_t seed) {
 
 } // namespace
 
-TEST(Recording, ByteExactRoundTripPerDeviceAndMerged) {
+// 500 chunks, and 12000: the reader reads the index back in blocks of 4096 records, so the
+// larger recording crosses block boundaries in both the per-device and the merged pass.
+class RecordingRoundTrip : public ::testing::TestWithParam<int> {};
+
+TEST_P(RecordingRoundTrip, ByteExactPerDeviceAndMerged) {
   const std::string dir = tmpdir("roundtrip");
-  const Written w = write_random(dir, 99);
+  const Written w = write_random(dir, 99, GetParam());
   RecordingReader r(dir);
   ASSERT_EQ(r.manifest().devices.size(), 2u);
   EXPECT_EQ(r.manifest().devices[1].baud_rate, 115200);
   EXPECT_EQ(r.manifest().simulation["truth_file"], "../truth.csv");
   for (std::size_t d = 0; d < 2; ++d) {
     EXPECT_EQ(r.manifest().devices[d].chunks, w.chunks[d].size());
+    EXPECT_EQ(r.chunks(d), w.chunks[d].size());
     RecordingChunk c;
     std::size_t i = 0;
     while (r.next(d, c)) {
@@ -99,6 +104,8 @@ TEST(Recording, ByteExactRoundTripPerDeviceAndMerged) {
   EXPECT_EQ(all, cat);
   fs::remove_all(dir);
 }
+
+INSTANTIATE_TEST_SUITE_P(Sizes, RecordingRoundTrip, ::testing::Values(500, 12000));
 
 TEST(Recording, ClearErrors) {
   EXPECT_THROW(RecordingReader("/nonexistent/asvnav/rec"), FileError);

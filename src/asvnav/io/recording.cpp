@@ -13,6 +13,8 @@ namespace asvnav::io {
 namespace {
 
 constexpr char kMagic[8] = {'A', 'S', 'V', 'I', 'D', 'X', '0', '1'};
+// Index records per read (64 KiB).
+constexpr std::size_t kIndexBlock = 4096;
 
 void put_u64(unsigned char* p, std::uint64_t v) {
   for (int i = 0; i < 8; ++i)
@@ -171,27 +173,28 @@ RecordingReader::RecordingReader(const std::string& dir) : dir_(dir) {
       throw FileError("recording: device '" + d.name + "': missing data file " + dpath);
     if (!fs::exists(ipath))
       throw FileError("recording: device '" + d.name + "': missing index file " + ipath);
-    In in;
+    In& in = in_.emplace_back();
     in.size = fs::file_size(dpath);
     const auto bad = [&](const std::string& why) {
       return FileError("recording: device '" + d.name + "': corrupt index " + ipath + ": " + why);
     };
-    // The index is read in blocks straight into the (offset, time) table: no copy of the whole
-    // file is held beside it.
+    // The whole index is checked here, block by block, and not kept (record() reads it again
+    // as the chunks are read).
     const std::uint64_t isize = fs::file_size(ipath);
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(open_or_throw(ipath, "rb"), &std::fclose);
+    in.idx.reset(open_or_throw(ipath, "rb"));
+    std::FILE* f = in.idx.get();
     unsigned char magic[8];
-    if (isize < 8 || std::fread(magic, 1, 8, f.get()) != 8 || std::memcmp(magic, kMagic, 8) != 0)
+    if (isize < 8 || std::fread(magic, 1, 8, f) != 8 || std::memcmp(magic, kMagic, 8) != 0)
       throw bad("bad magic");
     if ((isize - 8) % 16 != 0)
       throw bad("truncated record");
     const std::size_t n = (isize - 8) / 16;
-    in.index.reserve(n);
-    constexpr std::size_t kBlock = 4096;
-    std::vector<unsigned char> buf(kBlock * 16);
+    std::vector<unsigned char> buf(kIndexBlock * 16);
+    std::uint64_t prev_off = 0;
+    TimeNs prev_t = 0;
     for (std::size_t i = 0; i < n;) {
-      const std::size_t m = std::min(kBlock, n - i);
-      if (std::fread(buf.data(), 16, m, f.get()) != m)
+      const std::size_t m = std::min(kIndexBlock, n - i);
+      if (std::fread(buf.data(), 16, m, f) != m)
         throw FileError("recording: cannot read " + ipath);
       const unsigned char* p = buf.data();
       for (std::size_t e = i + m; i < e; ++i, p += 16) {
@@ -199,29 +202,24 @@ RecordingReader::RecordingReader(const std::string& dir) : dir_(dir) {
         const auto t = static_cast<TimeNs>(get_u64(p + 8));
         if (i == 0 && off != 0)
           throw bad("first chunk does not start at offset 0");
-        if (i > 0 && off <= in.index.back().first)
+        if (i > 0 && off <= prev_off)
           throw bad("offsets not increasing at record " + std::to_string(i));
         if (off >= in.size)
           throw bad("offset beyond the data at record " + std::to_string(i));
-        if (i > 0 && t < in.index.back().second)
+        if (i > 0 && t < prev_t)
           throw bad("receive time goes backwards at record " + std::to_string(i));
-        in.index.emplace_back(off, t);
+        prev_off = off;
+        prev_t = t;
       }
     }
     if (n == 0 && in.size != 0)
       throw bad("no records for non-empty data");
-    in.data = open_or_throw(dpath, "rb");
+    in.n = n;
+    in.data.reset(open_or_throw(dpath, "rb"));
     // Chunks are read in order, most of them a few tens of bytes: a large stream buffer makes
     // that a few hundred read calls per device instead of one per 4 KiB.
-    std::setvbuf(in.data, nullptr, _IOFBF, std::size_t{1} << 18);
-    in_.push_back(std::move(in));
+    std::setvbuf(in.data.get(), nullptr, _IOFBF, std::size_t{1} << 18);
   }
-}
-
-RecordingReader::~RecordingReader() {
-  for (auto& in : in_)
-    if (in.data)
-      std::fclose(in.data);
 }
 
 int RecordingReader::find_device(const std::string& name) const {
@@ -231,9 +229,26 @@ int RecordingReader::find_device(const std::string& name) const {
   return -1;
 }
 
-const std::vector<std::pair<std::uint64_t, TimeNs>>&
-RecordingReader::index(std::size_t device) const {
-  return in_.at(device).index;
+std::size_t RecordingReader::chunks(std::size_t device) const {
+  return in_.at(device).n;
+}
+
+const std::pair<std::uint64_t, TimeNs>& RecordingReader::record(std::size_t dev, std::size_t i) {
+  In& in = in_[dev];
+  const std::size_t need = std::min(i + 2, in.n); // records i and i + 1
+  if (i < in.buf_first || need > in.buf_first + in.buf.size()) {
+    const std::size_t m = std::min(kIndexBlock, in.n - i);
+    std::vector<unsigned char> raw(m * 16);
+    const std::string ipath = dir_ + "/" + manifest_.devices[dev].file + ".idx";
+    if (std::fseek(in.idx.get(), static_cast<long>(8 + 16 * i), SEEK_SET) != 0 ||
+        std::fread(raw.data(), 16, m, in.idx.get()) != m)
+      throw FileError("recording: cannot read " + ipath);
+    in.buf.resize(m);
+    for (std::size_t k = 0; k < m; ++k)
+      in.buf[k] = {get_u64(&raw[16 * k]), static_cast<TimeNs>(get_u64(&raw[16 * k + 8]))};
+    in.buf_first = i;
+  }
+  return in.buf[i - in.buf_first];
 }
 
 void RecordingReader::rewind() {
@@ -243,19 +258,19 @@ void RecordingReader::rewind() {
 
 bool RecordingReader::read_chunk(std::size_t dev, RecordingChunk& out) {
   In& in = in_[dev];
-  if (in.pos >= in.index.size())
+  if (in.pos >= in.n)
     return false;
-  const auto [off, t] = in.index[in.pos];
-  const std::uint64_t end = in.pos + 1 < in.index.size() ? in.index[in.pos + 1].first : in.size;
+  const auto [off, t] = record(dev, in.pos);
+  const std::uint64_t end = in.pos + 1 < in.n ? record(dev, in.pos + 1).first : in.size;
   out.device = dev;
   out.t_ns = t;
   out.offset = off;
   out.bytes.resize(end - off);
-  if (in.file_pos != off && std::fseek(in.data, static_cast<long>(off), SEEK_SET) != 0) {
+  if (in.file_pos != off && std::fseek(in.data.get(), static_cast<long>(off), SEEK_SET) != 0) {
     in.file_pos = std::uint64_t(-1);
     throw FileError("recording: cannot read " + dir_ + "/" + manifest_.devices[dev].file);
   }
-  if (std::fread(out.bytes.data(), 1, out.bytes.size(), in.data) != out.bytes.size()) {
+  if (std::fread(out.bytes.data(), 1, out.bytes.size(), in.data.get()) != out.bytes.size()) {
     in.file_pos = std::uint64_t(-1);
     throw FileError("recording: cannot read " + dir_ + "/" + manifest_.devices[dev].file);
   }
@@ -272,12 +287,15 @@ bool RecordingReader::next(std::size_t device, RecordingChunk& out) {
 
 bool RecordingReader::next(RecordingChunk& out) {
   int best = -1;
+  TimeNs best_t = 0;
   for (std::size_t i = 0; i < in_.size(); ++i) {
-    const In& in = in_[i];
-    if (in.pos >= in.index.size())
+    if (in_[i].pos >= in_[i].n)
       continue;
-    if (best < 0 || in.index[in.pos].second < in_[best].index[in_[best].pos].second)
+    const TimeNs t = record(i, in_[i].pos).second;
+    if (best < 0 || t < best_t) {
       best = static_cast<int>(i);
+      best_t = t;
+    }
   }
   if (best < 0)
     return false;

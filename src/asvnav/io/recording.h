@@ -98,7 +98,6 @@ struct RecordingChunk {
 class RecordingReader {
 public:
   explicit RecordingReader(const std::string& dir);
-  ~RecordingReader();
   RecordingReader(const RecordingReader&) = delete;
   RecordingReader& operator=(const RecordingReader&) = delete;
 
@@ -116,19 +115,31 @@ public:
   /// Rewinds every device to its first chunk.
   void rewind();
 
-  /// The whole index of a device as (offset, t_ns).
-  const std::vector<std::pair<std::uint64_t, TimeNs>>& index(std::size_t device) const;
+  /// Number of chunks of a device (its index records).
+  std::size_t chunks(std::size_t device) const;
 
 private:
+  /// One device. The index is validated in full on open but not kept: it is read again in
+  /// blocks as the chunks are read (the index of a 2 kHz device has 16 bytes per datagram, and
+  /// holding it cost `asvnav filter` a tenth of its run, mostly in page faults).
+  struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
   struct In {
-    std::FILE* data = nullptr;
+    FilePtr data, idx;
     std::uint64_t size = 0;
-    std::vector<std::pair<std::uint64_t, TimeNs>> index;
-    std::size_t pos = 0;
+    std::size_t n = 0;   ///< index records
+    std::size_t pos = 0; ///< next chunk
+    /// Records buf_first .. buf_first + buf.size() - 1 of the index.
+    std::vector<std::pair<std::uint64_t, TimeNs>> buf;
+    std::size_t buf_first = 0;
     /// Where the stream stands (chunks are contiguous, so reading in order needs no seek:
     /// a seek per chunk was a system call per STIM300 datagram).
     std::uint64_t file_pos = std::uint64_t(-1);
   };
+  /// Record i < n of the device's index; record i + 1 is then in the buffer too (if i + 1 < n).
+  const std::pair<std::uint64_t, TimeNs>& record(std::size_t dev, std::size_t i);
   bool read_chunk(std::size_t device, RecordingChunk& out);
 
   std::string dir_;
