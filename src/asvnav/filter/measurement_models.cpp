@@ -38,15 +38,17 @@ Matrix3d dR_times(double phi, double theta, double psi, const Vector3d& a) {
   return out;
 }
 
-// Columns d(R^T a)/d(phi, theta, psi).
-Matrix3d dRt_times(double phi, double theta, double psi, const Vector3d& a) {
-  Matrix3d dphi, dtheta, dpsi;
-  R_nb_derivatives(phi, theta, psi, dphi, dtheta, dpsi);
-  Matrix3d out;
-  out.col(0) = dphi.transpose() * a;
-  out.col(1) = dtheta.transpose() * a;
-  out.col(2) = dpsi.transpose() * a;
-  return out;
+// The gravity part of the specific force, f_g = -R_nb^T g_n with g_n = (0, 0, g), in closed form
+// (it depends on roll and pitch only): f_g = g (sin theta, -sin phi cos theta, -cos phi cos
+// theta), and its columns d f_g / d(phi, theta, psi) (the last is zero).
+Vector3d gravity_in_body(double phi, double theta, double g, Matrix3d* d) {
+  const double cf = std::cos(phi), sf = std::sin(phi);
+  const double ct = std::cos(theta), st = std::sin(theta);
+  if (d)
+    *d << 0.0, g * ct, 0.0,             //
+        -g * cf * ct, g * sf * st, 0.0, //
+        g * sf * ct, g * cf * st, 0.0;
+  return {g * st, -g * sf * ct, -g * cf * ct};
 }
 
 } // namespace
@@ -94,15 +96,15 @@ Vector2d h_inclinometer(const StateVector& x, const InclinometerModel& model, Me
     Vector3d f = specific_force(x, model.r_b_m, model.g_m_s2, H ? &Hf : nullptr);
     if (model.delay_s > 0.0) {
       // d/dt (-R^T g) = -omega x (-R^T g): a delay tau adds tau omega x (-R^T g).
-      const double phi = x(S::kRoll), theta = x(S::kPitch), psi = x(S::kYaw);
-      const Vector3d g_n(0.0, 0.0, model.g_m_s2);
-      const Vector3d fg = -core::R_nb(phi, theta, psi).transpose() * g_n;
+      Matrix3d dfg;
+      const Vector3d fg =
+          gravity_in_body(x(S::kRoll), x(S::kPitch), model.g_m_s2, H ? &dfg : nullptr);
       const Vector3d w = x.segment<3>(S::kRate);
       const double tau = model.delay_s;
       f += tau * w.cross(fg);
       if (H) {
         Hf.block<3, 3>(0, S::kRate) -= tau * core::skew(fg);
-        Hf.block<3, 3>(0, S::kAtt) -= tau * core::skew(w) * dRt_times(phi, theta, psi, g_n);
+        Hf.block<3, 3>(0, S::kAtt) += tau * core::skew(w) * dfg;
       }
     }
     const double fx = f.x(), fy = f.y(), fz = f.z();
@@ -149,16 +151,15 @@ Vector3d h_gyro(const StateVector& x, MeasJacobian<3>* H) {
 
 Vector3d specific_force(const StateVector& x, const Vector3d& r, double g_m_s2,
                         MeasJacobian<3>* H) {
-  const double phi = x(S::kRoll), theta = x(S::kPitch), psi = x(S::kYaw);
-  const Matrix3d R = core::R_nb(phi, theta, psi);
   const Vector3d v = x.segment<3>(S::kVel);
   const Vector3d w = x.segment<3>(S::kRate);
   const Vector3d a = x.segment<3>(S::kAcc);
   const Vector3d wd = x.segment<3>(S::kAngAcc);
-  const Vector3d g_n(0.0, 0.0, g_m_s2);
+  Matrix3d dfg;
+  const Vector3d fg = gravity_in_body(x(S::kRoll), x(S::kPitch), g_m_s2, H ? &dfg : nullptr);
   if (H) {
     H->setZero();
-    H->block<3, 3>(0, S::kAtt) = -dRt_times(phi, theta, psi, g_n);
+    H->block<3, 3>(0, S::kAtt) = dfg;
     H->block<3, 3>(0, S::kVel) = core::skew(w);
     // d/dw [w x v + w x (w x r)] = -skew(v) + (w.r) I + w r^T - 2 r w^T
     H->block<3, 3>(0, S::kRate) = -core::skew(v) + w.dot(r) * Matrix3d::Identity() +
@@ -166,7 +167,7 @@ Vector3d specific_force(const StateVector& x, const Vector3d& r, double g_m_s2,
     H->block<3, 3>(0, S::kAcc).setIdentity();
     H->block<3, 3>(0, S::kAngAcc) = -core::skew(r);
   }
-  return a + w.cross(v) + wd.cross(r) + w.cross(w.cross(r)) - R.transpose() * g_n;
+  return a + w.cross(v) + wd.cross(r) + w.cross(w.cross(r)) + fg;
 }
 
 Vector3d h_accel(const StateVector& x, const Vector3d& r, double g_m_s2, MeasJacobian<3>* H) {

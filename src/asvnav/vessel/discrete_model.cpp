@@ -29,10 +29,10 @@ Coeffs coeffs(const VesselParams& p, bool heave) {
   return c;
 }
 
-// T(phi, theta) (eta_dot_att = T omega) and its partial derivatives.
-void T_and_derivatives(double phi, double theta, Matrix3d& T, Matrix3d& dTf, Matrix3d& dTt) {
-  const double cf = std::cos(phi), sf = std::sin(phi);
-  const double ct = std::cos(theta), st = std::sin(theta);
+// T(phi, theta) (eta_dot_att = T omega) and its partial derivatives, from the cosines and sines
+// of phi and theta.
+void T_and_derivatives(double cf, double sf, double ct, double st, Matrix3d& T, Matrix3d& dTf,
+                       Matrix3d& dTt) {
   const double tt = st / ct, sec = 1.0 / ct;
   T << 1, sf * tt, cf * tt, 0, cf, -sf, 0, sf * sec, cf * sec;
   dTf << 0, cf * tt, -sf * tt, 0, -sf, -cf, 0, cf * sec, -sf * sec;
@@ -80,7 +80,7 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
       ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,  //
       -st, sf * ct, cf * ct;
   Matrix3d T, dTf, dTt;
-  T_and_derivatives(phi, theta, T, dTf, dTt);
+  T_and_derivatives(cf, sf, ct, st, T, dTf, dTt);
   // Attitude: with the midpoint rule, T is also taken at the step's midpoint attitude
   // (phi, theta) + Ts/2 (T omega)_(phi, theta). T's change over the step is second order like
   // nu_dot's, and in waves it does not average out: roll and pitch rates that are correlated
@@ -92,7 +92,8 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
     const Vector3d e0 = T * w0;
     if (!(std::abs(theta + h * e0(1)) < core::kMaxPitchForT))
       core::T_nb(phi, theta + h * e0(1)); // throws DomainError
-    T_and_derivatives(phi + h * e0(0), theta + h * e0(1), Tm, dTfm, dTtm);
+    const double phm = phi + h * e0(0), thm = theta + h * e0(1);
+    T_and_derivatives(std::cos(phm), std::sin(phm), std::cos(thm), std::sin(thm), Tm, dTfm, dTtm);
     dmid.col(0) += h * (dTf * w0).head<2>();
     dmid.col(1) += h * (dTt * w0).head<2>();
   }
