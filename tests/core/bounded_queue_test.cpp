@@ -1,4 +1,5 @@
-// core::BoundedQueue: order, the bound, close() draining, abort() releasing a waiting producer.
+// core::BoundedQueue: order, the bound, resuming at half, close() draining, abort() releasing a
+// waiting producer.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -52,6 +53,32 @@ TEST(BoundedQueue, HoldsAtMostItsCapacity) {
   producer.join();
   EXPECT_TRUE(pushed.load());
   EXPECT_EQ(v, 4);
+}
+
+// A producer that found the queue full sleeps until it is down to half (one wake-up per half
+// queue), and then gets its block in after the others.
+TEST(BoundedQueue, AWaitingProducerResumesAtHalf) {
+  BoundedQueue<int> q(4);
+  for (int i = 0; i < 4; ++i)
+    ASSERT_TRUE(q.push(int{i}));
+  std::atomic<bool> pushed{false};
+  std::thread producer([&] {
+    EXPECT_TRUE(q.push(4));
+    pushed = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(20)); // the producer is waiting
+  EXPECT_FALSE(pushed.load());
+  int v = -1;
+  EXPECT_TRUE(q.pop(v)); // 3 left: not yet
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(pushed.load());
+  EXPECT_TRUE(q.pop(v)); // 2 left: half, the producer resumes
+  producer.join();
+  EXPECT_TRUE(pushed.load());
+  std::vector<int> rest;
+  while (q.try_pop(v))
+    rest.push_back(v);
+  EXPECT_EQ(rest, (std::vector<int>{2, 3, 4}));
 }
 
 TEST(BoundedQueue, AbortReleasesAWaitingProducerAndDropsTheRest) {

@@ -1,6 +1,9 @@
 #pragma once
 // A bounded single-producer, single-consumer queue of blocks between two threads: push() waits
-// while `cap` blocks are queued, so memory stays bounded when the consumer falls behind.
+// while `cap` blocks are queued, so memory stays bounded when the consumer falls behind. A
+// producer that found the queue full resumes once the consumer has taken it down to half: one
+// wake-up per half queue instead of one per block (a wake-up is a system call and an
+// inter-processor interrupt, several microseconds on a virtual machine).
 // close() ends the stream from the producer's side (pop() drains what is queued, then returns
 // false); abort() ends it from the consumer's side (push() then drops the block and returns
 // false, so the producer can stop).
@@ -14,7 +17,7 @@ namespace asvnav::core {
 
 template <class T> class BoundedQueue {
 public:
-  explicit BoundedQueue(std::size_t cap) : cap_(cap < 1 ? 1 : cap) {}
+  explicit BoundedQueue(std::size_t cap) : cap_(cap < 1 ? 1 : cap), resume_(cap_ / 2) {}
 
   /// Like push() but never waits: false (the block dropped) when full or aborted.
   bool try_push(T&& b) {
@@ -24,7 +27,8 @@ public:
   /// False when the consumer has aborted; the block is then dropped.
   bool push(T&& b) {
     std::unique_lock l(m_);
-    not_full_.wait(l, [&] { return q_.size() < cap_ || aborted_; });
+    if (q_.size() >= cap_)
+      not_full_.wait(l, [&] { return q_.size() <= resume_ || aborted_; });
     return enqueue(std::move(b));
   }
   /// False once the producer has closed the queue and it is empty, or after abort().
@@ -64,11 +68,13 @@ private:
       return false;
     b = std::move(q_.front());
     q_.pop_front();
-    not_full_.notify_one();
+    if (q_.size() == resume_) // a waiting producer waits for exactly this size (or abort)
+      not_full_.notify_one();
     return true;
   }
 
   std::size_t cap_;
+  std::size_t resume_; ///< a producer waiting on a full queue resumes at this size
   std::mutex m_;
   std::condition_variable not_full_, not_empty_;
   std::deque<T> q_;
