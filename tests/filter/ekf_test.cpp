@@ -316,10 +316,10 @@ double run_with_a_late_fix(Ekf& on_time, Ekf& late, const std::vector<test::SimE
   return scale_at_fix;
 }
 
-// The update kernels (U = P H^T over H's nonzeros, Z = U L^-T, dx = Z L^-1 y, P - Z Z^T on the
-// lower triangle) against the textbook update of thesis eq. 4.14-4.17 with dense Eigen
-// products, from a dense random covariance: the inclinometer (M = 2, the even path of the
-// downdate) and a GNSS position fix (M = 3, the odd path). The tolerance is rounding: each entry
+// The update kernels (U = P H^T over H's nonzeros, K by substitutions with the Cholesky factor
+// of S, the Joseph form P - K U^T - (U - K S) K^T on the lower triangle) against the textbook
+// update of thesis eq. 4.14-4.17 with dense Eigen products, from a dense random covariance: the
+// inclinometer (M = 2) and a GNSS position fix (M = 3). The tolerance is rounding: each entry
 // is a sum of 35 products, S's condition is below 1e3 here, so the two evaluations agree to
 // about 35 * 2.2e-16 * 1e3 < 1e-11 relative to the largest entry of P.
 TEST(Ekf, UpdateEqualsTheTextbookFormula) {

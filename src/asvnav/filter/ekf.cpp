@@ -205,33 +205,44 @@ ASVNAV_ALWAYS_INLINE void scale(double* y, double a) {
     y[i] *= a;
 }
 
-// From U = P H^T and S = L L^T: Z = U L^-T by column substitutions (Z L^T = U), w = L^-1 y,
-// the correction dx = Z w (= K y with K = U S^-1 = Z L^-1, thesis eq. 4.15-4.16) and the check
-// that the new diagonal P_ii - sum_k Z(i,k)^2 stays positive and finite wherever P_ii is not
-// zero (a state frozen with zero covariance stays so). Z is n x M column-major, L is M x M
-// column-major. Returns false when the check fails.
+// From U = P H^T, S = L L^T and the innovation y: the gain K = U S^-1 (column substitutions
+// Z L^T = U, then K L = Z; thesis eq. 4.15), W = U - K S, dx = K y (eq. 4.16), and the check
+// that the new diagonal P_ii - K(i,:) U(i,:)^T - W(i,:) K(i,:)^T stays positive and finite
+// wherever P_ii is not zero (a state frozen with zero covariance stays so). All n x M
+// column-major; L and S are M x M column-major. Returns false when the check fails.
 template <int M>
 ASVNAV_SIMD_CLONES bool gain(const double* __restrict P, const double* __restrict U,
-                             const double* L, const double* w, double* __restrict Z,
-                             double* __restrict dx) {
+                             const double* L, const double* Sm, const double* y,
+                             double* __restrict K, double* __restrict W, double* __restrict dx) {
   constexpr int n = kStateDim;
-  std::memcpy(Z, U, sizeof(double) * n * M);
-  for (int j = 0; j < M; ++j) { // Z L^T = U, column by column
+  std::memcpy(K, U, sizeof(double) * n * M);
+  for (int j = 0; j < M; ++j) { // Z L^T = U, column by column (Z in K)
     for (int k = 0; k < j; ++k)
-      sub_scaled(Z + j * n, L[k * M + j], Z + k * n);
-    scale(Z + j * n, 1.0 / L[j * M + j]);
+      sub_scaled(K + j * n, L[k * M + j], K + k * n);
+    scale(K + j * n, 1.0 / L[j * M + j]);
   }
+  for (int j = M - 1; j >= 0; --j) { // K L = Z
+    for (int k = j + 1; k < M; ++k)
+      sub_scaled(K + j * n, L[j * M + k], K + k * n);
+    scale(K + j * n, 1.0 / L[j * M + j]);
+  }
+  std::memcpy(W, U, sizeof(double) * n * M);
+  for (int j = 0; j < M; ++j) // W = U - K S
+    for (int k = 0; k < M; ++k)
+      sub_scaled(W + j * n, Sm[j * M + k], K + k * n);
   double d[n];
   for (int i = 0; i < n; ++i) {
     dx[i] = 0.0;
     d[i] = P[i * (n + 1)];
   }
   for (int j = 0; j < M; ++j) {
-    const double* __restrict zj = Z + j * n;
-    const double wj = w[j];
+    const double* __restrict wj = W + j * n;
+    const double* __restrict uj = U + j * n;
+    const double* __restrict kj = K + j * n;
+    const double yj = y[j];
     for (int i = 0; i < n; ++i) {
-      dx[i] += zj[i] * wj;
-      d[i] -= zj[i] * zj[i];
+      dx[i] += kj[i] * yj;
+      d[i] -= kj[i] * (uj[i] + wj[i]);
     }
   }
   bool ok = true;
@@ -243,35 +254,39 @@ ASVNAV_SIMD_CLONES bool gain(const double* __restrict P, const double* __restric
   return ok;
 }
 
-// Column j of the downdate's lower triangle: out(i) = in(i) - Z(i,:) Z(j,:)^T for i >= j
-// (Z n x M column-major); two independent sums keep the dependency chains short. out may be in.
+// Column j of the Joseph update's lower triangle: out(i) = in(i) - K(i,:) a - W(i,:) b for
+// i >= j, a = U(j,:), b = K(j,:) (K, W n x M column-major); two independent sums keep the
+// dependency chains short. out may be in.
 template <int M>
-ASVNAV_ALWAYS_INLINE void downdate_column(double* out, const double* in, const double* __restrict Z,
-                                          int j) {
+ASVNAV_ALWAYS_INLINE void joseph_column(double* out, const double* in, const double* __restrict K,
+                                        const double* __restrict W, const double* a_in,
+                                        const double* b_in, int j) {
   constexpr int n = kStateDim;
-  double a[M];
-  for (int k = 0; k < M; ++k)
-    a[k] = Z[k * n + j];
+  double a[M], b[M];
+  for (int k = 0; k < M; ++k) {
+    a[k] = a_in[k * n];
+    b[k] = b_in[k * n];
+  }
   for (int i = j; i < n; ++i) {
     double s0 = 0.0, s1 = 0.0;
-    for (int k = 0; k + 1 < M; k += 2) {
-      s0 += Z[k * n + i] * a[k];
-      s1 += Z[(k + 1) * n + i] * a[k + 1];
+    for (int k = 0; k < M; ++k) {
+      s0 += K[k * n + i] * a[k];
+      s1 += W[k * n + i] * b[k];
     }
-    if constexpr (M % 2 == 1)
-      s0 += Z[(M - 1) * n + i] * a[M - 1];
     out[i] = in[i] - (s0 + s1);
   }
 }
 
-// P_out = P - Z Z^T (n x n column-major; Z n x M; P_out may be P): the lower triangle column by
-// column (each column reads only the lower part of its own column of P), then mirrored into the
-// upper triangle, so P_out is exactly symmetric.
-template <int M> ASVNAV_SIMD_CLONES void downdate(double* P_out, const double* P, const double* Z) {
+// P_out = P - K U^T - W K^T (n x n column-major; K, U, W n x M; P_out may be P): the lower
+// triangle column by column (each column reads only the lower part of its own column of P),
+// then mirrored into the upper triangle.
+template <int M>
+ASVNAV_SIMD_CLONES void joseph_update(double* P_out, const double* P, const double* K,
+                                      const double* U, const double* W) {
   constexpr int n = kStateDim;
   for (int j = 0; j < n; ++j)
-    downdate_column<M>(P_out + static_cast<std::ptrdiff_t>(j) * n,
-                       P + static_cast<std::ptrdiff_t>(j) * n, Z, j);
+    joseph_column<M>(P_out + static_cast<std::ptrdiff_t>(j) * n,
+                     P + static_cast<std::ptrdiff_t>(j) * n, K, W, U + j, K + j, j);
   core::mirror_lower<n>(P_out);
 }
 } // namespace
@@ -296,25 +311,24 @@ Ekf::UpdateResult Ekf::try_update(const StateCov& P, const Eigen::Matrix<double,
   Eigen::LLT<Eigen::Matrix<double, M, M>> llt(Sm);
   if (llt.info() != Eigen::Success)
     return UpdateResult::kNumerical;
-  const Eigen::Matrix<double, M, M> L = llt.matrixL();
-  // w = L^-1 y: the whitened innovation, NIS = |w|^2 = y^T S^-1 y.
-  const Eigen::Matrix<double, M, 1> w = L.template triangularView<Eigen::Lower>().solve(y);
-  nis = w.squaredNorm();
+  nis = y.dot(llt.solve(y));
   if (!std::isfinite(nis))
     return UpdateResult::kNumerical;
   if (!force && nis > gate)
     return UpdateResult::kGated;
-  // The covariance update of thesis eq. 4.17, (I - K H) P = P - K U^T = P - U S^-1 U^T, in its
-  // symmetric factored form P - Z Z^T with Z = U L^-T (docs/filter.md, "Update"): only the
-  // lower triangle is computed and then mirrored, so P stays exactly symmetric. The new
-  // diagonal is checked before P_ is written, so a failed update leaves P_ and x_ as they were.
-  MatNM Z;
+  // Joseph form (I-KH) P (I-KH)^T + K R K^T (thesis eq. 4.17 in its stable form), evaluated
+  // without forming I-KH: it equals P - K U^T - (U - K S) K^T for any gain K
+  // (docs/filter.md). The result is symmetric, so only the lower triangle is computed:
+  // P - K U^T - W K^T with W = U - K S. The new diagonal is checked before P_ is written, so
+  // a failed update leaves P_ and x_ as they were.
+  const Eigen::Matrix<double, M, M> L = llt.matrixL();
+  MatNM K, W;
   StateVector dx;
-  if (!gain<M>(P.data(), U.data(), L.data(), w.data(), Z.data(), dx.data())) {
+  if (!gain<M>(P.data(), U.data(), L.data(), Sm.data(), y.data(), K.data(), W.data(), dx.data())) {
     ++counters_.covariance_repairs;
     return UpdateResult::kNumerical;
   }
-  downdate<M>(P_.data(), P.data(), Z.data());
+  joseph_update<M>(P_.data(), P.data(), K.data(), U.data(), W.data());
   x_ += dx;
   x_(S::kYaw) = core::wrap_angle(x_(S::kYaw));
   return UpdateResult::kAccepted;
