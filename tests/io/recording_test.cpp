@@ -63,7 +63,8 @@ Written write_random(const std::string& dir, std::uint64_t seed, int n_chunks = 
 class RecordingRoundTrip : public ::testing::TestWithParam<int> {};
 
 TEST_P(RecordingRoundTrip, ByteExactPerDeviceAndMerged) {
-  const std::string dir = tmpdir("roundtrip");
+  // One folder per case: ctest runs the cases in parallel.
+  const std::string dir = tmpdir("roundtrip_" + std::to_string(GetParam()));
   const Written w = write_random(dir, 99, GetParam());
   RecordingReader r(dir);
   ASSERT_EQ(r.manifest().devices.size(), 2u);
