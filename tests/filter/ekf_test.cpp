@@ -337,16 +337,16 @@ TEST(Ekf, UpdateEqualsTheTextbookFormula) {
   const StateVector d = f.initial_covariance().diagonal().cwiseSqrt();
   const StateCov C = A * A.transpose() / kStateDim + StateCov::Identity();
   const StateCov P0 = d.asDiagonal() * C * d.asDiagonal();
-  auto textbook = [](const StateVector& x, const StateCov& P, const auto& y, const auto& H,
-                     const auto& R, StateVector& x_out, StateCov& P_out) {
-    const auto S_ = (H * P * H.transpose() + R).eval();
-    const auto K = (P * H.transpose() * S_.inverse()).eval();
-    x_out = x + K * y;
-    P_out = (StateCov::Identity() - K * H) * P;
-    P_out = (0.5 * (P_out + P_out.transpose())).eval();
-  };
-  auto expect_close = [](const StateVector& x, const StateCov& P, const StateVector& xr,
-                         const StateCov& Pr) {
+  // The filter's state after one update from (x0, P0) against the textbook update with the
+  // innovation y, Jacobian H and noise R.
+  auto expect_textbook = [&](const auto& y, const auto& H, const auto& R) {
+    const auto S_ = (H * P0 * H.transpose() + R).eval();
+    const auto K = (P0 * H.transpose() * S_.inverse()).eval();
+    const StateVector xr = x0 + K * y;
+    StateCov Pr = (StateCov::Identity() - K * H) * P0;
+    Pr = (0.5 * (Pr + Pr.transpose())).eval();
+    const StateVector& x = f.x();
+    const StateCov& P = f.P();
     const double tol = 1e-11 * Pr.cwiseAbs().maxCoeff();
     EXPECT_LT((P - Pr).cwiseAbs().maxCoeff(), tol);
     EXPECT_LT((x - xr).cwiseAbs().maxCoeff(), 1e-11 * x.cwiseAbs().maxCoeff());
@@ -363,11 +363,8 @@ TEST(Ekf, UpdateEqualsTheTextbookFormula) {
     m.pitch_rad = h(1) - 0.001;
     ASSERT_EQ(f.process(m), Status::kApplied);
     const double s2 = o.inclinometer_noise_rad * o.inclinometer_noise_rad;
-    StateVector xr;
-    StateCov Pr;
-    textbook(x0, P0, Vector2d(0.002, -0.001), H,
-             Eigen::Matrix2d(Vector2d::Constant(s2).asDiagonal()), xr, Pr);
-    expect_close(f.x(), f.P(), xr, Pr);
+    expect_textbook(Vector2d(0.002, -0.001), H,
+                    Eigen::Matrix2d(Vector2d::Constant(s2).asDiagonal()));
   }
   {
     f.initialise(t0, x0, P0);
@@ -383,10 +380,7 @@ TEST(Ekf, UpdateEqualsTheTextbookFormula) {
     m.sigma_down_m = 0.08;
     ASSERT_EQ(f.process(m), Status::kApplied);
     const Eigen::Matrix3d R = Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.08 * 0.08).asDiagonal();
-    StateVector xr;
-    StateCov Pr;
-    textbook(x0, P0, dy, H, R, xr, Pr);
-    expect_close(f.x(), f.P(), xr, Pr);
+    expect_textbook(dy, H, R);
   }
 }
 
