@@ -8,22 +8,31 @@ ekf:
   inclinometer_specific_force: true    # false: thesis eq. 5.13 (roll, pitch = attitude)
   midpoint_kinematics: true            # false: thesis eq. 5.6's Euler step for eta
   process_noise:
-    pos_m_per_sqrt_s: 0.002            # discretisation error of eta = J nu
+    pos_m_per_sqrt_s: 0.002            # discretisation error of eta = J nu (north, east)
+    pos_down_m_per_sqrt_s: 0.0002      # down: the heave channel is modelled
     att_rad_per_sqrt_s: 0.000005
-    vel_m_s_per_sqrt_s: 0.002          # ... and of nu = nu + Ts nu_dot
+    vel_m_s_per_sqrt_s: 0.0002         # ... and of nu = nu + Ts nu_dot
     rate_rad_s_per_sqrt_s: 0.0005
     accel_disturbance_m_s2: 0.002      # white part of the nu_dot rows, per step
     ang_accel_disturbance_rad_s2: 0.005
     heave_reference_rw_m_per_sqrt_s: 0.0002  # the heave equilibrium (draught, tide)
-  # The vessel model's acceleration error (current, waves, unmodelled Coriolis) as first-order
-  # Gauss-Markov states per axis (docs/filter.md, "Model error").
+  # The vessel model's acceleration error (waves, model mismatch) as first-order Gauss-Markov
+  # states per axis (docs/filter.md, "Model error").
   model_error:
-    accel_sigma_m_s2: 0.1
+    accel_sigma_m_s2: 0.03             # surge, sway
+    heave_sigma_m_s2: 0.01
     accel_time_s: 20.0
     roll_pitch_sigma_rad_s2: 1.0
     roll_pitch_time_s: 10.0
     yaw_sigma_rad_s2: 0.1
     yaw_time_s: 20.0
+  # The Coriolis terms of thesis eq. 3.1 and the water current as two random-walk states in
+  # {n}; the damping acts on the velocity through the water (docs/filter.md, "Water current").
+  coriolis: true
+  water_current:
+    enabled: true
+    rw_m_s_per_sqrt_s: 0.002
+    init_sigma_m_s: 0.5
   # Sea-state-adaptive wave noise (docs/filter.md, "Adaptive wave noise"): the densities above
   # are for rough water; the variances of the position, velocity and roll/pitch/heave model
   # error noise are scaled by the estimated roll/pitch model-error variance (mean of e^2 + P_ee
@@ -31,7 +40,7 @@ ekf:
   adaptive_wave_noise:
     enabled: true
     window_s: 10.0
-    min_scale: 0.05
+    min_scale: 0.0002
     full_fraction: 0.5
   gating:
     probability_imu: 0.999999999

@@ -136,6 +136,7 @@ TEST(Ekf, ZeroModelErrorSigmaFreezesThoseStatesAndKeepsUpdating) {
   // frozen states stay exactly zero.
   EkfOptions o = test::matched_options();
   o.model_error_accel_sigma_m_s2 = 0.0;
+  o.model_error_heave_sigma_m_s2 = 0.0;
   o.model_error_roll_pitch_sigma_rad_s2 = 0.0;
   o.model_error_yaw_sigma_rad_s2 = 0.0;
   test::SimConfig c;
@@ -499,7 +500,11 @@ TEST(Ekf, FixQualitySetsPositionNoise) {
 // below half its mean (the knee, where the scale leaves 1) with chi2_4 probability P(X < 2) =
 // 0.26, which gives a mean scale of about 0.9; 0.75 leaves room for the filter's own error.
 TEST(Ekf, AdaptiveWaveNoiseFallsInCalmWaterAndStaysInWaves) {
-  const EkfOptions o = test::matched_options();
+  // The floor of the earlier default, 0.05: in calm water the scale must fall to it. (The
+  // default floor, 2e-4, is below what the filter's own model-error estimate reads in calm water,
+  // a scale of 0.01-0.04 here, so the scale does not reach it.)
+  EkfOptions o = test::matched_options();
+  o.wave_noise_min_scale = 0.05;
   ASSERT_TRUE(o.adaptive_wave_noise);
   auto run = [&](double truth_sigma) {
     EkfOptions truth = o;

@@ -11,6 +11,7 @@
 #include "asvnav/core/random.h"
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/units.h"
+#include "asvnav/vessel/dynamics.h"
 
 using namespace asvnav;
 using namespace asvnav::vessel;
@@ -120,6 +121,84 @@ TEST(DiscreteModel, MidpointAttitudeStepIsSecondOrder) {
       EXPECT_GT(ratio, 6.0) << "midpoint: " << err[0] << " -> " << err[1];
     else
       EXPECT_LT(ratio, 5.0) << "Euler: " << err[0] << " -> " << err[1];
+  }
+}
+
+// In a water current with the Coriolis terms: df/dx and df/d nu_c against central differences
+// (the tolerance as above).
+TEST(DiscreteModelInCurrent, JacobiansMatchCentralDifferences) {
+  DiscreteModel::Options o;
+  o.midpoint_kinematics = true;
+  o.coriolis = true;
+  const DiscreteModel model(falcon360t_defaults(), o);
+  core::RandomStream rng(20261216);
+  const double h = 1e-6, eps = std::numeric_limits<double>::epsilon();
+  auto step = [&](const ModelVector& x, const ThrusterInput& u, const Vector3d& c) {
+    ModelVector xn;
+    ModelJacobian F;
+    model.step_with_jacobian(x, u, c, xn, F, nullptr);
+    return xn;
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    const ModelVector x = random_state(rng);
+    const ThrusterInput u{rng.uniform(0.0, 94.0), rng.uniform(-kPi / 4, kPi / 4)};
+    Vector3d c;
+    for (int i = 0; i < 3; ++i)
+      c(i) = rng.uniform(-0.8, 0.8);
+    // Keep the water-relative surge away from 0, where |u_r| is not differentiable.
+    if (std::abs(x(6) - c(0)) < 0.05)
+      c(0) = x(6) - 0.1;
+    ModelVector fx;
+    ModelJacobian F;
+    DiscreteModel::WaterJacobian G;
+    model.step_with_jacobian(x, u, c, fx, F, &G);
+    ModelJacobian Fn;
+    for (int j = 0; j < kModelDim; ++j) {
+      ModelVector xp = x, xm = x;
+      xp(j) += h;
+      xm(j) -= h;
+      Fn.col(j) = diff(step(xp, u, c), step(xm, u, c)) / (2.0 * h);
+    }
+    DiscreteModel::WaterJacobian Gn;
+    for (int j = 0; j < 3; ++j) {
+      Vector3d cp = c, cm = c;
+      cp(j) += h;
+      cm(j) -= h;
+      Gn.col(j) = diff(step(x, u, cp), step(x, u, cm)) / (2.0 * h);
+    }
+    for (int i = 0; i < kModelDim; ++i) {
+      const double tol = 1e-8 + 8.0 * eps * (std::abs(fx(i)) + std::abs(x(i)) + 1.0) / h;
+      for (int j = 0; j < kModelDim; ++j)
+        ASSERT_NEAR(F(i, j), Fn(i, j), tol) << "F(" << i << "," << j << ") trial " << trial;
+      for (int j = 0; j < 3; ++j)
+        ASSERT_NEAR(G(i, j), Gn(i, j), tol) << "G(" << i << "," << j << ") trial " << trial;
+    }
+  }
+}
+
+// At level attitude and the equilibrium draught the restoring terms vanish, so without thrust
+// the discrete model's acceleration rows (damping on the water-relative velocity, Coriolis,
+// -omega x nu_c) must equal the simulator's continuous 6-DOF dynamics (an independent
+// implementation of thesis eq. 3.1) to rounding.
+TEST(DiscreteModelInCurrent, AccelerationRowsEqualTheTruthDynamicsWhenLevel) {
+  DiscreteModel::Options o;
+  o.coriolis = true;
+  const VesselParams p = falcon360t_defaults();
+  const DiscreteModel model(p, o);
+  const Dynamics truth(p);
+  core::RandomStream rng(5);
+  for (int trial = 0; trial < 50; ++trial) {
+    ModelVector x = random_state(rng);
+    x(2) = x(3) = x(4) = 0.0;
+    const Vector3d current_n(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), 0.0);
+    const Vector3d nu_c = core::R_nb(0.0, 0.0, x(5)).transpose() * current_n;
+    ModelVector xn;
+    ModelJacobian F;
+    model.step_with_jacobian(x, ThrusterInput{}, nu_c, xn, F, nullptr);
+    const Vector6d ref = truth.nu_dot(x.head<6>(), x.segment<6>(6), Vector6d::Zero(), current_n,
+                                      Vector2d::Zero());
+    for (int i = 0; i < 6; ++i)
+      EXPECT_NEAR(xn(12 + i), ref(i), 1e-12 * (1.0 + std::abs(ref(i)))) << i << " trial " << trial;
   }
 }
 

@@ -66,9 +66,12 @@ StateCov Ekf::initial_covariance() const {
   const double s_c = opt_.inclinometer_colored ? opt_.inclinometer_colored_sigma_rad : 0.0;
   s.segment<kColoredStates>(S::kInclRoll).setConstant(s_c);
   s.segment<kColoredLagStates>(S::kInclRollPrev).setConstant(s_c);
-  s.segment<3>(S::kLinModelError).setConstant(opt_.model_error_accel_sigma_m_s2);
+  s.segment<2>(S::kLinModelError).setConstant(opt_.model_error_accel_sigma_m_s2);
+  s(S::kLinModelError + 2) = opt_.model_error_heave_sigma_m_s2;
   s.segment<2>(S::kAngModelError).setConstant(opt_.model_error_roll_pitch_sigma_rad_s2);
   s(S::kAngModelError + 2) = opt_.model_error_yaw_sigma_rad_s2;
+  s.segment<kCurrentStates>(S::kCurrent)
+      .setConstant(opt_.water_current ? opt_.init_sigma_current_m_s : 0.0);
   StateCov P = s.array().square().matrix().asDiagonal();
   // The equilibrium is the CG's down position at the start, less the heave displacement there:
   // its error is the position's plus that displacement's.

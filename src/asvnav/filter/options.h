@@ -27,9 +27,11 @@ struct EkfOptions {
   // ---- Process noise (thesis eq. 4.12). Densities are continuous white-noise intensities
   // q [unit/sqrt(s)], giving Q = q^2 Ts. pos/att/vel/rate stand for the Euler discretisation
   // error of the kinematic rows of eq. 5.6, which is small at 200 Hz.
-  double pos_noise_m_per_sqrt_s = 0.002;
+  double pos_noise_m_per_sqrt_s = 0.002; ///< north and east
+  /// Down: the heave channel is modelled (restoring, damping, current), so less is left.
+  double pos_noise_down_m_per_sqrt_s = 0.0002;
   double att_noise_rad_per_sqrt_s = 5e-6;
-  double vel_noise_m_s_per_sqrt_s = 0.002;
+  double vel_noise_m_s_per_sqrt_s = 0.0002;
   double rate_noise_rad_s_per_sqrt_s = 5e-4;
   // The nu_dot rows of the model are algebraic (eq. 5.6, third block row): nu_dot_k =
   // f(x_{k-1}) + e_{k-1} + w. Their white part w is a per-step standard deviation [unit].
@@ -41,8 +43,9 @@ struct EkfOptions {
   // roll and pitch (wave torques, smooth at the 200 Hz step). e is a first-order Gauss-Markov state
   // per axis with stationary sigma and time constant; its per-step change stays below the IMU
   // noise, so the IMU innovation is nearly the same whether the water is calm or not.
-  double model_error_accel_sigma_m_s2 = 0.1; ///< surge, sway, heave
-  double model_error_accel_time_s = 20.0;
+  double model_error_accel_sigma_m_s2 = 0.03; ///< surge, sway
+  double model_error_heave_sigma_m_s2 = 0.01;
+  double model_error_accel_time_s = 20.0;      ///< surge, sway, heave
   double model_error_roll_pitch_sigma_rad_s2 = 1.0;
   double model_error_roll_pitch_time_s = 10.0;
   double model_error_yaw_sigma_rad_s2 = 0.1;
@@ -55,7 +58,7 @@ struct EkfOptions {
   // the configured one, between `wave_noise_min_scale` (calm water) and 1 (waves).
   bool adaptive_wave_noise = true;
   double wave_noise_window_s = 10.0;
-  double wave_noise_min_scale = 0.05;
+  double wave_noise_min_scale = 2e-4;
   double wave_noise_full_fraction = 0.5;
   /// Gyro bias random walk (thesis eq. 5.21) [rad/s/sqrt(s)].
   double gyro_bias_rw_rad_s_per_sqrt_s = 5e-7;
@@ -65,6 +68,17 @@ struct EkfOptions {
   /// Random walk of the heave equilibrium (the CG's down position at rest in {n}: draught,
   /// tide) [m/sqrt(s)].
   double heave_reference_rw_m_per_sqrt_s = 2e-4;
+
+  // ---- The water current and the Coriolis terms (docs/deviations.md, docs/filter.md "Water
+  // current"). The vessel model's damping acts on the velocity through the water,
+  // nu - R^T v_c, with v_c = (north, east, 0) two random-walk states; off: the states stay at
+  // zero with zero covariance and the damping acts on nu (thesis eq. 5.8).
+  bool water_current = true;
+  double current_rw_m_s_per_sqrt_s = 0.002;
+  double init_sigma_current_m_s = 0.5;
+  /// The Coriolis and centripetal terms C(nu_r) nu_r in the vessel model (thesis eq. 3.1;
+  /// eq. 5.8 leaves them out).
+  bool coriolis = true;
 
   /// Inclinometer roll/pitch modelled as the angles of the specific force at the IMU (true;
   /// docs/deviations.md) or as the attitude itself (false; thesis eq. 5.13).

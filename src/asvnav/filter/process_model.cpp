@@ -7,16 +7,19 @@
 
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/simd.h"
+#include "asvnav/filter/measurement_models.h"
 
 namespace asvnav::filter {
 
 using S = StateID;
 
 ProcessModel::ProcessModel(const vessel::VesselParams& params, const EkfOptions& o)
-    : model_(params, vessel::DiscreteModel::Options{o.Ts_s, true, true, o.midpoint_kinematics}) {
+    : model_(params, vessel::DiscreteModel::Options{o.Ts_s, true, true, o.midpoint_kinematics,
+                                                    o.coriolis}) {
   const double Ts = o.Ts_s;
   q_.setZero();
-  q_.segment<3>(S::kPos).setConstant(o.pos_noise_m_per_sqrt_s * o.pos_noise_m_per_sqrt_s * Ts);
+  q_.segment<2>(S::kPos).setConstant(o.pos_noise_m_per_sqrt_s * o.pos_noise_m_per_sqrt_s * Ts);
+  q_(S::kPos + 2) = o.pos_noise_down_m_per_sqrt_s * o.pos_noise_down_m_per_sqrt_s * Ts;
   q_.segment<3>(S::kAtt).setConstant(o.att_noise_rad_per_sqrt_s * o.att_noise_rad_per_sqrt_s * Ts);
   q_.segment<3>(S::kVel).setConstant(o.vel_noise_m_s_per_sqrt_s * o.vel_noise_m_s_per_sqrt_s * Ts);
   q_.segment<3>(S::kRate).setConstant(o.rate_noise_rad_s_per_sqrt_s *
@@ -48,10 +51,14 @@ ProcessModel::ProcessModel(const vessel::VesselParams& params, const EkfOptions&
   aux_.setOnes();
   aux_.segment<kColoredStates>(S::kInclRoll - kModelStates).setConstant(decay_);
   aux_.segment<kColoredLagStates>(S::kInclRollPrev - kModelStates).setZero(); // a shift, below
-  gm(S::kLinModelError, 3, o.model_error_accel_sigma_m_s2, o.model_error_accel_time_s);
+  gm(S::kLinModelError, 2, o.model_error_accel_sigma_m_s2, o.model_error_accel_time_s);
+  gm(S::kLinModelError + 2, 1, o.model_error_heave_sigma_m_s2, o.model_error_accel_time_s);
   gm(S::kAngModelError, 2, o.model_error_roll_pitch_sigma_rad_s2, o.model_error_roll_pitch_time_s);
   gm(S::kAngModelError + 2, 1, o.model_error_yaw_sigma_rad_s2, o.model_error_yaw_time_s);
   q_(S::kHeaveRef) = o.heave_reference_rw_m_per_sqrt_s * o.heave_reference_rw_m_per_sqrt_s * Ts;
+  if (o.water_current)
+    q_.segment<kCurrentStates>(S::kCurrent)
+        .setConstant(o.current_rw_m_s_per_sqrt_s * o.current_rw_m_s_per_sqrt_s * Ts);
   q_base_ = q_;
   structured_ = check_structure();
 }
@@ -59,28 +66,48 @@ ProcessModel::ProcessModel(const vessel::VesselParams& params, const EkfOptions&
 namespace {
 
 // The full transition F (dense fallback and reference).
-StateCov full_F(const vessel::ModelJacobian& Fm, const Eigen::Matrix<double, kAuxStates, 1>& aux) {
+StateCov full_F(const vessel::ModelJacobian& Fm, const Eigen::Matrix<double, kAuxStates, 1>& aux,
+                const CurrentJacobian& Fc) {
   StateCov F = StateCov::Zero();
   F.topLeftCorner<kModelStates, kModelStates>() = Fm;
   F.block<6, 6>(S::kAcc, S::kModelError).setIdentity();
   F(S::kAcc + 2, S::kHeaveRef) = -Fm(S::kAcc + 2, 2);
   F.bottomRightCorner<kAuxStates, kAuxStates>().diagonal() = aux;
   F.block<kColoredLagStates, kColoredStates>(S::kInclRollPrev, S::kInclRoll).setIdentity();
+  F.block<6, kCurrentStates>(S::kAcc, S::kCurrent) = Fc;
   return F;
 }
 
 } // namespace
 
 void ProcessModel::propagate(const StateVector& x, const vessel::ThrusterInput& u,
-                             StateVector& x_next, vessel::ModelJacobian* Fm) const {
+                             StateVector& x_next, vessel::ModelJacobian* Fm,
+                             CurrentJacobian* Fc) const {
   const double zr = x(S::kHeaveRef);
   vessel::ModelVector xm = x.head<kModelStates>();
   xm(2) -= zr; // the heave restoring acts on the displacement from the equilibrium
+  // The current in {b}, nu_c = R^T v_c with v_c = (north, east, 0), and its derivatives.
+  const double phi = x(S::kRoll), theta = x(S::kPitch), psi = x(S::kYaw);
+  const Matrix3d R = core::R_nb(phi, theta, psi);
+  const double cn = x(S::kCurrent), ce = x(S::kCurrent + 1);
+  const Vector3d nu_c = cn * R.row(0).transpose() + ce * R.row(1).transpose();
   vessel::ModelVector xm_next;
-  if (Fm)
-    model_.step_with_jacobian(xm, u, xm_next, *Fm);
-  else
-    xm_next = model_.step(xm, u);
+  vessel::ModelJacobian Fm_local;
+  vessel::DiscreteModel::WaterJacobian G;
+  model_.step_with_jacobian(xm, u, nu_c, xm_next, Fm ? *Fm : Fm_local, Fm ? &G : nullptr);
+  if (Fm) {
+    // Chain rule through nu_c: d nu_c / d(phi, theta, psi) = dR^T v_c, d nu_c / d v_c = the
+    // first two rows of R.
+    Matrix3d dRf, dRt, dRp;
+    R_nb_derivatives(phi, theta, psi, dRf, dRt, dRp);
+    Matrix3d dnu;
+    dnu.col(0) = cn * dRf.row(0).transpose() + ce * dRf.row(1).transpose();
+    dnu.col(1) = cn * dRt.row(0).transpose() + ce * dRt.row(1).transpose();
+    dnu.col(2) = cn * dRp.row(0).transpose() + ce * dRp.row(1).transpose();
+    const auto Gn = G.middleRows<6>(S::kAcc);
+    Fm->block<6, 3>(S::kAcc, S::kAtt) += Gn * dnu;
+    *Fc = Gn * R.topRows<2>().transpose();
+  }
   xm_next(2) += zr;
   x_next.head<kModelStates>() = xm_next;
   x_next.segment<6>(S::kAcc) += x.segment<6>(S::kModelError);
@@ -92,10 +119,11 @@ void ProcessModel::step(const StateVector& x, const vessel::ThrusterInput& u, St
                         StateCov* F) const {
   if (F) {
     vessel::ModelJacobian Fm;
-    propagate(x, u, x_next, &Fm);
-    *F = full_F(Fm, aux_);
+    CurrentJacobian Fc;
+    propagate(x, u, x_next, &Fm, &Fc);
+    *F = full_F(Fm, aux_, Fc);
   } else {
-    propagate(x, u, x_next, nullptr);
+    propagate(x, u, x_next, nullptr, nullptr);
   }
 }
 
@@ -107,11 +135,12 @@ namespace {
 //   [ 0  Faa 0   Faw 0   Fad]   rows eta_a (attitude)
 //   [ 0  0   I   0   TsI 0  ]   rows nu_v
 //   [ 0  0   0   I   0  TsI ]   rows nu_w
-//   [      Fd (6x12)   0  0 ]   rows nu_dot, nonzero only at (12,6) (13,7) (14,2) (14,8)
-//                               (15,3) (15,9) (16,4) (16,10) (17,11)
+//   [ 0 Fda  Fdv Fdw 0  0 ]   rows nu_dot, and (14,2) (15,3) (16,4): the restoring
+// Fdv and Fdw are diagonal without the Coriolis terms; Fda (the current's nu_c = R^T v_c through
+// the attitude) is zero without a current.
 // Each row lists the columns that may be nonzero; check_structure() verifies that F_m is zero
 // everywhere else.
-constexpr int kMaxRowTerms = 10;
+constexpr int kMaxRowTerms = 14; // row 14: 10 of F_m, model error, equilibrium, current
 struct PatternRow {
   int n;
   std::array<int, kMaxRowTerms> col;
@@ -129,16 +158,16 @@ constexpr std::array<PatternRow, kModelStates> kPattern = {{
     {2, {9, 15}},
     {2, {10, 16}},
     {2, {11, 17}},
-    {1, {6}},
-    {1, {7}},
-    {2, {2, 8}},
-    {2, {3, 9}},
-    {2, {4, 10}},
-    {1, {11}},
+    {9, {3, 4, 5, 6, 7, 8, 9, 10, 11}},
+    {9, {3, 4, 5, 6, 7, 8, 9, 10, 11}},
+    {10, {2, 3, 4, 5, 6, 7, 8, 9, 10, 11}},
+    {9, {3, 4, 5, 6, 7, 8, 9, 10, 11}},
+    {9, {3, 4, 5, 6, 7, 8, 9, 10, 11}},
+    {9, {3, 4, 5, 6, 7, 8, 9, 10, 11}},
 }};
 
-// The rows of the full transition F (35x35) as (column, value) lists: the vessel rows through
-// F_m's pattern, the model-error and heave-equilibrium columns of the nu_dot rows, and the
+// The rows of the full transition F (37x37) as (column, value) lists: the vessel rows through
+// F_m's pattern, the model-error, heave-equilibrium and current columns of the nu_dot rows, the
 // diagonal transition of the auxiliary states, and the shift of the colored states into their
 // lag states. Exact zeros are left out.
 struct SparseRows {
@@ -155,7 +184,7 @@ struct SparseRows {
 };
 
 SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
-                       const Eigen::Matrix<double, kAuxStates, 1>& aux) {
+                       const Eigen::Matrix<double, kAuxStates, 1>& aux, const CurrentJacobian& Fc) {
   SparseRows F;
   for (int i = 0; i < kModelStates; ++i)
     for (int t = 0; t < kPattern[i].n; ++t)
@@ -163,6 +192,9 @@ SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
   for (int i = 0; i < 6; ++i)
     F.add(S::kAcc + i, S::kModelError + i, 1.0);
   F.add(S::kAcc + 2, S::kHeaveRef, -Fm(S::kAcc + 2, 2));
+  for (int i = 0; i < 6; ++i)
+    for (int c = 0; c < kCurrentStates; ++c)
+      F.add(S::kAcc + i, S::kCurrent + c, Fc(i, c));
   for (int i = kModelStates; i < kStateDim; ++i)
     F.add(i, i, aux(i - kModelStates));
   for (int i = 0; i < kColoredLagStates; ++i)
@@ -247,19 +279,20 @@ void ProcessModel::predict(StateVector& x, const StateCov& P, const vessel::Thru
                            StateCov& P_out) const {
   StateVector x_next;
   vessel::ModelJacobian Fm;
-  propagate(x, u, x_next, &Fm);
+  CurrentJacobian Fc;
+  propagate(x, u, x_next, &Fm, &Fc);
   x = x_next;
   x(S::kYaw) = core::wrap_angle(x(S::kYaw));
 
   if (!structured_) {
-    const StateCov F = full_F(Fm, aux_);
+    const StateCov F = full_F(Fm, aux_, Fc);
     const StateCov A = F * P;
     P_out.noalias() = A * F.transpose();
     P_out.diagonal() += q_;
     return;
   }
   // F P F^T with F's sparse rows, by column operations on the symmetric P (F_P_Ft).
-  const SparseRows F = sparse_rows(Fm, aux_);
+  const SparseRows F = sparse_rows(Fm, aux_, Fc);
   F_P_Ft(F, P.data(), P_out.data());
   P_out.diagonal() += q_;
 }

@@ -2,13 +2,16 @@
 // The EKF's process model: the vessel's discrete model (thesis eq. 5.1-5.11) for
 // [eta, nu, nu_dot], random-walk IMU biases (eq. 5.21-5.22), the inclinometer's Gauss-Markov
 // states (eq. 5.17-5.18), the Gauss-Markov error of the model's nu_dot and the random-walk
-// heave equilibrium, and the shift of the colored states into their one-step lag states, one
-// step of Ts. Q is diagonal; its wave-driven part can be scaled (set_wave_scale).
+// heave equilibrium, the random-walk water current, and the shift of the colored states into
+// their one-step lag states, one step of Ts. Q is diagonal; its wave-driven part can be scaled (set_wave_scale).
 #include "asvnav/filter/options.h"
 #include "asvnav/filter/state.h"
 #include "asvnav/vessel/discrete_model.h"
 
 namespace asvnav::filter {
+
+/// d nu_dot / d v_c: the vessel model's acceleration rows by the current states.
+using CurrentJacobian = Eigen::Matrix<double, 6, kCurrentStates>;
 
 class ProcessModel {
 public:
@@ -49,9 +52,10 @@ public:
   bool structured() const { return structured_; }
 
 private:
-  /// x_next = f(x, u) (x_next must not be x); with Fm, also the vessel block's Jacobian.
+  /// x_next = f(x, u) (x_next must not be x); with Fm and Fc, also the vessel block's
+  /// Jacobian (with the current's attitude terms) and its current columns.
   void propagate(const StateVector& x, const vessel::ThrusterInput& u, StateVector& x_next,
-                 vessel::ModelJacobian* Fm) const;
+                 vessel::ModelJacobian* Fm, CurrentJacobian* Fc) const;
   bool check_structure() const;
   vessel::DiscreteModel model_;
   bool structured_ = false;

@@ -6,7 +6,8 @@
 // present; when they are disabled they stay frozen at zero with zero covariance. Beyond the
 // thesis (docs/deviations.md): the vessel model's acceleration error as six Gauss-Markov
 // states, the CG's equilibrium down position (the heave model's reference) as a state, and the
-// colored states one step earlier (the exact noise of the inclinometer's block means).
+// colored states one step earlier (the exact noise of the inclinometer's block means), and the
+// water current in {n}.
 #include <Eigen/Core>
 
 namespace asvnav::filter {
@@ -34,6 +35,7 @@ struct StateID {
     kHeaveRef = 32,      ///< CG down position in {n} at the equilibrium draught [m]
     kInclRollPrev = 33,  ///< the roll colored state one step earlier [rad] (exact block noise)
     kInclPitchPrev = 34, ///< the pitch colored state one step earlier [rad]
+    kCurrent = 35,       ///< water current north, east in {n} [m/s] (random walk)
   };
 };
 
@@ -46,17 +48,21 @@ inline constexpr int kHeaveRefStates = 1;   ///< heave equilibrium
 /// The colored states delayed by one step: the inclinometer's block-mean noise is ARMA(1,1),
 /// which needs the state at both ends of the block (docs/filter.md, "Inclinometer noise").
 inline constexpr int kColoredLagStates = 2;
+/// The horizontal water current in {n} (the vessel model's damping and Coriolis terms act on
+/// the velocity through the water).
+inline constexpr int kCurrentStates = 2;
 /// States after the vessel model's 18, all with a diagonal transition except the lag states
 /// (a copy of the colored states).
-inline constexpr int kAuxStates =
-    kBiasStates + kColoredStates + kModelErrorStates + kHeaveRefStates + kColoredLagStates;
-inline constexpr int kStateDim = kModelStates + kAuxStates; // 35
+inline constexpr int kAuxStates = kBiasStates + kColoredStates + kModelErrorStates +
+                                  kHeaveRefStates + kColoredLagStates + kCurrentStates;
+inline constexpr int kStateDim = kModelStates + kAuxStates; // 37
 static_assert(StateID::kGyroBias == kModelStates);
 static_assert(StateID::kInclRoll == kModelStates + kBiasStates);
 static_assert(StateID::kModelError == StateID::kInclPitch + 1);
 static_assert(StateID::kHeaveRef == StateID::kModelError + kModelErrorStates);
 static_assert(StateID::kInclRollPrev == StateID::kHeaveRef + 1);
-static_assert(StateID::kInclPitchPrev + 1 == kStateDim);
+static_assert(StateID::kCurrent == StateID::kInclPitchPrev + 1);
+static_assert(StateID::kCurrent + kCurrentStates == kStateDim);
 
 using StateVector = Eigen::Matrix<double, kStateDim, 1>;
 using StateCov = Eigen::Matrix<double, kStateDim, kStateDim>;

@@ -126,6 +126,8 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
     if (auto p = e->get_map_optional("process_noise")) {
       o.pos_noise_m_per_sqrt_s =
           p->get_double_in("pos_m_per_sqrt_s", 0, 10, o.pos_noise_m_per_sqrt_s);
+      o.pos_noise_down_m_per_sqrt_s =
+          p->get_double_in("pos_down_m_per_sqrt_s", 0, 10, o.pos_noise_down_m_per_sqrt_s);
       o.att_noise_rad_per_sqrt_s =
           p->get_double_in("att_rad_per_sqrt_s", 0, 1, o.att_noise_rad_per_sqrt_s);
       o.vel_noise_m_s_per_sqrt_s =
@@ -147,6 +149,8 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
     if (auto q = e->get_map_optional("model_error")) {
       o.model_error_accel_sigma_m_s2 =
           q->get_double_in("accel_sigma_m_s2", 0, 100, o.model_error_accel_sigma_m_s2);
+      o.model_error_heave_sigma_m_s2 =
+          q->get_double_in("heave_sigma_m_s2", 0, 100, o.model_error_heave_sigma_m_s2);
       o.model_error_accel_time_s =
           q->get_double_in("accel_time_s", 1e-3, 1e6, o.model_error_accel_time_s);
       o.model_error_roll_pitch_sigma_rad_s2 = q->get_double_in(
@@ -157,6 +161,15 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
           q->get_double_in("yaw_sigma_rad_s2", 0, 100, o.model_error_yaw_sigma_rad_s2);
       o.model_error_yaw_time_s =
           q->get_double_in("yaw_time_s", 1e-3, 1e6, o.model_error_yaw_time_s);
+      q->finish();
+    }
+    o.coriolis = e->get_bool("coriolis", o.coriolis);
+    if (auto q = e->get_map_optional("water_current")) {
+      o.water_current = q->get_bool("enabled", o.water_current);
+      o.current_rw_m_s_per_sqrt_s =
+          q->get_double_in("rw_m_s_per_sqrt_s", 0, 1, o.current_rw_m_s_per_sqrt_s);
+      o.init_sigma_current_m_s =
+          q->get_double_in("init_sigma_m_s", 0, 10, o.init_sigma_current_m_s);
       q->finish();
     }
     if (auto q = e->get_map_optional("adaptive_wave_noise")) {
@@ -295,6 +308,7 @@ std::string filter_config_to_yaml(const FilterConfig& c) {
   s += std::string("  midpoint_kinematics: ") + (o.midpoint_kinematics ? "true" : "false") + "\n";
   s += "  process_noise:\n";
   s += "    pos_m_per_sqrt_s: " + num(o.pos_noise_m_per_sqrt_s) + "\n";
+  s += "    pos_down_m_per_sqrt_s: " + num(o.pos_noise_down_m_per_sqrt_s) + "\n";
   s += "    att_rad_per_sqrt_s: " + num(o.att_noise_rad_per_sqrt_s) + "\n";
   s += "    vel_m_s_per_sqrt_s: " + num(o.vel_noise_m_s_per_sqrt_s) + "\n";
   s += "    rate_rad_s_per_sqrt_s: " + num(o.rate_noise_rad_s_per_sqrt_s) + "\n";
@@ -305,11 +319,17 @@ std::string filter_config_to_yaml(const FilterConfig& c) {
   s += "    heave_reference_rw_m_per_sqrt_s: " + num(o.heave_reference_rw_m_per_sqrt_s) + "\n";
   s += "  model_error:\n";
   s += "    accel_sigma_m_s2: " + num(o.model_error_accel_sigma_m_s2) + "\n";
+  s += "    heave_sigma_m_s2: " + num(o.model_error_heave_sigma_m_s2) + "\n";
   s += "    accel_time_s: " + num(o.model_error_accel_time_s) + "\n";
   s += "    roll_pitch_sigma_rad_s2: " + num(o.model_error_roll_pitch_sigma_rad_s2) + "\n";
   s += "    roll_pitch_time_s: " + num(o.model_error_roll_pitch_time_s) + "\n";
   s += "    yaw_sigma_rad_s2: " + num(o.model_error_yaw_sigma_rad_s2) + "\n";
   s += "    yaw_time_s: " + num(o.model_error_yaw_time_s) + "\n";
+  s += std::string("  coriolis: ") + (o.coriolis ? "true" : "false") + "\n";
+  s += "  water_current:\n";
+  s += std::string("    enabled: ") + (o.water_current ? "true" : "false") + "\n";
+  s += "    rw_m_s_per_sqrt_s: " + num(o.current_rw_m_s_per_sqrt_s) + "\n";
+  s += "    init_sigma_m_s: " + num(o.init_sigma_current_m_s) + "\n";
   s += "  adaptive_wave_noise:\n";
   s += std::string("    enabled: ") + (o.adaptive_wave_noise ? "true" : "false") + "\n";
   s += "    window_s: " + num(o.wave_noise_window_s) + "\n";

@@ -41,7 +41,12 @@ void T_and_derivatives(double cf, double sf, double ct, double st, Matrix3d& T, 
 
 } // namespace
 
-DiscreteModel::DiscreteModel(const VesselParams& p, Options o) : p_(p), opt_(o) {}
+DiscreteModel::DiscreteModel(const VesselParams& p, Options o) : p_(p), opt_(o) {
+  const Vector6d M = p.total_inertia();
+  m_lin_ = M.head<3>();
+  a_lin_ = m_lin_ - Vector3d::Constant(p.mass_kg);
+  i_rot_ = M.tail<3>();
+}
 
 ModelVector DiscreteModel::b(double alpha_rad) const {
   // Eq. 5.5 with m_x, ..., I_z the total (rigid-body + added) inertia of each axis and the
@@ -60,6 +65,12 @@ ModelVector DiscreteModel::b(double alpha_rad) const {
 
 void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput& u,
                                        ModelVector& x_next, ModelJacobian& F) const {
+  step_with_jacobian(x, u, Vector3d::Zero(), x_next, F, nullptr);
+}
+
+void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput& u,
+                                       const Vector3d& nu_c, ModelVector& x_next,
+                                       ModelJacobian& F, WaterJacobian* G) const {
   const double Ts = opt_.Ts_s;
   const Coeffs c = coeffs(p_, opt_.heave_restoring);
   const double phi = x(3), theta = x(4), psi = x(5);
@@ -68,6 +79,7 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
   const Vector3d v = x.segment<3>(6) + h * x.segment<3>(12);
   const Vector3d w = x.segment<3>(9) + h * x.segment<3>(15);
   const Vector3d v0 = x.segment<3>(6), w0 = x.segment<3>(9);
+  const Vector3d vr = v0 - nu_c; // the velocity through the water
 
   const double cf = std::cos(phi), sf = std::sin(phi);
   const double ct = std::cos(theta), st = std::sin(theta);
@@ -104,15 +116,27 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
   // Row 2: nu_k = nu + Ts nu_dot.
   x_next.segment<6>(6) = x.segment<6>(6) + Ts * x.segment<6>(12);
   // Row 3: nu_dot_k = G eta + D(nu) nu + b(alpha) f (eq. 5.8, 5.11), restoring -B*angle and
-  // nonlinear surge drag opposing motion (docs/deviations.md).
-  const double uabs = std::abs(v0(0));
-  x_next(12) = -(c.dx + c.dxnl * uabs) * v0(0);
-  x_next(13) = -c.dy * v0(1);
-  x_next(14) = -c.Bz * x(2) - c.dz * v0(2);
+  // nonlinear surge drag opposing motion (docs/deviations.md); the damping acts on the velocity
+  // through the water.
+  const double uabs = std::abs(vr(0));
+  x_next(12) = -(c.dx + c.dxnl * uabs) * vr(0);
+  x_next(13) = -c.dy * vr(1);
+  x_next(14) = -c.Bz * x(2) - c.dz * vr(2);
   x_next(15) = -c.Bphi * phi - c.dphi * w0(0);
   x_next(16) = -c.Btheta * theta - c.dtheta * w0(1);
   x_next(17) = -c.dpsi * w0(2);
   x_next.segment<6>(12) += b(u.alpha_rad).segment<6>(12) * u.f_N;
+  // The current turns with the body: d/dt nu_c = -omega x nu_c.
+  x_next.segment<3>(12) -= w0.cross(nu_c);
+  // Coriolis and centripetal terms, M^-1 C(nu_r) nu_r: -(omega x M_v v_r) / M_v for the linear
+  // rows, -(omega x I omega + v_r x A v_r) / I for the angular ones (the Munk moment is the
+  // added-mass part of the second).
+  const Vector3d Mvr = m_lin_.cwiseProduct(vr), Iw = i_rot_.cwiseProduct(w0),
+                 Avr = a_lin_.cwiseProduct(vr);
+  if (opt_.coriolis) {
+    x_next.segment<3>(12) -= w0.cross(Mvr).cwiseQuotient(m_lin_);
+    x_next.segment<3>(15) -= (w0.cross(Iw) + vr.cross(Avr)).cwiseQuotient(i_rot_);
+  }
   if (opt_.wrap_heading)
     x_next(5) = core::wrap_angle(x_next(5));
 
@@ -145,15 +169,30 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
   F.block<3, 3>(3, 15) = (Ts * h) * Tm;
   F.block<6, 6>(6, 6).setIdentity();
   F.block<6, 6>(6, 12) = Ts * Matrix6d::Identity();
-  F(12, 6) = -(c.dx + 2.0 * c.dxnl * uabs);
-  F(13, 7) = -c.dy;
+  // The nu_dot rows' derivatives by v_r (= by v, = minus by nu_c) and by omega.
+  Matrix3d Dlv = Vector3d(-(c.dx + 2.0 * c.dxnl * uabs), -c.dy, -c.dz).asDiagonal();
+  Matrix3d Dlw = core::skew(nu_c), Dav = Matrix3d::Zero();
+  Matrix3d Daw = Vector3d(-c.dphi, -c.dtheta, -c.dpsi).asDiagonal();
+  if (opt_.coriolis) {
+    const Vector3d im = m_lin_.cwiseInverse(), ii = i_rot_.cwiseInverse();
+    // d(w x a)/dw = -[a]x, d(w x (M v))/dv = [w]x M, d(w x I w)/dw = [w]x I - [I w]x.
+    Dlv -= im.asDiagonal() * core::skew(w0) * m_lin_.asDiagonal();
+    Dlw += im.asDiagonal() * core::skew(Mvr);
+    Daw -= ii.asDiagonal() * (core::skew(w0) * i_rot_.asDiagonal() - core::skew(Iw));
+    Dav -= ii.asDiagonal() * (core::skew(vr) * a_lin_.asDiagonal() - core::skew(Avr));
+  }
+  F.block<3, 3>(12, 6) = Dlv;
+  F.block<3, 3>(12, 9) = Dlw;
+  F.block<3, 3>(15, 6) = Dav;
+  F.block<3, 3>(15, 9) = Daw;
   F(14, 2) = -c.Bz;
-  F(14, 8) = -c.dz;
   F(15, 3) = -c.Bphi;
-  F(15, 9) = -c.dphi;
   F(16, 4) = -c.Btheta;
-  F(16, 10) = -c.dtheta;
-  F(17, 11) = -c.dpsi;
+  if (G) {
+    G->setZero();
+    G->block<3, 3>(12, 0) = -Dlv - core::skew(w0);
+    G->block<3, 3>(15, 0) = -Dav;
+  }
 }
 
 ModelVector DiscreteModel::step(const ModelVector& x, const ThrusterInput& u) const {

@@ -1,6 +1,7 @@
 #pragma once
 // The filter's discrete vessel model (thesis 5.1, eq. 5.1-5.11): forward Euler at Ts, small-angle
-// restoring, no Coriolis term, input u = (f, alpha) through b(alpha) (eq. 5.5).
+// restoring, input u = (f, alpha) through b(alpha) (eq. 5.5); optionally in a water current and
+// with the Coriolis and centripetal terms that eq. 5.8 leaves out.
 // State order: x = [eta (0..5), nu (6..11), nu_dot (12..17)] (eq. 5.3).
 #include <Eigen/Core>
 
@@ -30,7 +31,13 @@ public:
     /// Kinematic rows at the step's midpoint velocity, eta_k = eta + Ts J(eta) (nu + Ts/2
     /// nu_dot), instead of thesis eq. 5.6's Euler step (which lags the attitude by Ts/2).
     bool midpoint_kinematics = false;
+    /// The Coriolis and centripetal terms C(nu_r) nu_r of thesis eq. 3.1, rigid body and added
+    /// mass (with the Munk moment), on the water-relative velocity nu_r, with the total mass
+    /// and inertia of each axis. Eq. 5.8 leaves them out (docs/deviations.md).
+    bool coriolis = false;
   };
+  /// df/d nu_c: nonzero only in the nu_dot rows.
+  using WaterJacobian = Eigen::Matrix<double, kModelDim, 3>;
   DiscreteModel(const VesselParams& p, Options o);
   explicit DiscreteModel(const VesselParams& p) : DiscreteModel(p, Options{}) {}
 
@@ -41,6 +48,11 @@ public:
   /// Both at once (shares the trigonometry).
   void step_with_jacobian(const ModelVector& x, const ThrusterInput& u, ModelVector& x_next,
                           ModelJacobian& F) const;
+  /// The step in a water current whose velocity in {b} is nu_c [m/s] (constant and irrotational
+  /// in {n}, as thesis eq. 3.1 assumes): damping and Coriolis act on nu_r = nu - nu_c, and
+  /// nu_dot = nu_r_dot - omega x nu_c (nu_c turns with the body). With G, also df/d nu_c.
+  void step_with_jacobian(const ModelVector& x, const ThrusterInput& u, const Vector3d& nu_c,
+                          ModelVector& x_next, ModelJacobian& F, WaterJacobian* G) const;
   /// The input vector b(alpha) of eq. 5.5 (per newton of thrust).
   ModelVector b(double alpha_rad) const;
 
@@ -50,6 +62,7 @@ public:
 private:
   VesselParams p_;
   Options opt_;
+  Vector3d m_lin_, a_lin_, i_rot_; ///< total mass, added mass, total inertia of each axis
 };
 
 } // namespace asvnav::vessel
