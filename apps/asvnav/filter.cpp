@@ -356,6 +356,15 @@ int run(const Options& o) {
   j["imu_gaps"] = c.imu_gaps;
   j["replays"] = c.replays;
   j["covariance_repairs"] = c.covariance_repairs;
+  {
+    // The water current at the end (north, east in {n}) and its sigma.
+    using S = filter::StateID;
+    const filter::StateVector& x = p.ekf().x();
+    const filter::StateCov& P = p.ekf().P();
+    j["water_current_n_m_per_s"] = io::Json::array({x(S::kCurrent), x(S::kCurrent + 1)});
+    j["water_current_sigma_m_per_s"] = io::Json::array(
+        {std::sqrt(P(S::kCurrent, S::kCurrent)), std::sqrt(P(S::kCurrent + 1, S::kCurrent + 1))});
+  }
   j["updates"] = io::Json{{"imu", channel_json(c.imu)},
                           {"inclinometer", channel_json(c.inclinometer)},
                           {"gnss_position", channel_json(c.gnss_position)},

@@ -70,6 +70,16 @@ TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
   const auto& pos = s["updates"]["gnss_position"];
   EXPECT_LT(pos["rejected_gate"].get<double>(), 0.01 * pos["received"].get<double>());
   EXPECT_EQ(s["stim300_crc_failures"], 0);
+  // The scenario's current, (0.3, 0.2, 0) m/s in {n} (reference-disturbed.yaml), is found
+  // within 3 sigma of the filter's own uncertainty, and the uncertainty has come down from its
+  // initial 0.5 m/s.
+  const double truth_current[2] = {0.3, 0.2};
+  for (int i = 0; i < 2; ++i) {
+    const double c = s["water_current_n_m_per_s"][i].get<double>();
+    const double sc = s["water_current_sigma_m_per_s"][i].get<double>();
+    EXPECT_LT(std::abs(c - truth_current[i]), 3.0 * sc) << i << ": " << c << " +- " << sc;
+    EXPECT_LT(sc, 0.1) << i;
+  }
   EXPECT_TRUE(std::filesystem::exists(out + "/estimates.csv"));
   ASSERT_TRUE(std::filesystem::exists(out + "/config.used.yaml"));
   // config.used.yaml is a valid --config and gives the same estimates (to the rounding of the

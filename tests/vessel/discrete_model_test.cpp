@@ -124,8 +124,8 @@ TEST(DiscreteModel, MidpointAttitudeStepIsSecondOrder) {
   }
 }
 
-// In a water current with the Coriolis terms: df/dx and df/d nu_c against central differences
-// (the tolerance as above).
+// In a water current with the Coriolis terms: df/dx (the attitude acts also through
+// nu_c = R^T v_c) and df/d v_c against central differences (the tolerance as above).
 TEST(DiscreteModelInCurrent, JacobiansMatchCentralDifferences) {
   DiscreteModel::Options o;
   o.midpoint_kinematics = true;
@@ -133,7 +133,7 @@ TEST(DiscreteModelInCurrent, JacobiansMatchCentralDifferences) {
   const DiscreteModel model(falcon360t_defaults(), o);
   core::RandomStream rng(20261216);
   const double h = 1e-6, eps = std::numeric_limits<double>::epsilon();
-  auto step = [&](const ModelVector& x, const ThrusterInput& u, const Vector3d& c) {
+  auto step = [&](const ModelVector& x, const ThrusterInput& u, const Vector2d& c) {
     ModelVector xn;
     ModelJacobian F;
     model.step_with_jacobian(x, u, c, xn, F, nullptr);
@@ -142,15 +142,14 @@ TEST(DiscreteModelInCurrent, JacobiansMatchCentralDifferences) {
   for (int trial = 0; trial < 200; ++trial) {
     const ModelVector x = random_state(rng);
     const ThrusterInput u{rng.uniform(0.0, 94.0), rng.uniform(-kPi / 4, kPi / 4)};
-    Vector3d c;
-    for (int i = 0; i < 3; ++i)
-      c(i) = rng.uniform(-0.8, 0.8);
+    Vector2d c(rng.uniform(-0.8, 0.8), rng.uniform(-0.8, 0.8));
     // Keep the water-relative surge away from 0, where |u_r| is not differentiable.
-    if (std::abs(x(6) - c(0)) < 0.05)
-      c(0) = x(6) - 0.1;
+    const Matrix3d R = core::R_nb(x(3), x(4), x(5));
+    if (std::abs(x(6) - (c(0) * R(0, 0) + c(1) * R(1, 0))) < 0.05)
+      c.setZero();
     ModelVector fx;
     ModelJacobian F;
-    DiscreteModel::WaterJacobian G;
+    DiscreteModel::CurrentJacobian G;
     model.step_with_jacobian(x, u, c, fx, F, &G);
     ModelJacobian Fn;
     for (int j = 0; j < kModelDim; ++j) {
@@ -159,9 +158,9 @@ TEST(DiscreteModelInCurrent, JacobiansMatchCentralDifferences) {
       xm(j) -= h;
       Fn.col(j) = diff(step(xp, u, c), step(xm, u, c)) / (2.0 * h);
     }
-    DiscreteModel::WaterJacobian Gn;
-    for (int j = 0; j < 3; ++j) {
-      Vector3d cp = c, cm = c;
+    DiscreteModel::CurrentJacobian Gn;
+    for (int j = 0; j < 2; ++j) {
+      Vector2d cp = c, cm = c;
       cp(j) += h;
       cm(j) -= h;
       Gn.col(j) = diff(step(x, u, cp), step(x, u, cm)) / (2.0 * h);
@@ -170,7 +169,7 @@ TEST(DiscreteModelInCurrent, JacobiansMatchCentralDifferences) {
       const double tol = 1e-8 + 8.0 * eps * (std::abs(fx(i)) + std::abs(x(i)) + 1.0) / h;
       for (int j = 0; j < kModelDim; ++j)
         ASSERT_NEAR(F(i, j), Fn(i, j), tol) << "F(" << i << "," << j << ") trial " << trial;
-      for (int j = 0; j < 3; ++j)
+      for (int j = 0; j < 2; ++j)
         ASSERT_NEAR(G(i, j), Gn(i, j), tol) << "G(" << i << "," << j << ") trial " << trial;
     }
   }
@@ -191,10 +190,9 @@ TEST(DiscreteModelInCurrent, AccelerationRowsEqualTheTruthDynamicsWhenLevel) {
     ModelVector x = random_state(rng);
     x(2) = x(3) = x(4) = 0.0;
     const Vector3d current_n(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), 0.0);
-    const Vector3d nu_c = core::R_nb(0.0, 0.0, x(5)).transpose() * current_n;
     ModelVector xn;
     ModelJacobian F;
-    model.step_with_jacobian(x, ThrusterInput{}, nu_c, xn, F, nullptr);
+    model.step_with_jacobian(x, ThrusterInput{}, current_n.head<2>(), xn, F, nullptr);
     const Vector6d ref = truth.nu_dot(x.head<6>(), x.segment<6>(6), Vector6d::Zero(), current_n,
                                       Vector2d::Zero());
     for (int i = 0; i < 6; ++i)

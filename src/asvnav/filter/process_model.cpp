@@ -7,7 +7,6 @@
 
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/simd.h"
-#include "asvnav/filter/measurement_models.h"
 
 namespace asvnav::filter {
 
@@ -86,28 +85,13 @@ void ProcessModel::propagate(const StateVector& x, const vessel::ThrusterInput& 
   const double zr = x(S::kHeaveRef);
   vessel::ModelVector xm = x.head<kModelStates>();
   xm(2) -= zr; // the heave restoring acts on the displacement from the equilibrium
-  // The current in {b}, nu_c = R^T v_c with v_c = (north, east, 0), and its derivatives.
-  const double phi = x(S::kRoll), theta = x(S::kPitch), psi = x(S::kYaw);
-  const Matrix3d R = core::R_nb(phi, theta, psi);
-  const double cn = x(S::kCurrent), ce = x(S::kCurrent + 1);
-  const Vector3d nu_c = cn * R.row(0).transpose() + ce * R.row(1).transpose();
   vessel::ModelVector xm_next;
   vessel::ModelJacobian Fm_local;
-  vessel::DiscreteModel::WaterJacobian G;
-  model_.step_with_jacobian(xm, u, nu_c, xm_next, Fm ? *Fm : Fm_local, Fm ? &G : nullptr);
-  if (Fm) {
-    // Chain rule through nu_c: d nu_c / d(phi, theta, psi) = dR^T v_c, d nu_c / d v_c = the
-    // first two rows of R.
-    Matrix3d dRf, dRt, dRp;
-    R_nb_derivatives(phi, theta, psi, dRf, dRt, dRp);
-    Matrix3d dnu;
-    dnu.col(0) = cn * dRf.row(0).transpose() + ce * dRf.row(1).transpose();
-    dnu.col(1) = cn * dRt.row(0).transpose() + ce * dRt.row(1).transpose();
-    dnu.col(2) = cn * dRp.row(0).transpose() + ce * dRp.row(1).transpose();
-    const auto Gn = G.middleRows<6>(S::kAcc);
-    Fm->block<6, 3>(S::kAcc, S::kAtt) += Gn * dnu;
-    *Fc = Gn * R.topRows<2>().transpose();
-  }
+  vessel::DiscreteModel::CurrentJacobian G;
+  model_.step_with_jacobian(xm, u, x.segment<kCurrentStates>(S::kCurrent), xm_next,
+                            Fm ? *Fm : Fm_local, Fm ? &G : nullptr);
+  if (Fm && Fc)
+    *Fc = G.middleRows<6>(S::kAcc);
   xm_next(2) += zr;
   x_next.head<kModelStates>() = xm_next;
   x_next.segment<6>(S::kAcc) += x.segment<6>(S::kModelError);

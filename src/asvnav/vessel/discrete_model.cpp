@@ -65,12 +65,12 @@ ModelVector DiscreteModel::b(double alpha_rad) const {
 
 void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput& u,
                                        ModelVector& x_next, ModelJacobian& F) const {
-  step_with_jacobian(x, u, Vector3d::Zero(), x_next, F, nullptr);
+  step_with_jacobian(x, u, Vector2d::Zero(), x_next, F, nullptr);
 }
 
 void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput& u,
-                                       const Vector3d& nu_c, ModelVector& x_next,
-                                       ModelJacobian& F, WaterJacobian* G) const {
+                                       const Vector2d& current_n, ModelVector& x_next,
+                                       ModelJacobian& F, CurrentJacobian* G) const {
   const double Ts = opt_.Ts_s;
   const Coeffs c = coeffs(p_, opt_.heave_restoring);
   const double phi = x(3), theta = x(4), psi = x(5);
@@ -79,7 +79,6 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
   const Vector3d v = x.segment<3>(6) + h * x.segment<3>(12);
   const Vector3d w = x.segment<3>(9) + h * x.segment<3>(15);
   const Vector3d v0 = x.segment<3>(6), w0 = x.segment<3>(9);
-  const Vector3d vr = v0 - nu_c; // the velocity through the water
 
   const double cf = std::cos(phi), sf = std::sin(phi);
   const double ct = std::cos(theta), st = std::sin(theta);
@@ -91,6 +90,10 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
   R << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp, //
       ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,  //
       -st, sf * ct, cf * ct;
+  const double cn = current_n(0), ce = current_n(1);
+  const bool current = cn != 0.0 || ce != 0.0;
+  const Vector3d nu_c = cn * R.row(0).transpose() + ce * R.row(1).transpose(); // R^T v_c
+  const Vector3d vr = v0 - nu_c; // the velocity through the water
   Matrix3d T, dTf, dTt;
   T_and_derivatives(cf, sf, ct, st, T, dTf, dTt);
   // Attitude: with the midpoint rule, T is also taken at the step's midpoint attitude
@@ -188,10 +191,21 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
   F(14, 2) = -c.Bz;
   F(15, 3) = -c.Bphi;
   F(16, 4) = -c.Btheta;
+  // Through nu_c = R^T v_c: d nu_dot / d nu_c = -(d nu_dot / d v_r) - [omega]x in the linear rows.
+  const Matrix3d Gl = -Dlv - core::skew(w0), Ga = -Dav;
+  if (current) {
+    Matrix3d dnu; // d nu_c / d(phi, theta, psi)
+    dnu.col(0) = cn * dRf.row(0).transpose() + ce * dRf.row(1).transpose();
+    dnu.col(1) = cn * dRt.row(0).transpose() + ce * dRt.row(1).transpose();
+    dnu.col(2) = cn * dRp.row(0).transpose() + ce * dRp.row(1).transpose();
+    F.block<3, 3>(12, 3) += Gl * dnu;
+    F.block<3, 3>(15, 3) += Ga * dnu;
+  }
   if (G) {
+    const Eigen::Matrix<double, 3, 2> dc = R.topRows<2>().transpose(); // d nu_c / d v_c
     G->setZero();
-    G->block<3, 3>(12, 0) = -Dlv - core::skew(w0);
-    G->block<3, 3>(15, 0) = -Dav;
+    G->block<3, 2>(12, 0) = Gl * dc;
+    G->block<3, 2>(15, 0) = Ga * dc;
   }
 }
 

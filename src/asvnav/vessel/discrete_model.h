@@ -36,8 +36,8 @@ public:
     /// and inertia of each axis. Eq. 5.8 leaves them out (docs/deviations.md).
     bool coriolis = false;
   };
-  /// df/d nu_c: nonzero only in the nu_dot rows.
-  using WaterJacobian = Eigen::Matrix<double, kModelDim, 3>;
+  /// df/d v_c for the current's north and east components: nonzero only in the nu_dot rows.
+  using CurrentJacobian = Eigen::Matrix<double, kModelDim, 2>;
   DiscreteModel(const VesselParams& p, Options o);
   explicit DiscreteModel(const VesselParams& p) : DiscreteModel(p, Options{}) {}
 
@@ -48,11 +48,12 @@ public:
   /// Both at once (shares the trigonometry).
   void step_with_jacobian(const ModelVector& x, const ThrusterInput& u, ModelVector& x_next,
                           ModelJacobian& F) const;
-  /// The step in a water current whose velocity in {b} is nu_c [m/s] (constant and irrotational
-  /// in {n}, as thesis eq. 3.1 assumes): damping and Coriolis act on nu_r = nu - nu_c, and
-  /// nu_dot = nu_r_dot - omega x nu_c (nu_c turns with the body). With G, also df/d nu_c.
-  void step_with_jacobian(const ModelVector& x, const ThrusterInput& u, const Vector3d& nu_c,
-                          ModelVector& x_next, ModelJacobian& F, WaterJacobian* G) const;
+  /// The step in a horizontal water current v_c = (north, east, 0) in {n} [m/s], constant and
+  /// irrotational as thesis eq. 3.1 assumes: damping and Coriolis act on nu_r = nu - nu_c with
+  /// nu_c = R^T v_c, and nu_dot = nu_r_dot - omega x nu_c (nu_c turns with the body). F
+  /// includes the attitude's effect through nu_c; with G, also df/d(v_c north, east).
+  void step_with_jacobian(const ModelVector& x, const ThrusterInput& u, const Vector2d& current_n,
+                          ModelVector& x_next, ModelJacobian& F, CurrentJacobian* G) const;
   /// The input vector b(alpha) of eq. 5.5 (per newton of thrust).
   ModelVector b(double alpha_rad) const;
 
