@@ -9,13 +9,13 @@ ekf:
   midpoint_kinematics: true            # false: thesis eq. 5.6's Euler step for eta
   process_noise:
     pos_m_per_sqrt_s: 0.002            # discretisation error of eta = J nu (north, east)
-    pos_down_m_per_sqrt_s: 0.0002      # down: the heave channel is modelled
+    pos_down_m_per_sqrt_s: 0.00002     # down: the heave channel is modelled
     att_rad_per_sqrt_s: 0.000005
     vel_m_s_per_sqrt_s: 0.0002         # ... and of nu = nu + Ts nu_dot
     rate_rad_s_per_sqrt_s: 0.0005
     accel_disturbance_m_s2: 0.002      # white part of the nu_dot rows, per step
     ang_accel_disturbance_rad_s2: 0.005
-    heave_reference_rw_m_per_sqrt_s: 0.0002  # the heave equilibrium (draught, tide)
+    heave_reference_rw_m_per_sqrt_s: 0.00005  # the heave equilibrium (draught, tide)
   # The vessel model's acceleration error (waves, model mismatch) as first-order Gauss-Markov
   # states per axis (docs/filter.md, "Model error").
   model_error:

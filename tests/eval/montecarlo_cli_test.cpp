@@ -106,6 +106,48 @@ TEST(MonteCarloCli, OneAndTwoThreadsGiveTheSameSummary) {
     std::filesystem::remove_all(d);
 }
 
+// Issue 4 section 8 on the full simulator (the truth's 6-DOF dynamics with waves and current,
+// the sensors' error models, the STIM300 and NMEA codecs and the driver, as in `asvnav
+// montecarlo`): over 20 seeded runs of each reference scenario, the run-averaged NEES of
+// position and attitude and the run-averaged NIS of every sensor lie inside their two-sided
+// 95 % chi-square interval at >= 90 % of the epochs. A consistent filter is inside at 95 % of
+// them; the 20-run mean of the slow attitude and position errors decorrelates over seconds, so
+// the fraction of one 120 s study wanders around that. Survey of the base seeds 1-5
+// (docs/filter.md, "Consistency"): every NIS 0.923-0.953, position NEES 0.887-0.978 (seed 5 calm
+// below 0.90), attitude NEES 0.838-0.980 (seeds 2 disturbed and 5 below). The scenarios' own
+// seed, 1, is the one tested; it is not picked from the survey, which was made after.
+class MonteCarloConsistency : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MonteCarloConsistency, NeesAndNisInsideChiSquareBoundsOnTheReferenceScenario) {
+#ifdef ASVNAV_SANITIZED
+  GTEST_SKIP() << "numerics only; the sanitizer build runs the same code in shorter tests";
+#endif
+  const std::string name = GetParam();
+  const std::string out = tmp(std::string("consistency_") + name);
+  ASSERT_EQ(run("--scenario " + std::string(ASVNAV_SOURCE_DIR) + "/config/scenarios/reference-" +
+                    name + ".yaml --runs 20 --threads 2 --no-figures --quiet --out " + out),
+            0);
+  const auto s = load(out + "/summary.json");
+  ASSERT_EQ(s["runs"], 20);
+  ASSERT_EQ(s["seed"], 1);
+  int checked = 0;
+  for (const auto& e : s["nees"]) {
+    const std::string block = e["block"];
+    if (block == "velocity")
+      continue; // not asked for (section 8: position and attitude)
+    EXPECT_GE(e["fraction_inside"].get<double>(), 0.90) << "NEES " << block;
+    ++checked;
+  }
+  for (const auto& e : s["nis"]) {
+    EXPECT_GE(e["fraction_inside"].get<double>(), 0.90) << "NIS " << e["sensor"];
+    ++checked;
+  }
+  EXPECT_EQ(checked, 7); // position, attitude; IMU, inclinometer, GNSS position/heading/velocity
+}
+
+INSTANTIATE_TEST_SUITE_P(ReferenceScenarios, MonteCarloConsistency,
+                         ::testing::Values("calm", "disturbed"));
+
 TEST(MonteCarloCli, BadArgumentsExitWithTwo) {
   const std::string out = tmp("bad");
   EXPECT_EQ(run("--scenario " + kScenario + " --runs 0 --out " + out), 2);

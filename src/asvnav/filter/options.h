@@ -29,7 +29,7 @@ struct EkfOptions {
   // error of the kinematic rows of eq. 5.6, which is small at 200 Hz.
   double pos_noise_m_per_sqrt_s = 0.002; ///< north and east
   /// Down: the heave channel is modelled (restoring, damping, current), so less is left.
-  double pos_noise_down_m_per_sqrt_s = 0.0002;
+  double pos_noise_down_m_per_sqrt_s = 2e-5;
   double att_noise_rad_per_sqrt_s = 5e-6;
   double vel_noise_m_s_per_sqrt_s = 0.0002;
   double rate_noise_rad_s_per_sqrt_s = 5e-4;
@@ -67,7 +67,7 @@ struct EkfOptions {
 
   /// Random walk of the heave equilibrium (the CG's down position at rest in {n}: draught,
   /// tide) [m/sqrt(s)].
-  double heave_reference_rw_m_per_sqrt_s = 2e-4;
+  double heave_reference_rw_m_per_sqrt_s = 5e-5;
 
   // ---- The water current and the Coriolis terms (docs/deviations.md, docs/filter.md "Water
   // current"). The vessel model's damping acts on the velocity through the water,
