@@ -125,7 +125,7 @@ TEST_P(MonteCarloConsistency, NeesAndNisInsideChiSquareBoundsOnTheReferenceScena
   const std::string name = GetParam();
   const std::string out = tmp(std::string("consistency_") + name);
   ASSERT_EQ(run("--scenario " + std::string(ASVNAV_SOURCE_DIR) + "/config/scenarios/reference-" +
-                    name + ".yaml --runs 20 --threads 2 --no-figures --quiet --out " + out),
+                name + ".yaml --runs 20 --threads 2 --no-figures --quiet --out " + out),
             0);
   const auto s = load(out + "/summary.json");
   ASSERT_EQ(s["runs"], 20);

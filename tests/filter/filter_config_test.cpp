@@ -32,6 +32,12 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   c.ekf.wave_noise_window_s = 7.0;
   c.ekf.wave_noise_min_scale = 0.1;
   c.ekf.wave_noise_full_fraction = 0.4;
+  c.ekf.pos_noise_down_m_per_sqrt_s = 3e-5;
+  c.ekf.model_error_heave_sigma_m_s2 = 0.02;
+  c.ekf.coriolis = false;
+  c.ekf.water_current = false;
+  c.ekf.current_rw_m_s_per_sqrt_s = 0.004;
+  c.ekf.init_sigma_current_m_s = 0.7;
   YamlMap m = YamlMap::load_string(filter_config_to_yaml(c), "used.yaml");
   const FilterConfig r = filter_config_from_yaml(m);
   EXPECT_DOUBLE_EQ(r.ekf.gyro_noise_rad_s, 1.5e-3);
@@ -58,6 +64,12 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   EXPECT_DOUBLE_EQ(r.ekf.wave_noise_window_s, 7.0);
   EXPECT_DOUBLE_EQ(r.ekf.wave_noise_min_scale, 0.1);
   EXPECT_DOUBLE_EQ(r.ekf.wave_noise_full_fraction, 0.4);
+  EXPECT_DOUBLE_EQ(r.ekf.pos_noise_down_m_per_sqrt_s, 3e-5);
+  EXPECT_DOUBLE_EQ(r.ekf.model_error_heave_sigma_m_s2, 0.02);
+  EXPECT_FALSE(r.ekf.coriolis);
+  EXPECT_FALSE(r.ekf.water_current);
+  EXPECT_DOUBLE_EQ(r.ekf.current_rw_m_s_per_sqrt_s, 0.004);
+  EXPECT_DOUBLE_EQ(r.ekf.init_sigma_current_m_s, 0.7);
   // Keys absent from a file keep the base given to the loader (the sensor-derived values).
   FilterConfig base;
   base.ekf.gyro_noise_rad_s = 7e-4;
@@ -96,6 +108,12 @@ TEST(FilterConfig, RejectsUnknownKeysAndBadValues) {
   EXPECT_THROW(load("pipeline:\n  fusion_delay_s: 1.5\n"), ConfigError);
   EXPECT_THROW(load("pipeline:\n  fusion_delay_s: .nan\n"), ConfigError);
   EXPECT_THROW(load("pipeline:\n  delay: 0.05\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  coriolis: perhaps\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  water_current:\n    rw_m_s_per_sqrt_s: -0.001\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  water_current:\n    init_sigma_m_s: .nan\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  water_current:\n    north_m_s: 0.3\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  process_noise:\n    pos_down_m_per_sqrt_s: -1\n"), ConfigError);
+  EXPECT_THROW(load("ekf:\n  model_error:\n    heave_sigma_m_s2: .inf\n"), ConfigError);
   try {
     load("ekf:\n\n  timing:\n    buffer_s: 99\n");
     FAIL();

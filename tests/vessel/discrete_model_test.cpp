@@ -193,8 +193,8 @@ TEST(DiscreteModelInCurrent, AccelerationRowsEqualTheTruthDynamicsWhenLevel) {
     ModelVector xn;
     ModelJacobian F;
     model.step_with_jacobian(x, ThrusterInput{}, current_n.head<2>(), xn, F, nullptr);
-    const Vector6d ref = truth.nu_dot(x.head<6>(), x.segment<6>(6), Vector6d::Zero(), current_n,
-                                      Vector2d::Zero());
+    const Vector6d ref =
+        truth.nu_dot(x.head<6>(), x.segment<6>(6), Vector6d::Zero(), current_n, Vector2d::Zero());
     for (int i = 0; i < 6; ++i)
       EXPECT_NEAR(xn(12 + i), ref(i), 1e-12 * (1.0 + std::abs(ref(i)))) << i << " trial " << trial;
   }

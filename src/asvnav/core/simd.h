@@ -6,7 +6,8 @@
 // kernels on raw arrays: Eigen's own packets are fixed at compile time.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) &&       \
     !defined(__SANITIZE_ADDRESS__) && !defined(ASVNAV_NO_SIMD_CLONES)
-#define ASVNAV_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#define ASVNAV_SIMD_CLONES                                                                         \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define ASVNAV_SIMD_CLONES
 #endif

@@ -45,7 +45,7 @@ struct EkfOptions {
   // below the IMU noise, so the IMU innovation is nearly the same whether the water is calm or not.
   double model_error_accel_sigma_m_s2 = 0.03; ///< surge, sway
   double model_error_heave_sigma_m_s2 = 0.01;
-  double model_error_accel_time_s = 20.0;      ///< surge, sway, heave
+  double model_error_accel_time_s = 20.0; ///< surge, sway, heave
   double model_error_roll_pitch_sigma_rad_s2 = 1.0;
   double model_error_roll_pitch_time_s = 10.0;
   double model_error_yaw_sigma_rad_s2 = 0.1;

@@ -3,7 +3,8 @@
 // [eta, nu, nu_dot], random-walk IMU biases (eq. 5.21-5.22), the inclinometer's Gauss-Markov
 // states (eq. 5.17-5.18), the Gauss-Markov error of the model's nu_dot and the random-walk
 // heave equilibrium, the random-walk water current, and the shift of the colored states into
-// their one-step lag states, one step of Ts. Q is diagonal; its wave-driven part can be scaled (set_wave_scale).
+// their one-step lag states, one step of Ts. Q is diagonal; its wave-driven part can be scaled
+// (set_wave_scale).
 #include "asvnav/filter/options.h"
 #include "asvnav/filter/state.h"
 #include "asvnav/vessel/discrete_model.h"
