@@ -17,7 +17,7 @@ ekf:
     ang_accel_disturbance_rad_s2: 0.005
     heave_reference_rw_m_per_sqrt_s: 0.00005  # the heave equilibrium (draught, tide)
   # The vessel model's acceleration error (waves, model mismatch) as first-order Gauss-Markov
-  # states per axis (docs/filter.md, "Model error").
+  # states per axis (docs/filter.md, "Why model-error and equilibrium states").
   model_error:
     accel_sigma_m_s2: 0.03             # surge, sway
     heave_sigma_m_s2: 0.01
@@ -27,7 +27,8 @@ ekf:
     yaw_sigma_rad_s2: 0.1
     yaw_time_s: 20.0
   # The Coriolis terms of thesis eq. 3.1 and the water current as two random-walk states in
-  # {n}; the damping acts on the velocity through the water (docs/filter.md, "Water current").
+  # {n}; the damping acts on the velocity through the water (docs/filter.md, "Water current
+  # and Coriolis terms").
   coriolis: true
   water_current:
     enabled: true

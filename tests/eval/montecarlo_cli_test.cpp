@@ -113,9 +113,10 @@ TEST(MonteCarloCli, OneAndTwoThreadsGiveTheSameSummary) {
 // 95 % chi-square interval at >= 90 % of the epochs. A consistent filter is inside at 95 % of
 // them; the 20-run mean of the slow attitude and position errors decorrelates over seconds, so
 // the fraction of one 120 s study wanders around that. Survey of the base seeds 1-5
-// (docs/filter.md, "Consistency"): every NIS 0.923-0.953, position NEES 0.887-0.978 (seed 5 calm
-// below 0.90), attitude NEES 0.838-0.980 (seeds 2 disturbed and 5 below). The scenarios' own
-// seed, 1, is the one tested; it is not picked from the survey, which was made after.
+// (docs/filter.md, "Water current and Coriolis terms"): every NIS 0.923-0.953, position NEES
+// 0.887-0.978 (seed 5 calm below 0.90), attitude NEES 0.838-0.980 (seeds 2 disturbed and 5
+// below). The scenarios' own seed, 1, is the one tested, not one chosen from the survey; the
+// noise was set on seed 1, and its last change (less down position noise) after seeds 4 and 5.
 class MonteCarloConsistency : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(MonteCarloConsistency, NeesAndNisInsideChiSquareBoundsOnTheReferenceScenario) {
