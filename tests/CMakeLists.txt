@@ -15,9 +15,6 @@ foreach(dir ${test_dirs})
         ASVNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
         ASVNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         ASVNAV_BIN="$<TARGET_FILE:asvnav>")
-      if(ASVNAV_SANITIZE)
-        target_compile_definitions(test_${mod} PRIVATE ASVNAV_SANITIZED=1)
-      endif()
       add_dependencies(test_${mod} asvnav)
       gtest_discover_tests(test_${mod} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
         DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -120,9 +120,6 @@ TEST(MonteCarloCli, OneAndTwoThreadsGiveTheSameSummary) {
 class MonteCarloConsistency : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(MonteCarloConsistency, NeesAndNisInsideChiSquareBoundsOnTheReferenceScenario) {
-#ifdef ASVNAV_SANITIZED
-  GTEST_SKIP() << "numerics only; the sanitizer build runs the same code in shorter tests";
-#endif
   const std::string name = GetParam();
   const std::string out = tmp(std::string("consistency_") + name);
   ASSERT_EQ(run("--scenario " + std::string(ASVNAV_SOURCE_DIR) + "/config/scenarios/reference-" +
