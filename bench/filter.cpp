@@ -50,11 +50,9 @@ void BM_PredictPlusImuUpdate(benchmark::State& st) {
 }
 BENCHMARK(BM_PredictPlusImuUpdate);
 
-// The full 200 Hz step as the pipeline runs it: prediction, then the IMU and inclinometer
-// updates as one stacked update (Ekf::process(imu, incl); specific-force row with its colored
-// states, the sensor-file configuration). BM_Step200HzSeparate: the same with the two updates
-// one after the other.
-Ekf make_step_filter() {
+// The full 200 Hz step as the pipeline runs it: prediction, IMU update and the inclinometer
+// update (specific-force row with its colored states, the sensor-file configuration).
+void BM_Step200Hz(benchmark::State& st) {
   EkfOptions o;
   o.inclinometer_colored = true;
   o.inclinometer_colored_rate_per_s = 122.6;
@@ -66,23 +64,6 @@ Ekf make_step_filter() {
   x0(StateID::kVel) = 1.0;
   f.initialise(0, x0, f.initial_covariance());
   f.process(ThrusterMeasurement{0, 30.0, kPi / 5});
-  return f;
-}
-
-void BM_Step200Hz(benchmark::State& st) {
-  Ekf f = make_step_filter();
-  TimeNs t = 0;
-  for (auto _ : st) {
-    t += 5'000'000;
-    benchmark::DoNotOptimize(f.process(imu_at(t), InclinometerMeasurement{t, 0.001, -0.002}));
-  }
-  if (f.counters().inclinometer.applied + 1 < f.counters().inclinometer.received)
-    st.SkipWithError("inclinometer samples were not applied");
-}
-BENCHMARK(BM_Step200Hz);
-
-void BM_Step200HzSeparate(benchmark::State& st) {
-  Ekf f = make_step_filter();
   TimeNs t = 0;
   for (auto _ : st) {
     t += 5'000'000;
@@ -90,7 +71,7 @@ void BM_Step200HzSeparate(benchmark::State& st) {
     benchmark::DoNotOptimize(f.process(InclinometerMeasurement{t, 0.001, -0.002}));
   }
 }
-BENCHMARK(BM_Step200HzSeparate);
+BENCHMARK(BM_Step200Hz);
 
 void BM_Predict(benchmark::State& st) {
   Ekf f = make_filter();

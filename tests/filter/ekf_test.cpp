@@ -297,30 +297,16 @@ TEST(Ekf, LateGnssIsAppliedAtItsOwnTime) {
 // Runs two filters from the same start over the simulation to epoch 239: `on_time` gets every
 // measurement on time, `late` the fix of epoch 200 (t = 1 s) 15 steps late, before the next fix.
 // Returns on_time's wave-noise scale at the fix.
-// stacked: both filters take each epoch's IMU and inclinometer samples through
-// Ekf::process(imu, incl), as the pipeline does; else through the two separate calls.
-double run_with_a_late_fix(Ekf& on_time, Ekf& late, const std::vector<test::SimEpoch>& sim,
-                           bool stacked = false) {
+double run_with_a_late_fix(Ekf& on_time, Ekf& late, const std::vector<test::SimEpoch>& sim) {
   const std::size_t kg = 200, kend = 239;
   EXPECT_TRUE(sim[kg].has_gnss);
   double scale_at_fix = 0.0;
   for (std::size_t k = 1; k <= kend; ++k) {
-    if (stacked) {
-      on_time.process(sim[k].imu, sim[k].incl);
-      if (sim[k].has_gnss)
-        on_time.process(sim[k].gnss);
-      on_time.process(sim[k].thruster);
-    } else {
-      test::feed(on_time, sim[k]);
-    }
+    test::feed(on_time, sim[k]);
     if (k == kg)
       scale_at_fix = on_time.wave_noise_scale();
-    if (stacked) {
-      late.process(sim[k].imu, sim[k].incl);
-    } else {
-      late.process(sim[k].imu);
-      late.process(sim[k].incl);
-    }
+    late.process(sim[k].imu);
+    late.process(sim[k].incl);
     if (sim[k].has_gnss && k != kg)
       late.process(sim[k].gnss);
     if (k == kg + 15) {
@@ -409,95 +395,6 @@ TEST(Ekf, LateReplayMatchesOnTimeExactly) {
   run_with_a_late_fix(on_time, late, sim);
   EXPECT_LT((on_time.x() - late.x()).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
-}
-
-// The same with the IMU and inclinometer samples of each epoch as one stacked update (the
-// pipeline's call): the replay applies the replayed epochs' samples stacked too.
-TEST(Ekf, LateReplayMatchesOnTimeExactlyWithStackedUpdates) {
-  EkfOptions o = test::matched_options();
-  test::SimConfig c;
-  c.duration_s = 3.0;
-  c.seed = 10;
-  const auto sim = test::simulate(o, c);
-  Ekf on_time = start_filter(o, sim[0], 10), late = start_filter(o, sim[0], 10);
-  run_with_a_late_fix(on_time, late, sim, true);
-  EXPECT_EQ(late.counters().replays, 1u);
-  EXPECT_LT((on_time.x() - late.x()).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
-}
-
-// Ekf::process(imu, incl) stacks the two updates (thesis eq. 5.23-5.24). With the thesis's
-// inclinometer row (eq. 5.13: roll, pitch = attitude + colored state) the inclinometer model is
-// linear, so the stacked update and the two in turn are the same linear algebra: equal to
-// rounding, as in UpdateEqualsTheTextbookFormula (sums of 37 products, S well conditioned:
-// 1e-11 relative to the largest entry). The IMU's NIS is the same; the inclinometer's is the
-// NIS of its update after the IMU's. Counters as for the separate calls.
-TEST(Ekf, StackedImuInclinometerUpdateEqualsTheTwoInTurn) {
-  EkfOptions o = test::matched_options();
-  o.inclinometer_specific_force = false;
-  test::SimConfig c;
-  c.duration_s = 2.0;
-  c.seed = 12;
-  c.disturbed = true;
-  const auto sim = test::simulate(o, c);
-  Ekf a = start_filter(o, sim[0], 12);
-  for (std::size_t k = 1; k < 200; ++k) // a covariance with the correlations of a run
-    test::feed(a, sim[k]);
-  Ekf b = a;
-  const test::SimEpoch& e = sim[200];
-  ASSERT_EQ(a.process(e.imu), Status::kApplied);
-  ASSERT_EQ(a.process(e.incl), Status::kApplied);
-  Status sc = Status::kRejectedInvalid;
-  ASSERT_EQ(b.process(e.imu, e.incl, &sc), Status::kApplied);
-  EXPECT_EQ(sc, Status::kApplied);
-  const double tolP = 1e-11 * a.P().cwiseAbs().maxCoeff();
-  EXPECT_LT((a.P() - b.P()).cwiseAbs().maxCoeff(), tolP);
-  EXPECT_LT((a.x() - b.x()).cwiseAbs().maxCoeff(), 1e-11 * a.x().cwiseAbs().maxCoeff());
-  EXPECT_EQ((b.P() - b.P().transpose()).cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_NEAR(a.estimate().nis_imu, b.estimate().nis_imu, 1e-9 * a.estimate().nis_imu);
-  EXPECT_NEAR(a.estimate().nis_inclinometer, b.estimate().nis_inclinometer,
-              1e-9 * a.estimate().nis_inclinometer);
-  EXPECT_EQ(a.counters().imu.applied, b.counters().imu.applied);
-  EXPECT_EQ(a.counters().inclinometer.applied, b.counters().inclinometer.applied);
-  EXPECT_EQ(a.counters().inclinometer.received, b.counters().inclinometer.received);
-}
-
-// A gated inclinometer sample (a 20 deg roll jump) or a bad one (NaN, time going backwards) in
-// the stacked call: the separate calls decide, so state and counts are exactly theirs.
-TEST(Ekf, StackedUpdateLeavesGatedAndBadInclinometerSamplesToTheSeparateCalls) {
-  EkfOptions o = test::matched_options();
-  test::SimConfig c;
-  c.duration_s = 2.0;
-  c.seed = 13;
-  const auto sim = test::simulate(o, c);
-  Ekf a = start_filter(o, sim[0], 13);
-  for (std::size_t k = 1; k < 100; ++k)
-    test::feed(a, sim[k]);
-  Ekf b = a;
-  auto step = [&](const ImuMeasurement& mi, const InclinometerMeasurement& mc, Status want_incl) {
-    a.process(mi);
-    EXPECT_EQ(a.process(mc), want_incl);
-    Status sc = Status::kApplied;
-    b.process(mi, mc, &sc);
-    EXPECT_EQ(sc, want_incl);
-    EXPECT_EQ((a.x() - b.x()).cwiseAbs().maxCoeff(), 0.0);
-    EXPECT_EQ((a.P() - b.P()).cwiseAbs().maxCoeff(), 0.0);
-  };
-  InclinometerMeasurement jump = sim[100].incl;
-  jump.roll_rad += deg2rad(20.0);
-  step(sim[100].imu, jump, Status::kRejectedGate);
-  InclinometerMeasurement nan = sim[101].incl;
-  nan.pitch_rad = kNaN;
-  step(sim[101].imu, nan, Status::kRejectedInvalid);
-  step(sim[102].imu, sim[90].incl, Status::kRejectedTime); // older than the last sample
-  const Counters& ca = a.counters();
-  const Counters& cb = b.counters();
-  EXPECT_EQ(cb.inclinometer.rejected_gate, 1u);
-  EXPECT_EQ(cb.inclinometer.rejected_invalid, 1u);
-  EXPECT_EQ(cb.inclinometer.rejected_time, 1u);
-  EXPECT_EQ(ca.inclinometer.rejected_gate, cb.inclinometer.rejected_gate);
-  EXPECT_EQ(ca.inclinometer.received, cb.inclinometer.received);
-  EXPECT_EQ(ca.imu.applied, cb.imu.applied);
 }
 
 // The same with the wave noise adapting during the replayed epochs (calm truth, a short window

@@ -260,7 +260,8 @@ void Pipeline::on_imu(const sensors::ImuSample& imu, const sensors::Inclinometer
       }
   }
   const double t0 = opt_.time_estimators ? clock() : 0.0;
-  ekf_.process(mi, mc);
+  ekf_.process(mi);
+  ekf_.process(mc);
   if (opt_.run_complementary) {
     cf_.process(mi);
     cf_.process(mc);

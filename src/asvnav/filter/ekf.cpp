@@ -132,7 +132,6 @@ void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0) {
   e.nsteps = 0;
   e.has_imu = false;
   e.has_incl = false;
-  e.stacked = false;
   e.n_gnss = 0;
 }
 
@@ -298,8 +297,7 @@ ASVNAV_SIMD_CLONES void joseph_update(double* P_out, const double* P, const doub
 template <int M>
 Ekf::UpdateResult Ekf::try_update(const StateCov& P, const Eigen::Matrix<double, M, 1>& y,
                                   const MeasJacobian<M>& H, const Eigen::Matrix<double, M, M>& R,
-                                  double gate, bool force, double& nis, int m1, double gate2,
-                                  double* nis2) {
+                                  double gate, bool force, double& nis) {
   constexpr int n = kStateDim;
   using MatNM = Eigen::Matrix<double, n, M>;
   SparseH<M> h;
@@ -316,19 +314,10 @@ Ekf::UpdateResult Ekf::try_update(const StateCov& P, const Eigen::Matrix<double,
   Eigen::LLT<Eigen::Matrix<double, M, M>> llt(Sm);
   if (llt.info() != Eigen::Success)
     return UpdateResult::kNumerical;
-  // z = L^-1 y: |z|^2 = y^T S^-1 y. With m1 < M rows of a first sensor, |z(0..m1)|^2 is that
-  // sensor's NIS and |z(m1..M)|^2 the NIS of the rest given it: the NIS of the rest's update
-  // after the first one's (S's Cholesky factor holds the sequential updates).
-  const Eigen::Matrix<double, M, 1> z = llt.matrixL().solve(y);
-  nis = 0.0;
-  double nis_rest = 0.0;
-  for (int i = 0; i < M; ++i)
-    (i < m1 ? nis : nis_rest) += z(i) * z(i);
-  if (nis2)
-    *nis2 = nis_rest;
-  if (!std::isfinite(nis) || !std::isfinite(nis_rest))
+  nis = y.dot(llt.solve(y));
+  if (!std::isfinite(nis))
     return UpdateResult::kNumerical;
-  if (!force && (nis > gate || (m1 < M && nis_rest > gate2)))
+  if (!force && nis > gate)
     return UpdateResult::kGated;
   // Joseph form (I-KH) P (I-KH)^T + K R K^T (thesis eq. 4.17 in its stable form), evaluated
   // without forming I-KH: it equals P - K U^T - (U - K S) K^T for any gain K
@@ -425,54 +414,6 @@ Status Ekf::apply_incl(const InclinometerMeasurement& m, bool first) {
                          });
 }
 
-void Ekf::apply_imu_incl(const ImuMeasurement& m, const InclinometerMeasurement& c,
-                         bool first_imu, bool first_incl, const StateCov& P_src, Status& s_imu,
-                         Status& s_incl) {
-  // The IMU (6 rows) and inclinometer (2) rows stacked into one update (thesis eq. 5.23-5.24),
-  // both linearised at the prior: one pass over P instead of two. The IMU's NIS is the one of
-  // its own update; the inclinometer's is that of its update after the IMU's (try_update).
-  // Gated or failed: nothing is changed, and the separate updates decide and count.
-  MeasJacobian<8> H;
-  MeasJacobian<6> Hi;
-  MeasJacobian<2> Hc;
-  Eigen::Matrix<double, 8, 1> y;
-  y.head<3>() = m.gyro_rad_s;
-  y.segment<3>(3) = m.accel_m_s2;
-  y.head<6>() -= h_imu(x_, opt_.imu_lever_arm_b_m, opt_.gravity_m_s2, &Hi);
-  const Vector2d hc = h_inclinometer(x_, incl_model_, &Hc);
-  y(6) = core::wrap_angle(c.roll_rad - hc(0));
-  y(7) = c.pitch_rad - hc(1);
-  H.topRows<6>() = Hi;
-  H.bottomRows<2>() = Hc;
-  Eigen::Matrix<double, 8, 1> r;
-  r.head<3>().setConstant(opt_.gyro_noise_rad_s * opt_.gyro_noise_rad_s);
-  r.segment<3>(3).setConstant(opt_.accel_noise_m_s2 * opt_.accel_noise_m_s2);
-  r.tail<2>().setConstant(opt_.inclinometer_noise_rad * opt_.inclinometer_noise_rad);
-  const Eigen::Matrix<double, 8, 8> R = r.asDiagonal();
-  double nis_imu = kNaN, nis_incl = kNaN;
-  const std::uint64_t repairs = counters_.covariance_repairs;
-  if (try_update<8>(P_src, y, H, R, gate_imu_, false, nis_imu, 6, gate_incl_, &nis_incl) !=
-      UpdateResult::kAccepted) {
-    counters_.covariance_repairs = repairs; // the separate updates count their own
-    s_imu = apply_imu(m, first_imu, P_src);
-    s_incl = apply_incl(c, first_incl);
-    return;
-  }
-  auto accept = [this](bool first, ChannelCounters& cnt, ChannelState& ch, double& nis_out,
-                       double nis) {
-    if (!first)
-      return;
-    ch.consecutive_rejections = 0;
-    ++cnt.applied;
-    if (late_)
-      ++cnt.applied_late;
-    nis_out = nis;
-  };
-  accept(first_imu, counters_.imu, ch_imu_, nis_.nis_imu, nis_imu);
-  accept(first_incl, counters_.inclinometer, ch_incl_, nis_.nis_inclinometer, nis_incl);
-  s_imu = s_incl = Status::kApplied;
-}
-
 bool Ekf::gnss_fix_usable(const GnssMeasurement& m) const {
   return m.quality != FixQuality::kNone &&
          static_cast<int>(m.quality) >= static_cast<int>(opt_.gnss_min_quality);
@@ -537,29 +478,25 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
   return best;
 }
 
-Ekf::Epoch* Ekf::begin_epoch(const ImuMeasurement& m, Status& s) {
+Status Ekf::process(const ImuMeasurement& m) {
   ++counters_.imu.received;
   if (!finite3(m.gyro_rad_s) || !finite3(m.accel_m_s2)) {
     ++counters_.imu.rejected_invalid;
-    s = Status::kRejectedInvalid;
-    return nullptr;
+    return Status::kRejectedInvalid;
   }
   if (!initialised_) {
     if (have_imu_ && m.t_ns <= last_imu_.t_ns) {
       ++counters_.imu.rejected_time;
-      s = Status::kRejectedTime;
-      return nullptr;
+      return Status::kRejectedTime;
     }
     last_imu_ = m;
     have_imu_ = true;
-    s = Status::kNotInitialised;
-    return nullptr;
+    return Status::kNotInitialised;
   }
   const TimeNs Ts_ns = s_to_ns(opt_.Ts_s);
   if (m.t_ns <= t_ || m.t_ns - t_ < Ts_ns / 2) {
     ++counters_.imu.rejected_time;
-    s = Status::kRejectedTime;
-    return nullptr;
+    return Status::kRejectedTime;
   }
   const TimeNs dt = m.t_ns - t_;
   long long nsteps = (dt + Ts_ns / 2) / Ts_ns;
@@ -576,7 +513,6 @@ Ekf::Epoch* Ekf::begin_epoch(const ImuMeasurement& m, Status& s) {
     predict_step(u_);
   model_.predict(x_, P_, u_, e.P_prior);
   counters_.predict_steps += static_cast<std::uint64_t>(nsteps);
-  epoch_dt_s_ = ns_to_s(dt);
   t_ = m.t_ns;
   nis_.nis_imu = nis_.nis_inclinometer = nis_.nis_gnss_position = nis_.nis_gnss_heading =
       nis_.nis_gnss_velocity = kNaN;
@@ -587,60 +523,12 @@ Ekf::Epoch* Ekf::begin_epoch(const ImuMeasurement& m, Status& s) {
   e.has_imu = true;
   e.imu = m;
   e.has_incl = false;
-  e.stacked = false;
   e.n_gnss = 0;
-  return &e;
-}
-
-void Ekf::end_epoch(const ImuMeasurement& m) {
+  const Status s = apply_imu(m, true, e.P_prior);
   apply_due_pending();
-  update_mode(epoch_dt_s_);
+  update_mode(ns_to_s(dt));
   last_imu_ = m;
   have_imu_ = true;
-}
-
-Status Ekf::process(const ImuMeasurement& m) {
-  Status s = Status::kRejectedInvalid;
-  Epoch* e = begin_epoch(m, s);
-  if (!e)
-    return s;
-  s = apply_imu(m, true, e->P_prior);
-  end_epoch(m);
-  return s;
-}
-
-bool Ekf::incl_sample_valid(const InclinometerMeasurement& m) const {
-  return std::isfinite(m.roll_rad) && std::isfinite(m.pitch_rad) &&
-         std::abs(m.roll_rad) <= 0.5 * kPi && std::abs(m.pitch_rad) <= 0.5 * kPi;
-}
-
-Status Ekf::process(const ImuMeasurement& m, const InclinometerMeasurement& c,
-                    Status* incl_status) {
-  Status s = Status::kRejectedInvalid, sc = Status::kRejectedInvalid;
-  Epoch* e = begin_epoch(m, s);
-  const TimeNs half = s_to_ns(opt_.Ts_s) / 2;
-  // The common case: a valid, in-order sample at the new epoch, with nothing pending. Anything
-  // else takes the separate calls, whose checks and counts then apply.
-  const bool joint = e && incl_sample_valid(c) && !(have_incl_ && c.t_ns <= last_incl_.t_ns) &&
-                     c.t_ns <= t_ + half && c.t_ns >= t_ - half && pending_incl_.empty();
-  if (joint) {
-    ++counters_.inclinometer.received;
-    last_incl_ = c;
-    have_incl_ = true;
-    e->has_incl = true;
-    e->incl = c;
-    e->stacked = true;
-    apply_imu_incl(m, c, true, true, e->P_prior, s, sc);
-    end_epoch(m);
-  } else {
-    if (e) {
-      s = apply_imu(m, true, e->P_prior);
-      end_epoch(m);
-    }
-    sc = process(c);
-  }
-  if (incl_status)
-    *incl_status = sc;
   return s;
 }
 
@@ -659,7 +547,8 @@ void Ekf::update_mode(double dt_s) {
 
 Status Ekf::process(const InclinometerMeasurement& m) {
   ++counters_.inclinometer.received;
-  if (!incl_sample_valid(m)) {
+  if (!std::isfinite(m.roll_rad) || !std::isfinite(m.pitch_rad) ||
+      std::abs(m.roll_rad) > 0.5 * kPi || std::abs(m.pitch_rad) > 0.5 * kPi) {
     ++counters_.inclinometer.rejected_invalid;
     return Status::kRejectedInvalid;
   }
@@ -803,18 +692,11 @@ void Ekf::replay_from(int i) {
       e.x_prior = x_;
     }
     const bool here = j == i;
-    if (e.stacked) { // as the on-time run applied them
-      const bool first = here && late_is_incl;
-      Status si = Status::kRejectedInvalid, sc = Status::kRejectedInvalid;
-      apply_imu_incl(e.imu, e.incl, false, first, e.P_prior, si, sc);
-      if (first)
-        last_late_status_ = sc;
-    } else if (e.has_imu) {
+    if (e.has_imu)
       apply_imu(e.imu, false, e.P_prior);
-    } else {
+    else
       P_ = e.P_prior;
-    }
-    if (e.has_incl && !e.stacked) {
+    if (e.has_incl) {
       const bool first = here && late_is_incl;
       const Status s = apply_incl(e.incl, first);
       if (first)

@@ -28,13 +28,6 @@ public:
   Status process(const ImuMeasurement& m) override;
   /// Inclinometer roll/pitch update (thesis eq. 5.13, 5.15).
   Status process(const InclinometerMeasurement& m) override;
-  /// One 200 Hz epoch of the STIM300: process(imu) then process(incl), with the two updates
-  /// stacked into one (thesis eq. 5.23-5.24, both linearised at the prior) when the sample is
-  /// valid, in order and at the new epoch; otherwise, or when either is gated, the two calls.
-  /// The counters and NIS fields are those of the two calls. Returns the IMU's status, and the
-  /// inclinometer's in *incl_status.
-  Status process(const ImuMeasurement& imu, const InclinometerMeasurement& incl,
-                 Status* incl_status = nullptr);
   /// GNSS position, heading, horizontal velocity: each part is a separate partial update with
   /// its own gate (thesis eq. 5.24 with R -> infinity for absent parts). The first valid fix
   /// with heading initialises the filter.
@@ -86,7 +79,6 @@ private:
     ImuMeasurement imu;
     bool has_incl = false;
     InclinometerMeasurement incl;
-    bool stacked = false; // IMU and inclinometer went through apply_imu_incl (replayed so)
     int n_gnss = 0;
     std::array<GnssMeasurement, 2> gnss;
     double wave_moment = 0.0; // the wave-noise estimate that set this epoch's prediction
@@ -95,13 +87,10 @@ private:
 
   // One update from the covariance P (P_ itself, or the epoch's prior in the buffer) into P_
   // and x_; when it is not accepted, P_ and x_ are untouched.
-  // With m1 < M, the first m1 rows are one sensor's and the rest another's: nis is the first
-  // one's NIS, *nis2 the rest's given the first (as if updated in turn), gated by gate2.
   template <int M>
   UpdateResult try_update(const StateCov& P, const Eigen::Matrix<double, M, 1>& y,
                           const MeasJacobian<M>& H, const Eigen::Matrix<double, M, M>& R,
-                          double gate, bool force, double& nis, int m1 = M, double gate2 = 0.0,
-                          double* nis2 = nullptr);
+                          double gate, bool force, double& nis);
   // Gate, count and, after too many rejections, re-acquire. P_src as in try_update; P_ holds
   // the result either way.
   template <int M, class Inflate>
@@ -113,15 +102,6 @@ private:
   // The IMU update from the epoch's prior P_src (which P_ need not hold yet).
   Status apply_imu(const ImuMeasurement& m, bool first, const StateCov& P_src);
   Status apply_incl(const InclinometerMeasurement& m, bool first);
-  // The IMU and inclinometer updates of one epoch as one (process(imu, incl)); falls back to
-  // apply_imu then apply_incl when the stacked update is gated or fails.
-  void apply_imu_incl(const ImuMeasurement& m, const InclinometerMeasurement& c, bool first_imu,
-                      bool first_incl, const StateCov& P_src, Status& s_imu, Status& s_incl);
-  // process(imu) in two halves: checks, prediction and the new epoch (nullptr and s set when
-  // the sample is not used), then the pending measurements, mode and last sample.
-  Epoch* begin_epoch(const ImuMeasurement& m, Status& s);
-  void end_epoch(const ImuMeasurement& m);
-  bool incl_sample_valid(const InclinometerMeasurement& m) const;
   Status apply_gnss(const GnssMeasurement& m, bool first);
   Status route_incl(const InclinometerMeasurement& m);
   Status route_gnss(const GnssMeasurement& m);
@@ -149,7 +129,6 @@ private:
   vessel::ThrusterInput u_;
   Mode mode_ = Mode::kUninitialised;
   double wave_moment_ = 0.0; // running mean of e^2 + P_ee, roll and pitch model error
-  double epoch_dt_s_ = 0.0;  // time from the previous epoch to the current one
   TimeNs last_fix_t_ = 0;
   TimeNs last_incl_t_ = 0;
   TimeNs last_gnss_t_ = 0;
