@@ -2,6 +2,9 @@
 // and re-convergence, outlier gating, bad input, late measurements, initialisation.
 #include <gtest/gtest.h>
 
+#include <limits>
+
+#include "asvnav/core/error.h"
 #include "asvnav/filter/ekf.h"
 #include "model_sim.h"
 
@@ -382,6 +385,52 @@ TEST(Ekf, UpdateEqualsTheTextbookFormula) {
     ASSERT_EQ(f.process(m), Status::kApplied);
     const Eigen::Matrix3d R = Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.08 * 0.08).asDiagonal();
     expect_textbook(dy, H, R);
+  }
+}
+
+// Options built in code are checked as the loader's are: the Ekf constructor throws a
+// ConfigError naming the bad option (NaN, negative noise, an unusable gate, a zero time
+// constant, a NaN lever arm), and nothing else is wrong with the defaults.
+TEST(Ekf, ConstructorRejectsBadOptionsByName) {
+  const vessel::VesselParams v = vessel::falcon360t_defaults();
+  EXPECT_NO_THROW(Ekf(v, EkfOptions{}));
+  EXPECT_NO_THROW(validate(test::matched_options()));
+  struct Case {
+    const char* name;
+    void (*bad)(EkfOptions&);
+  };
+  const Case cases[] = {
+      {"Ts_s", [](EkfOptions& o) { o.Ts_s = kNaN; }},
+      {"Ts_s", [](EkfOptions& o) { o.Ts_s = 0.0; }},
+      {"pos_noise_m_per_sqrt_s", [](EkfOptions& o) { o.pos_noise_m_per_sqrt_s = -1e-3; }},
+      {"rate_noise_rad_s_per_sqrt_s",
+       [](EkfOptions& o) {
+         o.rate_noise_rad_s_per_sqrt_s = std::numeric_limits<double>::infinity();
+       }},
+      {"model_error_roll_pitch_time_s",
+       [](EkfOptions& o) { o.model_error_roll_pitch_time_s = 0.0; }},
+      {"wave_noise_min_scale", [](EkfOptions& o) { o.wave_noise_min_scale = 0.0; }},
+      {"gyro_noise_rad_s", [](EkfOptions& o) { o.gyro_noise_rad_s = 0.0; }},
+      {"gnss_position_noise", [](EkfOptions& o) { o.gnss_position_noise[4].vertical_m = kNaN; }},
+      {"gate_probability_imu", [](EkfOptions& o) { o.gate_probability_imu = 1.0; }},
+      {"gate_probability_gnss", [](EkfOptions& o) { o.gate_probability_gnss = kNaN; }},
+      {"reacquire_after", [](EkfOptions& o) { o.reacquire_after = 0; }},
+      {"buffer_s", [](EkfOptions& o) { o.buffer_s = -0.1; }},
+      {"gnss_lever_arm_b_m", [](EkfOptions& o) { o.gnss_lever_arm_b_m(1) = kNaN; }},
+      {"inclinometer_colored_rate_per_s",
+       [](EkfOptions& o) { o.inclinometer_colored_rate_per_s = -1.0; }},
+      {"init_sigma_yaw_rad", [](EkfOptions& o) { o.init_sigma_yaw_rad = 0.0; }},
+      {"gnss_min_quality", [](EkfOptions& o) { o.gnss_min_quality = FixQuality::kNone; }},
+  };
+  for (const Case& c : cases) {
+    EkfOptions o;
+    c.bad(o);
+    try {
+      Ekf f(v, o);
+      ADD_FAILURE() << c.name << ": accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.name), std::string::npos) << e.what();
+    }
   }
 }
 

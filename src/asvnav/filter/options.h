@@ -156,6 +156,12 @@ struct EkfOptions {
   double init_sigma_heave_reference_m = 0.1;
 };
 
+/// Throws ConfigError naming the first option of `o` that is not finite or lies outside its
+/// physical range (negative noise, a gate probability not in (0, 1), a time constant that is not
+/// positive, ...). The Ekf constructor calls it, so options built in code are checked as the
+/// YAML loader's are.
+void validate(const EkfOptions& o);
+
 /// Complementary filter (thesis eq. 4.7-4.8): crossover time constants kp [s].
 struct ComplementaryOptions {
   double Ts_s = 0.005;

@@ -287,6 +287,7 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
   c.complementary.Ts_s = c.ekf.Ts_s;
   c.complementary.gnss_lever_arm_b_m = c.ekf.gnss_lever_arm_b_m;
   m.finish();
+  filter::validate(c.ekf); // what the ranges above leave open (e.g. a gate probability of 1)
   return c;
 }
 
