@@ -5,6 +5,7 @@
 // (eval::run_threaded), the estimators, and the output (the truth comparison and
 // estimates.csv, fed with blocks of rows).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,10 +41,13 @@ struct Options {
   int decimate = 1;
 };
 
-// Truth rows (t, eta) from truth.csv (columns t_s, x_n_m, ..., psi_rad first).
+// Truth rows (t, eta) from truth.csv (columns t_s, x_n_m, ..., psi_rad first): the table's own
+// columns, not copies (a first touch of memory is slow on a virtual machine).
 struct Truth {
-  std::vector<double> t;
-  std::vector<Vector6d> eta;
+  std::optional<io::NumericTable> tab;
+  std::size_t rows() const { return tab ? tab->rows() : 0; }
+  const std::vector<double>& col(std::size_t k) const { return tab->column(index[k]); }
+  std::array<std::size_t, 7> index{}; ///< of t_s, x_n_m, ..., psi_rad in the table
 };
 
 Truth read_truth(const std::string& path) {
@@ -52,33 +56,35 @@ Truth read_truth(const std::string& path) {
   // the time and eta (a truth file has many more, which are counted but not parsed).
   static const std::vector<std::string> cols = {"t_s",     "x_n_m",     "y_n_m",  "z_n_m",
                                                 "phi_rad", "theta_rad", "psi_rad"};
-  const io::NumericTable tab = io::NumericTable::read(path, cols);
-  const std::vector<double>& t = tab.column(cols[0]);
-  io::check_time_column(tab, t, 0.0);
   Truth tr;
-  tr.t = t;
-  tr.eta.resize(t.size());
-  for (int k = 0; k < 6; ++k) {
-    const std::vector<double>& c = tab.column(cols[static_cast<std::size_t>(k) + 1]);
-    for (std::size_t r = 0; r < c.size(); ++r)
-      tr.eta[r](k) = c[r];
+  tr.tab.emplace(io::NumericTable::read(path, cols));
+  const std::vector<std::string>& names = tr.tab->names();
+  for (std::size_t k = 0; k < cols.size(); ++k) {
+    tr.tab->column(cols[k]); // throws FileError for a missing column
+    tr.index[k] =
+        static_cast<std::size_t>(std::find(names.begin(), names.end(), cols[k]) - names.begin());
   }
+  io::check_time_column(*tr.tab, tr.col(0), 0.0);
   return tr;
 }
 
 // Truth eta at time t by linear interpolation (angles through wrap_angle); false outside.
 bool truth_at(const Truth& tr, double t, Vector6d& out) {
-  if (tr.t.size() < 2 || t < tr.t.front() || t > tr.t.back())
+  if (tr.rows() < 2)
     return false;
-  const auto it = std::upper_bound(tr.t.begin(), tr.t.end(), t);
+  const std::vector<double>& ts = tr.col(0);
+  if (t < ts.front() || t > ts.back())
+    return false;
+  const auto it = std::upper_bound(ts.begin(), ts.end(), t);
   const std::size_t j =
-      std::min<std::size_t>(static_cast<std::size_t>(it - tr.t.begin()), tr.t.size() - 1);
+      std::min<std::size_t>(static_cast<std::size_t>(it - ts.begin()), ts.size() - 1);
   const std::size_t i = j - 1;
-  const double a = (t - tr.t[i]) / std::max(1e-12, tr.t[j] - tr.t[i]);
-  Vector6d d = tr.eta[j] - tr.eta[i];
-  for (int k = 3; k < 6; ++k)
-    d(k) = core::wrap_angle(d(k));
-  out = tr.eta[i] + a * d;
+  const double a = (t - ts[i]) / std::max(1e-12, ts[j] - ts[i]);
+  for (std::size_t k = 0; k < 6; ++k) {
+    const std::vector<double>& c = tr.col(k + 1);
+    const double d = k >= 3 ? core::wrap_angle(c[j] - c[i]) : c[j] - c[i];
+    out(static_cast<int>(k)) = c[i] + a * d;
+  }
   return true;
 }
 
@@ -208,7 +214,11 @@ int run(const Options& o) {
   std::thread out_thread([&] {
     try {
       const Truth truth = truth_path.empty() ? Truth{} : read_truth(truth_path);
-      have_truth = !truth.t.empty();
+      have_truth = truth.rows() > 0;
+      // One error per epoch within the truth's span: the truth's rows bound that at 200 Hz.
+      for (auto* v :
+           {&err.roll, &err.pitch, &err.head, &err.hor, &err.cf_roll, &err.cf_pitch, &err.cf_head})
+        v->reserve(truth.rows() + 16);
       io::make_dir(o.out);
       io::write_text(o.out + "/config.used.yaml",
                      "# asvnav filter on " + o.recording +

@@ -2,6 +2,7 @@
 // logs, thrust tables), with and without a column subset.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -85,4 +86,42 @@ TEST(NumericTable, ColumnSubsetParsesOnlyThoseColumns) {
               (void)io::NumericTable::parse("t_s,x,y\n0,1,2\n1,2\n", "s.csv", &only);
             }).find("s.csv:3: 2 values, expected 3"),
             std::string::npos);
+}
+
+// read() takes the file in blocks of 1 MiB: lines that straddle a block, a line longer than a
+// block, a last line without its newline, and the line numbers of errors past the first block
+// are as parse() of the whole text gives them.
+TEST(NumericTable, ReadsAFileInBlocksAsParseReadsItsText) {
+  const std::string path = ::testing::TempDir() + "/asvnav_numeric_table_blocks.csv";
+  std::string text = "# " + std::string(1500000, 'x') + "\n"; // longer than a block
+  text += "t_s,x,y\n";
+  for (int i = 0; i < 120000; ++i) // about 2.6 MB: rows straddle block boundaries
+    text +=
+        std::to_string(i) + "," + std::to_string(0.25 * i) + ",-" + std::to_string(i % 7) + "\n";
+  text += "120000,1.5,2"; // no newline at the end
+  auto write = [&](const std::string& s) {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    ASSERT_EQ(std::fwrite(s.data(), 1, s.size(), f), s.size());
+    std::fclose(f);
+  };
+  write(text);
+  const io::NumericTable a = io::NumericTable::read(path);
+  const io::NumericTable b = io::NumericTable::parse(text, path);
+  ASSERT_EQ(a.rows(), 120001u);
+  EXPECT_EQ(a.rows(), b.rows());
+  for (const char* c : {"t_s", "x", "y"})
+    EXPECT_EQ(a.column(c), b.column(c)) << c;
+  EXPECT_EQ(a.line_of(120000), b.line_of(120000));
+  EXPECT_EQ(a.line_of(120000), 120003u);
+  const std::vector<std::string> only = {"x"};
+  EXPECT_EQ(io::NumericTable::read(path, only).column("x"), b.column("x"));
+  // A bad value far past the first block: the message names its line.
+  std::string bad = text;
+  const std::string row = "\n99999,";
+  bad.replace(bad.find(row) + row.size(), 1, "z");
+  write(bad);
+  EXPECT_NE(file_error([&] { (void)io::NumericTable::read(path); }).find(":100002: column 'x'"),
+            std::string::npos);
+  std::remove(path.c_str());
 }

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <string_view>
 
 #include "asvnav/core/error.h"
-#include "asvnav/io/output.h"
 
 namespace asvnav::io {
 
@@ -50,76 +52,133 @@ bool to_number(std::string_view s, double& v) {
 } // namespace
 
 NumericTable NumericTable::read(const std::string& path) {
-  return parse(read_text(path), path);
+  return read(path, nullptr);
 }
 
 NumericTable NumericTable::read(const std::string& path, const std::vector<std::string>& only) {
-  return parse(read_text(path), path, &only);
+  return read(path, &only);
+}
+
+NumericTable NumericTable::read(const std::string& path, const std::vector<std::string>* only) {
+  // In blocks of 1 MiB, one buffer for the whole file: a first touch of fresh memory costs about
+  // 2.4 ms per MB on the virtual machine of docs/filter.md ("Performance"), which for a 6.4 MB
+  // truth file read whole was most of reading it.
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f)
+    throw FileError("cannot open '" + path + "'");
+  struct Closer {
+    std::FILE* f;
+    ~Closer() { std::fclose(f); }
+  } closer{f};
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  NumericTable t;
+  t.file_ = path;
+  Parse st{only, ec ? 0 : static_cast<std::size_t>(size), 0, true, {}};
+  std::vector<char> buf(std::size_t{1} << 20);
+  std::size_t have = 0;
+  for (;;) {
+    if (have == buf.size())
+      buf.resize(2 * buf.size()); // a line longer than the buffer
+    const std::size_t got = std::fread(buf.data() + have, 1, buf.size() - have, f);
+    if (got == 0) {
+      if (std::ferror(f))
+        throw FileError("cannot read '" + path + "'");
+      break;
+    }
+    have += got;
+    std::size_t pos = 0;
+    for (;;) {
+      const void* nl = std::memchr(buf.data() + pos, '\n', have - pos);
+      if (!nl)
+        break;
+      const auto end = static_cast<std::size_t>(static_cast<const char*>(nl) - buf.data());
+      t.add_line(std::string_view(buf.data() + pos, end - pos), st);
+      pos = end + 1;
+    }
+    std::memmove(buf.data(), buf.data() + pos, have - pos);
+    have -= pos;
+  }
+  if (have > 0)
+    t.add_line(std::string_view(buf.data(), have), st);
+  if (t.rows_ == 0)
+    throw FileError(path + ": no data rows");
+  return t;
 }
 
 NumericTable NumericTable::parse(const std::string& text, const std::string& name,
                                  const std::vector<std::string>* only) {
   NumericTable t;
   t.file_ = name;
-  std::size_t lineno = 0;
-  bool first = true;
-  std::vector<std::string_view> fields;
+  Parse st{only, text.size(), 0, true, {}};
   for (std::size_t pos = 0; pos < text.size();) {
     const std::size_t nl = text.find('\n', pos);
     const std::size_t end = nl == std::string::npos ? text.size() : nl;
-    std::string_view line(text.data() + pos, end - pos);
+    t.add_line(std::string_view(text.data() + pos, end - pos), st);
     pos = end + 1;
-    ++lineno;
-    const auto hash = line.find('#');
-    if (hash != std::string_view::npos)
-      line = line.substr(0, hash);
-    if (line.find_first_not_of(" \t\r,;") == std::string_view::npos)
-      continue;
-    split(line, fields);
-    if (first) {
-      first = false;
-      bool numeric = true;
-      double v;
-      for (const auto& fl : fields)
-        numeric = numeric && to_number(fl, v);
-      if (!numeric) {
-        t.has_header_ = true;
-        for (std::size_t i = 0; i < fields.size(); ++i) {
-          if (fields[i].empty())
-            throw FileError(name + ":" + std::to_string(lineno) + ": header column " +
-                            std::to_string(i + 1) + " has no name");
-          t.names_.emplace_back(fields[i]);
-        }
-      } else {
-        for (std::size_t i = 0; i < fields.size(); ++i)
-          t.names_.push_back(std::to_string(i + 1));
-      }
-      t.cols_.resize(t.names_.size());
-      t.parsed_.resize(t.names_.size(), 1);
-      if (only)
-        for (std::size_t i = 0; i < t.names_.size(); ++i)
-          t.parsed_[i] = std::find(only->begin(), only->end(), t.names_[i]) != only->end();
-      if (t.has_header_)
-        continue;
-    }
-    if (fields.size() != t.names_.size())
-      throw FileError(name + ":" + std::to_string(lineno) + ": " + std::to_string(fields.size()) +
-                      " values, expected " + std::to_string(t.names_.size()));
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      if (!t.parsed_[i])
-        continue;
-      double v;
-      if (!to_number(fields[i], v) || !std::isfinite(v))
-        throw FileError(name + ":" + std::to_string(lineno) + ": column '" + t.names_[i] + "': '" +
-                        std::string(fields[i]) + "' is not a finite number");
-      t.cols_[i].push_back(v);
-    }
-    t.lines_.push_back(lineno);
-    ++t.rows_;
   }
   if (t.rows_ == 0)
     throw FileError(name + ": no data rows");
   return t;
+}
+
+void NumericTable::add_line(std::string_view line, Parse& st) {
+  const std::string& name = file_;
+  const std::size_t lineno = ++st.lineno;
+  const auto hash = line.find('#');
+  if (hash != std::string_view::npos)
+    line = line.substr(0, hash);
+  if (line.find_first_not_of(" \t\r,;") == std::string_view::npos)
+    return;
+  std::vector<std::string_view>& fields = st.fields;
+  split(line, fields);
+  if (st.first) {
+    st.first = false;
+    bool numeric = true;
+    double v;
+    for (const auto& fl : fields)
+      numeric = numeric && to_number(fl, v);
+    if (!numeric) {
+      has_header_ = true;
+      for (std::size_t i = 0; i < fields.size(); ++i) {
+        if (fields[i].empty())
+          throw FileError(name + ":" + std::to_string(lineno) + ": header column " +
+                          std::to_string(i + 1) + " has no name");
+        names_.emplace_back(fields[i]);
+      }
+    } else {
+      for (std::size_t i = 0; i < fields.size(); ++i)
+        names_.push_back(std::to_string(i + 1));
+    }
+    cols_.resize(names_.size());
+    parsed_.resize(names_.size(), 1);
+    if (st.only)
+      for (std::size_t i = 0; i < names_.size(); ++i)
+        parsed_[i] = std::find(st.only->begin(), st.only->end(), names_[i]) != st.only->end();
+    // Room for the rows the rest of the input can hold at about this line's length (reserved,
+    // not touched: the columns grow without copies).
+    const std::size_t est = st.bytes / std::max<std::size_t>(1, line.size() + 1) * 5 / 4 + 16;
+    for (std::size_t i = 0; i < names_.size(); ++i)
+      if (parsed_[i])
+        cols_[i].reserve(est);
+    lines_.reserve(est);
+    if (has_header_)
+      return;
+  }
+  if (fields.size() != names_.size())
+    throw FileError(name + ":" + std::to_string(lineno) + ": " + std::to_string(fields.size()) +
+                    " values, expected " + std::to_string(names_.size()));
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (!parsed_[i])
+      continue;
+    double v;
+    if (!to_number(fields[i], v) || !std::isfinite(v))
+      throw FileError(name + ":" + std::to_string(lineno) + ": column '" + names_[i] + "': '" +
+                      std::string(fields[i]) + "' is not a finite number");
+    cols_[i].push_back(v);
+  }
+  lines_.push_back(lineno);
+  ++rows_;
 }
 
 bool NumericTable::has(const std::string& n) const {

@@ -4,6 +4,7 @@
 // skipped. Every error names the file and line ("FILE:LINE: ...") and is a FileError.
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace asvnav::io {
@@ -37,6 +38,17 @@ public:
   std::size_t line_of(std::size_t row) const { return lines_.at(row); }
 
 private:
+  // Line-by-line parsing state of read() and parse().
+  struct Parse {
+    const std::vector<std::string>* only;
+    std::size_t bytes; ///< input size, for the columns' reservation
+    std::size_t lineno = 0;
+    bool first = true;
+    std::vector<std::string_view> fields;
+  };
+  static NumericTable read(const std::string& path, const std::vector<std::string>* only);
+  void add_line(std::string_view line, Parse& st);
+
   std::string file_;
   std::vector<std::string> names_;
   std::vector<std::vector<double>> cols_;
