@@ -201,11 +201,13 @@ int run(const Options& o) {
   // run with no output), writes config.used.yaml, then formats estimates.csv and compares with
   // the truth while the pipeline runs on this thread.
   const double t0 = ns_to_s(rec.manifest().start_host_ns);
-  core::BoundedQueue<RowBlock> queue(8);
+  // 32 blocks (8192 epochs, 41 s of data): the estimators run on while the truth is read (25-30
+  // ms for 120 s of truth; 8 blocks held them up for part of that).
+  core::BoundedQueue<RowBlock> queue(32);
   // Blocks the output thread is done with, back to the estimators for reuse (fresh pages for
-  // every block cost the estimator thread page faults). At most the 8 queued and the two in
+  // every block cost the estimator thread page faults). At most the 32 queued and the two in
   // hand are in circulation, so this queue does not fill (it would drop a block if it did).
-  core::BoundedQueue<RowBlock> spent(16);
+  core::BoundedQueue<RowBlock> spent(40);
 
   Errors err;
   bool have_truth = false;
