@@ -156,8 +156,10 @@ void NumericTable::add_line(std::string_view line, Parse& st) {
       for (std::size_t i = 0; i < names_.size(); ++i)
         parsed_[i] = std::find(st.only->begin(), st.only->end(), names_[i]) != st.only->end();
     // Room for the rows the rest of the input can hold at about this line's length (reserved,
-    // not touched: the columns grow without copies).
-    const std::size_t est = st.bytes / std::max<std::size_t>(1, line.size() + 1) * 5 / 4 + 16;
+    // not touched: the columns grow without copies), at most 2^22 rows (32 MB a column), so an
+    // odd first line in a huge file cannot ask for more memory than the rows could need.
+    const std::size_t est = std::min<std::size_t>(
+        st.bytes / std::max<std::size_t>(1, line.size() + 1) * 5 / 4 + 16, std::size_t{1} << 22);
     for (std::size_t i = 0; i < names_.size(); ++i)
       if (parsed_[i])
         cols_[i].reserve(est);
