@@ -19,13 +19,9 @@ namespace {
 using asvnav::io::Json;
 namespace pr = asvnav::protocol;
 
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-
 // Streams the file in 1 MiB chunks; `feed(span)` gets each chunk.
 template <class Feed> void for_each_chunk(const std::string& path, Feed&& feed) {
-  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
+  asvnav::io::FilePtr f(std::fopen(path.c_str(), "rb"));
   if (!f)
     throw asvnav::FileError("cannot open '" + path + "'");
   std::vector<std::uint8_t> buf(1 << 20);

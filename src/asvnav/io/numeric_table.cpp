@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "asvnav/core/error.h"
+#include "asvnav/io/output.h"
 
 namespace asvnav::io {
 
@@ -63,13 +64,8 @@ NumericTable NumericTable::read(const std::string& path, const std::vector<std::
   // In blocks of 1 MiB, one buffer for the whole file: a first touch of fresh memory costs about
   // 2.4 ms per MB on the virtual machine of docs/filter.md ("Performance"), which for a 6.4 MB
   // truth file read whole was most of reading it.
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f)
-    throw FileError("cannot open '" + path + "'");
-  struct Closer {
-    std::FILE* f;
-    ~Closer() { std::fclose(f); }
-  } closer{f};
+  const FilePtr file(open_or_throw(path, "rb"));
+  std::FILE* f = file.get();
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   NumericTable t;

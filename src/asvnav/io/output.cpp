@@ -1,5 +1,7 @@
 #include "asvnav/io/output.h"
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -42,6 +44,13 @@ std::string read_text(const std::string& path) {
   if (size > 0 && !f.read(s.data(), size))
     throw FileError("cannot read '" + path + "'");
   return s;
+}
+
+std::FILE* open_or_throw(const std::string& path, const char* mode) {
+  std::FILE* f = std::fopen(path.c_str(), mode);
+  if (!f)
+    throw FileError("cannot open '" + path + "': " + std::strerror(errno));
+  return f;
 }
 
 } // namespace asvnav::io

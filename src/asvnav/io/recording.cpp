@@ -7,6 +7,7 @@
 #include <set>
 
 #include "asvnav/core/error.h"
+#include "asvnav/io/output.h"
 
 namespace asvnav::io {
 
@@ -25,13 +26,6 @@ std::uint64_t get_u64(const unsigned char* p) {
   for (int i = 0; i < 8; ++i)
     v |= std::uint64_t{p[i]} << (8 * i);
   return v;
-}
-
-std::FILE* open_or_throw(const std::string& path, const char* mode) {
-  std::FILE* f = std::fopen(path.c_str(), mode);
-  if (!f)
-    throw FileError("cannot open '" + path + "': " + std::strerror(errno));
-  return f;
 }
 
 bool safe_file_name(const std::string& f) {

@@ -122,10 +122,6 @@ private:
   /// One device. The index is validated in full on open but not kept: it is read again in
   /// blocks as the chunks are read (the index of a 2 kHz device has 16 bytes per datagram, and
   /// holding it cost `asvnav filter` a tenth of its run, mostly in page faults).
-  struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-  };
-  using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
   struct In {
     FilePtr data, idx;
     std::uint64_t size = 0;
