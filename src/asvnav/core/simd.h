@@ -19,6 +19,7 @@
 #endif
 
 #include <cstring>
+#include <utility>
 
 namespace asvnav::core {
 
@@ -83,6 +84,45 @@ template <int n> ASVNAV_ALWAYS_INLINE void mirror_lower(double* Y) {
   for (int i = nb; i < n; ++i)
     for (int j = 0; j < i; ++j)
       Y[j + i * n] = Y[i + j * n];
+}
+
+/// y = sum_t val[t] X.col(col[t]) over the n entries of a column (X n x n column-major), for
+/// exactly NT terms: a fixed trip count, so that the loop is unrolled over the whole column.
+template <int n, int NT>
+ASVNAV_ALWAYS_INLINE void combine_columns(double* __restrict y, const int* col, const double* val,
+                                          const double* X) {
+  constexpr int m = NT > 0 ? NT : 1;
+  const double* x[m] = {};
+  double v[m] = {};
+  for (int t = 0; t < NT; ++t) {
+    x[t] = X + static_cast<long>(col[t]) * n;
+    v[t] = val[t];
+  }
+  for (int r = 0; r < n; ++r) {
+    double s = NT > 0 ? v[0] * x[0][r] : 0.0;
+    for (int t = 1; t < NT; ++t)
+      s += v[t] * x[t][r];
+    y[r] = s;
+  }
+}
+
+namespace detail {
+template <int n, int... NT>
+ASVNAV_ALWAYS_INLINE bool combine_columns_n(int nt, double* __restrict y, const int* col,
+                                            const double* val, const double* X,
+                                            std::integer_sequence<int, NT...>) {
+  return ((nt == NT && (combine_columns<n, NT>(y, col, val, X), true)) || ...);
+}
+} // namespace detail
+
+/// combine_columns for a run-time count nt of terms, 0 <= nt <= kMaxTerms (one instantiation
+/// per count, inlined into the caller's SIMD clone). Returns false, with y untouched, when nt is
+/// out of that range.
+template <int n, int kMaxTerms>
+ASVNAV_ALWAYS_INLINE bool combine_columns(int nt, double* __restrict y, const int* col,
+                                          const double* val, const double* X) {
+  return detail::combine_columns_n<n>(nt, y, col, val, X,
+                                      std::make_integer_sequence<int, kMaxTerms + 1>{});
 }
 
 } // namespace asvnav::core

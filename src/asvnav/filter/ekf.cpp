@@ -179,7 +179,7 @@ template <int M> void sparse_rows(const MeasJacobian<M>& H, SparseH<M>& h) {
 }
 
 // U = P H^T (n x M, column-major) by contiguous column operations (P symmetric):
-// U.col(r) = sum_c H(r,c) P.col(c).
+// U.col(r) = sum_c H(r,c) P.col(c), with a fixed trip count for up to 16 terms.
 template <int M>
 ASVNAV_SIMD_CLONES void P_times_Ht(const double* __restrict P, const SparseH<M>& h,
                                    double* __restrict U) {
@@ -187,6 +187,8 @@ ASVNAV_SIMD_CLONES void P_times_Ht(const double* __restrict P, const SparseH<M>&
   for (int r = 0; r < M; ++r) {
     double* __restrict u = U + static_cast<std::ptrdiff_t>(r) * n;
     const auto rr = static_cast<std::size_t>(r);
+    if (core::combine_columns<n, 16>(h.n[rr], u, h.col[rr].data(), h.val[rr].data(), P))
+      continue;
     for (int i = 0; i < n; ++i)
       u[i] = 0.0;
     for (int t = 0; t < h.n[rr]; ++t) {

@@ -3,7 +3,6 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <utility>
 
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/simd.h"
@@ -186,58 +185,24 @@ SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
   return F;
 }
 
-// Sums s(r) = sum_t v_t x_t(r), r0 <= r < n, in one pass (in the order of the terms), stored
-// into column i of Y (Y(r,i)).
-template <int NT>
-ASVNAV_ALWAYS_INLINE void combine(double* __restrict Y, int i, const int* col, const double* val,
-                                  const double* X, int r0) {
+// Y = X F^T by contiguous column operations on X: column i of Y is sum_c F(i,c) X.col(c).
+ASVNAV_ALWAYS_INLINE void times_Ft(const SparseRows& F, const double* X, double* __restrict Y) {
   constexpr int n = kStateDim;
-  constexpr int m = NT > 0 ? NT : 1;
-  const double* x[m] = {};
-  double v[m] = {};
-  for (int t = 0; t < NT; ++t) {
-    x[t] = X + static_cast<std::ptrdiff_t>(col[t]) * n;
-    v[t] = val[t];
-  }
-  double* yc = Y + static_cast<std::ptrdiff_t>(i) * n;
-  for (int r = r0; r < n; ++r) {
-    double s = NT > 0 ? v[0] * x[0][r] : 0.0;
-    for (int t = 1; t < NT; ++t)
-      s += v[t] * x[t][r];
-    yc[r] = s;
-  }
-}
-
-// combine<NT> for a row of nt terms: one instantiation per count, so that each inner loop has a
-// fixed trip count (inlined, so compiled for the caller's target).
-template <int... NT>
-ASVNAV_ALWAYS_INLINE void combine_n(int nt, double* __restrict Y, int i, const int* col,
-                                    const double* val, const double* X, int r0,
-                                    std::integer_sequence<int, NT...>) {
-  (void)((nt == NT && (combine<NT>(Y, i, col, val, X, r0), true)) || ...);
-}
-
-// Products with F by contiguous column operations on X: Y(r,i) = sum_c F(i,c) X(r,c), i.e.
-// column i of X F^T, for r >= r0(i) with r0 = 0 or, for the lower triangle, r0 = i.
-ASVNAV_ALWAYS_INLINE void times_Ft(const SparseRows& F, const double* X, double* __restrict Y,
-                                   bool lower) {
-  constexpr int n = kStateDim;
-  for (int i = 0; i < n; ++i) {
-    const int r0 = lower ? i : 0;
-    const int* c = F.col[i].data();
-    const double* v = F.val[i].data();
-    combine_n(F.n[i], Y, i, c, v, X, r0, std::make_integer_sequence<int, kMaxRowTerms + 1>{});
-  }
+  for (int i = 0; i < n; ++i)
+    core::combine_columns<n, kMaxRowTerms>(F.n[i], Y + static_cast<std::ptrdiff_t>(i) * n,
+                                           F.col[i].data(), F.val[i].data(), X);
 }
 
 // P_out = F P F^T for symmetric P (P_out may be P): B = P F^T and A = B^T = F P by column
-// operations and a tile transpose, then the lower triangle of A F^T, mirrored.
+// operations and a tile transpose, then A F^T, its lower triangle mirrored (exact symmetry).
+// The second product is computed whole: full columns have a fixed trip count, and that is
+// faster than the lower triangle's shrinking ones (docs/filter.md, Performance).
 ASVNAV_SIMD_CLONES void F_P_Ft(const SparseRows& F, const double* P, double* P_out) {
   constexpr int n = kStateDim;
   alignas(32) double B[n * n], A[n * n];
-  times_Ft(F, P, B, false);
+  times_Ft(F, P, B);
   core::transpose<n>(B, A);
-  times_Ft(F, A, P_out, true);
+  times_Ft(F, A, P_out);
   core::mirror_lower<n>(P_out);
 }
 
