@@ -30,8 +30,9 @@ namespace asvnav::core {
 using V4d = double __attribute__((vector_size(32)));
 
 /// out(j..j+3, i..i+3) = in(i..i+3, j..j+3)^T for the 4 x 4 tiles at in and out (leading
-/// dimension n), in registers with two shuffle stages.
-template <int n> ASVNAV_ALWAYS_INLINE void transpose_tile(const double* in, double* out) {
+/// dimensions n and ldo), in registers with two shuffle stages.
+template <int n, int ldo = n>
+ASVNAV_ALWAYS_INLINE void transpose_tile(const double* in, double* out) {
   V4d c0, c1, c2, c3;
   std::memcpy(&c0, in, sizeof(V4d));
   std::memcpy(&c1, in + n, sizeof(V4d));
@@ -46,28 +47,29 @@ template <int n> ASVNAV_ALWAYS_INLINE void transpose_tile(const double* in, doub
   const V4d r2 = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
   const V4d r3 = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
   std::memcpy(out, &r0, sizeof(V4d));
-  std::memcpy(out + n, &r1, sizeof(V4d));
-  std::memcpy(out + 2 * n, &r2, sizeof(V4d));
-  std::memcpy(out + 3 * n, &r3, sizeof(V4d));
+  std::memcpy(out + ldo, &r1, sizeof(V4d));
+  std::memcpy(out + 2 * ldo, &r2, sizeof(V4d));
+  std::memcpy(out + 3 * ldo, &r3, sizeof(V4d));
 }
 #else
-template <int n> inline void transpose_tile(const double* in, double* out) {
+template <int n, int ldo = n> inline void transpose_tile(const double* in, double* out) {
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i)
-      out[j + i * n] = in[i + j * n];
+      out[j + i * ldo] = in[i + j * n];
 }
 #endif
 
-/// Y = X^T (Y must not be X).
-template <int n> ASVNAV_ALWAYS_INLINE void transpose(const double* X, double* __restrict Y) {
+/// Y = X^T for n x n X and Y with leading dimensions ld (Y must not be X).
+template <int n, int ld = n>
+ASVNAV_ALWAYS_INLINE void transpose(const double* X, double* __restrict Y) {
   constexpr int nb = n / 4 * 4;
   for (int j = 0; j < nb; j += 4)
     for (int i = 0; i < nb; i += 4)
-      transpose_tile<n>(X + i + j * n, Y + j + i * n);
+      transpose_tile<ld>(X + i + j * ld, Y + j + i * ld);
   for (int j = 0; j < n; ++j)
     for (int i = nb; i < n; ++i) {
-      Y[j + i * n] = X[i + j * n];
-      Y[i + j * n] = X[j + i * n];
+      Y[j + i * ld] = X[i + j * ld];
+      Y[i + j * ld] = X[j + i * ld];
     }
 }
 
@@ -86,16 +88,17 @@ template <int n> ASVNAV_ALWAYS_INLINE void mirror_lower(double* Y) {
       Y[j + i * n] = Y[i + j * n];
 }
 
-/// y = sum_t val[t] X.col(col[t]) over the n entries of a column (X n x n column-major), for
-/// exactly NT terms: a fixed trip count, so that the loop is unrolled over the whole column.
-template <int n, int NT>
+/// y = sum_t val[t] X.col(col[t]) over the n entries of a column (X column-major with leading
+/// dimension ldx), for exactly NT terms: a fixed trip count, so that the loop is unrolled over
+/// the whole column.
+template <int n, int NT, int ldx = n>
 ASVNAV_ALWAYS_INLINE void combine_columns(double* __restrict y, const int* col, const double* val,
                                           const double* X) {
   constexpr int m = NT > 0 ? NT : 1;
   const double* x[m] = {};
   double v[m] = {};
   for (int t = 0; t < NT; ++t) {
-    x[t] = X + static_cast<long>(col[t]) * n;
+    x[t] = X + static_cast<long>(col[t]) * ldx;
     v[t] = val[t];
   }
   for (int r = 0; r < n; ++r) {
@@ -107,21 +110,21 @@ ASVNAV_ALWAYS_INLINE void combine_columns(double* __restrict y, const int* col, 
 }
 
 namespace detail {
-template <int n, int... NT>
+template <int n, int ldx, int... NT>
 ASVNAV_ALWAYS_INLINE bool combine_columns_n(int nt, double* __restrict y, const int* col,
                                             const double* val, const double* X,
                                             std::integer_sequence<int, NT...>) {
-  return ((nt == NT && (combine_columns<n, NT>(y, col, val, X), true)) || ...);
+  return ((nt == NT && (combine_columns<n, NT, ldx>(y, col, val, X), true)) || ...);
 }
 } // namespace detail
 
 /// combine_columns for a run-time count nt of terms, 0 <= nt <= kMaxTerms (one instantiation
 /// per count, inlined into the caller's SIMD clone). Returns false, with y untouched, when nt is
 /// out of that range.
-template <int n, int kMaxTerms>
+template <int n, int kMaxTerms, int ldx = n>
 ASVNAV_ALWAYS_INLINE bool combine_columns(int nt, double* __restrict y, const int* col,
                                           const double* val, const double* X) {
-  return detail::combine_columns_n<n>(nt, y, col, val, X,
+  return detail::combine_columns_n<n, ldx>(nt, y, col, val, X,
                                       std::make_integer_sequence<int, kMaxTerms + 1>{});
 }
 

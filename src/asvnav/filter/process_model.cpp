@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/simd.h"
@@ -185,24 +186,31 @@ SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
   return F;
 }
 
-// Y = X F^T by contiguous column operations on X: column i of Y is sum_c F(i,c) X.col(c).
+// Y = X F^T by contiguous column operations on X: column i of Y is sum_c F(i,c) X.col(c)
+// (leading dimensions ldx and ldy).
+template <int ldx, int ldy>
 ASVNAV_ALWAYS_INLINE void times_Ft(const SparseRows& F, const double* X, double* __restrict Y) {
   constexpr int n = kStateDim;
   for (int i = 0; i < n; ++i)
-    core::combine_columns<n, kMaxRowTerms>(F.n[i], Y + static_cast<std::ptrdiff_t>(i) * n,
-                                           F.col[i].data(), F.val[i].data(), X);
+    core::combine_columns<n, kMaxRowTerms, ldx>(F.n[i], Y + static_cast<std::ptrdiff_t>(i) * ldy,
+                                                F.col[i].data(), F.val[i].data(), X);
 }
 
 // P_out = F P F^T for symmetric P (P_out may be P): B = P F^T and A = B^T = F P by column
 // operations and a tile transpose, then A F^T, its lower triangle mirrored (exact symmetry).
 // The second product is computed whole: full columns have a fixed trip count, and that is
-// faster than the lower triangle's shrinking ones (docs/filter.md, Performance).
+// faster than the lower triangle's shrinking ones. B and A have columns of 40 (a multiple of
+// 8): aligned to the cache lines, so the second product's loads are never split across two
+// (docs/filter.md, Performance).
 ASVNAV_SIMD_CLONES void F_P_Ft(const SparseRows& F, const double* P, double* P_out) {
   constexpr int n = kStateDim;
-  alignas(32) double B[n * n], A[n * n];
-  times_Ft(F, P, B);
-  core::transpose<n>(B, A);
-  times_Ft(F, A, P_out);
+  constexpr int ld = (n + 7) / 8 * 8;
+  alignas(64) double B[ld * n], A[ld * n];
+  for (int j = 0; j < n; ++j)
+    std::memcpy(A + j * ld, P + j * n, sizeof(double) * n);
+  times_Ft<ld, ld>(F, A, B);
+  core::transpose<n, ld>(B, A);
+  times_Ft<ld, n>(F, A, P_out);
   core::mirror_lower<n>(P_out);
 }
 
