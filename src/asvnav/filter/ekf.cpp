@@ -161,6 +161,10 @@ int Ekf::find_epoch(TimeNs t) const {
 
 namespace {
 
+// The leading dimension of the update's n x M arrays U, K and W: columns of 40 doubles (a
+// multiple of 8) start on cache lines, so that no load of them is split across two.
+constexpr int kLd = (kStateDim + 7) / 8 * 8;
+
 // The nonzero entries of H row by row (most measurement rows observe only a few states).
 template <int M> struct SparseH {
   std::array<int, M> n{};
@@ -178,14 +182,15 @@ template <int M> void sparse_rows(const MeasJacobian<M>& H, SparseH<M>& h) {
       }
 }
 
-// U = P H^T (n x M, column-major) by contiguous column operations (P symmetric):
+// U = P H^T (n x M, column-major, leading dimension kLd) by contiguous column operations (P
+// symmetric):
 // U.col(r) = sum_c H(r,c) P.col(c), with a fixed trip count for up to 16 terms.
 template <int M>
 ASVNAV_SIMD_CLONES void P_times_Ht(const double* __restrict P, const SparseH<M>& h,
                                    double* __restrict U) {
   constexpr int n = kStateDim;
   for (int r = 0; r < M; ++r) {
-    double* __restrict u = U + static_cast<std::ptrdiff_t>(r) * n;
+    double* __restrict u = U + static_cast<std::ptrdiff_t>(r) * kLd;
     const auto rr = static_cast<std::size_t>(r);
     if (core::combine_columns<n, 16>(h.n[rr], u, h.col[rr].data(), h.val[rr].data(), P))
       continue;
@@ -221,30 +226,30 @@ ASVNAV_SIMD_CLONES bool gain(const double* __restrict P, const double* __restric
                              const double* L, const double* Sm, const double* y,
                              double* __restrict K, double* __restrict W, double* __restrict dx) {
   constexpr int n = kStateDim;
-  std::memcpy(K, U, sizeof(double) * n * M);
+  std::memcpy(K, U, sizeof(double) * kLd * M);
   for (int j = 0; j < M; ++j) { // Z L^T = U, column by column (Z in K)
     for (int k = 0; k < j; ++k)
-      sub_scaled(K + j * n, L[k * M + j], K + k * n);
-    scale(K + j * n, 1.0 / L[j * M + j]);
+      sub_scaled(K + j * kLd, L[k * M + j], K + k * kLd);
+    scale(K + j * kLd, 1.0 / L[j * M + j]);
   }
   for (int j = M - 1; j >= 0; --j) { // K L = Z
     for (int k = j + 1; k < M; ++k)
-      sub_scaled(K + j * n, L[j * M + k], K + k * n);
-    scale(K + j * n, 1.0 / L[j * M + j]);
+      sub_scaled(K + j * kLd, L[j * M + k], K + k * kLd);
+    scale(K + j * kLd, 1.0 / L[j * M + j]);
   }
-  std::memcpy(W, U, sizeof(double) * n * M);
+  std::memcpy(W, U, sizeof(double) * kLd * M);
   for (int j = 0; j < M; ++j) // W = U - K S
     for (int k = 0; k < M; ++k)
-      sub_scaled(W + j * n, Sm[j * M + k], K + k * n);
+      sub_scaled(W + j * kLd, Sm[j * M + k], K + k * kLd);
   double d[n];
   for (int i = 0; i < n; ++i) {
     dx[i] = 0.0;
     d[i] = P[i * (n + 1)];
   }
   for (int j = 0; j < M; ++j) {
-    const double* __restrict wj = W + j * n;
-    const double* __restrict uj = U + j * n;
-    const double* __restrict kj = K + j * n;
+    const double* __restrict wj = W + j * kLd;
+    const double* __restrict uj = U + j * kLd;
+    const double* __restrict kj = K + j * kLd;
     const double yj = y[j];
     for (int i = 0; i < n; ++i) {
       dx[i] += kj[i] * yj;
@@ -270,22 +275,22 @@ ASVNAV_ALWAYS_INLINE void joseph_column(double* out, const double* in, const dou
   constexpr int n = kStateDim;
   double a[M], b[M];
   for (int k = 0; k < M; ++k) {
-    a[k] = a_in[k * n];
-    b[k] = b_in[k * n];
+    a[k] = a_in[k * kLd];
+    b[k] = b_in[k * kLd];
   }
   for (int i = j; i < n; ++i) {
     double s0 = 0.0, s1 = 0.0;
     for (int k = 0; k < M; ++k) {
-      s0 += K[k * n + i] * a[k];
-      s1 += W[k * n + i] * b[k];
+      s0 += K[k * kLd + i] * a[k];
+      s1 += W[k * kLd + i] * b[k];
     }
     out[i] = in[i] - (s0 + s1);
   }
 }
 
-// P_out = P - K U^T - W K^T (n x n column-major; K, U, W n x M; P_out may be P): the lower
-// triangle column by column (each column reads only the lower part of its own column of P),
-// then mirrored into the upper triangle.
+// P_out = P - K U^T - W K^T (n x n column-major; K, U, W n x M, leading dimension kLd; P_out
+// may be P): the lower triangle column by column (each column reads only the lower part of its
+// own column of P), then mirrored into the upper triangle.
 template <int M>
 ASVNAV_SIMD_CLONES void joseph_update(double* P_out, const double* P, const double* K,
                                       const double* U, const double* W) {
@@ -301,11 +306,10 @@ template <int M>
 Ekf::UpdateResult Ekf::try_update(const StateCov& P, const Eigen::Matrix<double, M, 1>& y,
                                   const MeasJacobian<M>& H, const Eigen::Matrix<double, M, M>& R,
                                   double gate, bool force, double& nis) {
-  constexpr int n = kStateDim;
-  using MatNM = Eigen::Matrix<double, n, M>;
+  using MatNM = Eigen::Matrix<double, kLd, M>; // rows kStateDim..kLd-1: padding
   SparseH<M> h;
   sparse_rows<M>(H, h);
-  MatNM U;
+  alignas(64) MatNM U;
   P_times_Ht<M>(P.data(), h, U.data());
   Eigen::Matrix<double, M, M> Sm = R; // thesis eq. 4.14: S = H U + R
   for (int r = 0; r < M; ++r) {
@@ -328,7 +332,7 @@ Ekf::UpdateResult Ekf::try_update(const StateCov& P, const Eigen::Matrix<double,
   // P - K U^T - W K^T with W = U - K S. The new diagonal is checked before P_ is written, so
   // a failed update leaves P_ and x_ as they were.
   const Eigen::Matrix<double, M, M> L = llt.matrixL();
-  MatNM K, W;
+  alignas(64) MatNM K, W;
   StateVector dx;
   if (!gain<M>(P.data(), U.data(), L.data(), Sm.data(), y.data(), K.data(), W.data(), dx.data())) {
     ++counters_.covariance_repairs;
