@@ -297,11 +297,13 @@ TEST(Ekf, LateGnssIsAppliedAtItsOwnTime) {
     EXPECT_LT(std::abs(a.x(i) - b.x(i)), 3.0 * b.sigma(i));
 }
 
-// Runs two filters from the same start over the simulation to epoch 239: `on_time` gets every
-// measurement on time, `late` the fix of epoch 200 (t = 1 s) 15 steps late, before the next fix.
-// Returns on_time's wave-noise scale at the fix.
-double run_with_a_late_fix(Ekf& on_time, Ekf& late, const std::vector<test::SimEpoch>& sim) {
-  const std::size_t kg = 200, kend = 239;
+// Runs two filters from the same start over the simulation to epoch kend (default 239):
+// `on_time` gets every measurement on time, `late` the fix of epoch kg (default 200, t = 1 s)
+// `delay` steps late (default 15), before the next fix. Returns on_time's wave-noise scale at
+// the fix.
+double run_with_a_late_fix(Ekf& on_time, Ekf& late, const std::vector<test::SimEpoch>& sim,
+                           std::size_t kg = 200, std::size_t delay = 15, std::size_t kend = 239,
+                           Status expected = Status::kAppliedLate) {
   EXPECT_TRUE(sim[kg].has_gnss);
   double scale_at_fix = 0.0;
   for (std::size_t k = 1; k <= kend; ++k) {
@@ -312,8 +314,8 @@ double run_with_a_late_fix(Ekf& on_time, Ekf& late, const std::vector<test::SimE
     late.process(sim[k].incl);
     if (sim[k].has_gnss && k != kg)
       late.process(sim[k].gnss);
-    if (k == kg + 15) {
-      EXPECT_EQ(late.process(sim[kg].gnss), Status::kAppliedLate);
+    if (k == kg + delay) {
+      EXPECT_EQ(late.process(sim[kg].gnss), expected);
     }
     late.process(sim[k].thruster);
   }
@@ -465,6 +467,36 @@ TEST(Ekf, LateReplayMatchesOnTimeExactlyWhileTheWaveNoiseAdapts) {
   EXPECT_EQ(on_time.wave_noise_scale(), late.wave_noise_scale());
   EXPECT_LT((on_time.x() - late.x()).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+// The buffer keeps the prior covariance at every 4th epoch only, and a replay starts from the
+// newest of those at or before the late fix's epoch. A fix at an epoch between two such
+// checkpoints, and one at the oldest epoch the buffer still takes (its checkpoint is older than
+// that), replay to exactly the on-time result; one epoch older is too late.
+TEST(Ekf, LateReplayFromTheCheckpointBeforeTheFixMatchesOnTimeExactly) {
+  EkfOptions o = test::matched_options();
+  o.buffer_s = 0.5; // 101 epochs open to late measurements
+  test::SimConfig c;
+  c.duration_s = 3.0;
+  c.seed = 13;
+  c.gnss_period_s = 1.005; // fixes at epochs 0, 201, ... (201 = 4 * 50 + 1)
+  const auto sim = test::simulate(o, c);
+  std::size_t kg = 1;
+  while (!sim[kg].has_gnss)
+    ++kg;
+  ASSERT_NE(kg % 4, 0u) << kg;
+  for (std::size_t delay : {15u, 100u}) {
+    SCOPED_TRACE(delay);
+    Ekf on_time = start_filter(o, sim[0], 13), late = start_filter(o, sim[0], 13);
+    run_with_a_late_fix(on_time, late, sim, kg, delay, kg + delay + 20);
+    EXPECT_GT(late.counters().replays, 0u);
+    EXPECT_LT((on_time.x() - late.x()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
+  }
+  Ekf on_time = start_filter(o, sim[0], 13), late = start_filter(o, sim[0], 13);
+  run_with_a_late_fix(on_time, late, sim, kg, 101, kg + 121, Status::kRejectedTooLate);
+  EXPECT_EQ(late.counters().gnss_position.rejected_too_late, 1u);
+  EXPECT_EQ(late.counters().replays, 0u);
 }
 
 TEST(Ekf, RejectsMeasurementOlderThanBuffer) {

@@ -46,9 +46,10 @@ Ekf::Ekf(const vessel::VesselParams& params, const Options& opt)
   gate_pos_ = chi2_quantile(3, opt_.gate_probability_gnss);
   gate_head_ = chi2_quantile(1, opt_.gate_probability_gnss);
   gate_vel_ = chi2_quantile(2, opt_.gate_probability_gnss);
-  const auto cap =
-      static_cast<std::size_t>(std::max(2.0, std::ceil(opt_.buffer_s / opt_.Ts_s) + 1));
+  accept_ = static_cast<std::size_t>(std::max(2.0, std::ceil(opt_.buffer_s / opt_.Ts_s) + 1));
+  const std::size_t cap = accept_ + kCheckpointEvery - 1;
   ring_.resize(cap);
+  P_slots_.resize(cap / kCheckpointEvery + 2);
   pending_incl_.reserve(8);
   pending_gnss_.reserve(8);
 }
@@ -123,12 +124,13 @@ void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0) {
   last_fix_t_ = t_ns;
   size_ = 0;
   head_ = 0;
+  seq_ = 0;
   pending_incl_.clear();
   pending_gnss_.clear();
-  Epoch& e = push_epoch();
+  Epoch& e = push_epoch(); // seq 0: a checkpoint
   e.t = t_;
   e.x_prior = x_;
-  e.P_prior = P_;
+  prior_of(e) = P_;
   e.u = u_;
   e.nsteps = 0;
   e.has_imu = false;
@@ -146,12 +148,14 @@ Ekf::Epoch& Ekf::push_epoch() {
     head_ = (head_ + 1) % cap;
     idx = (head_ + size_ - 1) % cap;
   }
+  ring_[idx].seq = seq_++;
   return ring_[idx];
 }
 
 int Ekf::find_epoch(TimeNs t) const {
   const TimeNs half = s_to_ns(opt_.Ts_s) / 2;
-  for (std::size_t k = size_; k-- > 0;) {
+  const std::size_t oldest = size_ > accept_ ? size_ - accept_ : 0;
+  for (std::size_t k = size_; k-- > oldest;) {
     const Epoch& e = ring_[(head_ + k) % ring_.size()];
     if (t >= e.t - half)
       return static_cast<int>(k);
@@ -518,7 +522,8 @@ Status Ekf::process(const ImuMeasurement& m) {
   e.wave_moment = wave_moment_;
   for (long long k = 0; k + 1 < nsteps; ++k)
     predict_step(u_);
-  model_.predict(x_, P_, u_, e.P_prior);
+  StateCov& prior = prior_of(e);
+  model_.predict(x_, P_, u_, prior);
   counters_.predict_steps += static_cast<std::uint64_t>(nsteps);
   t_ = m.t_ns;
   nis_.nis_imu = nis_.nis_inclinometer = nis_.nis_gnss_position = nis_.nis_gnss_heading =
@@ -531,7 +536,7 @@ Status Ekf::process(const ImuMeasurement& m) {
   e.imu = m;
   e.has_incl = false;
   e.n_gnss = 0;
-  const Status s = apply_imu(m, true, e.P_prior);
+  const Status s = apply_imu(m, true, prior);
   apply_due_pending();
   update_mode(ns_to_s(dt));
   last_imu_ = m;
@@ -680,29 +685,33 @@ void Ekf::replay_from(int i) {
   // re-applied silently (no counters) on the way back to the present.
   ++counters_.replays;
   const bool late_is_incl = late_kind_incl_;
-  x_ = epoch(i).x_prior;
-  wave_moment_ = epoch(i).wave_moment;
+  // From the checkpoint at or before epoch i (the ring keeps it: accept_ + kCheckpointEvery - 1
+  // epochs), re-applying the epochs up to i silently as well.
+  const int c = i - static_cast<int>(epoch(i).seq % kCheckpointEvery);
+  x_ = epoch(c).x_prior;
+  wave_moment_ = epoch(c).wave_moment;
   const Estimate nis_keep = nis_;
   last_late_status_ = Status::kRejectedInvalid;
-  for (int j = i; j < static_cast<int>(size_); ++j) {
+  for (int j = c; j < static_cast<int>(size_); ++j) {
     Epoch& e = epoch(j);
-    if (j > i) {
+    StateCov& prior = prior_of(e);
+    if (j > c) {
       // The sea-state estimate as the on-time run had it: from the posterior of epoch j - 1.
       adapt_wave_noise(static_cast<double>(e.nsteps) * opt_.Ts_s);
       e.wave_moment = wave_moment_;
       for (int k = 0; k + 1 < e.nsteps; ++k)
         predict_step(e.u);
       if (e.nsteps > 0)
-        model_.predict(x_, P_, e.u, e.P_prior);
+        model_.predict(x_, P_, e.u, prior);
       else
-        e.P_prior = P_;
+        prior = P_;
       e.x_prior = x_;
     }
     const bool here = j == i;
     if (e.has_imu)
-      apply_imu(e.imu, false, e.P_prior);
+      apply_imu(e.imu, false, prior);
     else
-      P_ = e.P_prior;
+      P_ = prior;
     if (e.has_incl) {
       const bool first = here && late_is_incl;
       const Status s = apply_incl(e.incl, first);

@@ -68,11 +68,13 @@ private:
     GnssMeasurement m;
     bool counted = false;
   };
-  // One filter epoch in the buffer: the prior at that epoch and everything applied there.
+  // One filter epoch in the buffer: the prior state at that epoch and everything applied
+  // there. The prior covariance is kept for every kCheckpointEvery-th epoch only (P_slots_);
+  // a replay starts from the newest such epoch at or before the late measurement's.
   struct Epoch {
     TimeNs t = 0;
+    std::uint64_t seq = 0; // epochs since initialisation
     StateVector x_prior;
-    StateCov P_prior;
     vessel::ThrusterInput u; // input of the prediction that led to this epoch
     int nsteps = 0;
     bool has_imu = false;
@@ -110,6 +112,12 @@ private:
   int find_epoch(TimeNs t) const;
   Epoch& epoch(int i) { return ring_[(head_ + i) % ring_.size()]; }
   Epoch& push_epoch();
+  // Where the prior covariance of e goes: its checkpoint slot, or the scratch matrix that only
+  // carries it to the epoch's IMU update.
+  StateCov& prior_of(const Epoch& e) {
+    return e.seq % kCheckpointEvery == 0 ? P_slots_[(e.seq / kCheckpointEvery) % P_slots_.size()]
+                                         : P_scratch_;
+  }
   void replay_from(int i);
   bool try_initialise(const GnssMeasurement& m);
   bool gnss_fix_usable(const GnssMeasurement& m) const;
@@ -143,9 +151,14 @@ private:
   bool late_ = false;           // first application of a late measurement in progress
   bool late_kind_incl_ = false; // the late measurement is an inclinometer sample
   Status last_late_status_ = Status::kRejectedInvalid;
-  // Ring buffer of epochs.
+  // Ring buffer of epochs: the newest accept_ are open to late measurements, the
+  // kCheckpointEvery - 1 before them hold the checkpoint a replay may need.
+  static constexpr std::uint64_t kCheckpointEvery = 4;
   std::vector<Epoch> ring_;
-  std::size_t head_ = 0, size_ = 0;
+  std::size_t head_ = 0, size_ = 0, accept_ = 0;
+  std::uint64_t seq_ = 0; // seq of the next epoch
+  std::vector<StateCov> P_slots_;
+  StateCov P_scratch_;
   // Measurements ahead of the filter time.
   std::vector<InclinometerMeasurement> pending_incl_;
   std::vector<GnssMeasurement> pending_gnss_;
