@@ -268,11 +268,11 @@ void Pipeline::on_imu(const sensors::ImuSample& imu, const sensors::Inclinometer
   }
   const bool init = ekf_.initialised();
   const bool out = sink_ && (init || sink_all_);
-  PipelineEpoch e;
+  PipelineEpoch& e = epoch_; // a member: no per-epoch construction
   if (out) {
-    e.ekf = ekf_.estimate();
+    ekf_.estimate(e.ekf);
     if (opt_.run_complementary)
-      e.complementary = cf_.estimate();
+      cf_.estimate(e.complementary);
   }
   if (opt_.time_estimators)
     stats_.estimator_s += clock() - t0;

@@ -208,6 +208,7 @@ private:
   PipelineOptions opt_;
   PipelineDecoder dec_;
   std::vector<PipelineEvent> events_; ///< feed()'s decoded events, applied at once
+  PipelineEpoch epoch_;               ///< the epoch handed to the sink (reused)
   std::optional<geo::GeodeticPoint> gnss_ref_;
   filter::Ekf ekf_;
   filter::ComplementaryFilter cf_;

@@ -128,6 +128,17 @@ Status ComplementaryFilter::process(const ThrusterMeasurement& m) {
 
 Estimate ComplementaryFilter::estimate() const {
   Estimate e;
+  estimate(e);
+  return e;
+}
+
+void ComplementaryFilter::estimate(Estimate& e) const {
+  // The fields of a default Estimate, then what this filter knows.
+  e.x.setZero();
+  e.sigma.setConstant(kNaN);
+  e.time_since_fix_s = kNaN;
+  e.nis_imu = e.nis_inclinometer = e.nis_gnss_position = e.nis_gnss_heading =
+      e.nis_gnss_velocity = kNaN;
   e.t_ns = t_;
   e.mode = !initialised()                               ? Mode::kUninitialised
            : (have_fix_ && ns_to_s(t_ - t_fix_) <= 1.0) ? Mode::kAided
@@ -140,7 +151,6 @@ Estimate ComplementaryFilter::estimate() const {
   e.x.segment<3>(S::kGyroBias) = opt_.gyro_bias_rad_s;
   if (have_fix_)
     e.time_since_fix_s = ns_to_s(t_ - t_fix_);
-  return e;
 }
 
 } // namespace asvnav::filter

@@ -26,6 +26,8 @@ public:
   Status process(const ThrusterMeasurement& m) override;
 
   Estimate estimate() const override;
+  /// The same into e (every field written).
+  void estimate(Estimate& e) const;
   const Counters& counters() const override { return counters_; }
   bool initialised() const override { return have_incl_ && have_imu_; }
   std::string_view name() const override { return "complementary"; }

@@ -813,15 +813,27 @@ bool Ekf::try_initialise(const GnssMeasurement& m) {
 }
 
 Estimate Ekf::estimate() const {
-  Estimate e = nis_;
+  Estimate e;
+  estimate(e);
+  return e;
+}
+
+void Ekf::estimate(Estimate& e) const {
   e.t_ns = t_;
   e.mode = initialised_ ? mode_ : Mode::kUninitialised;
   e.x = x_;
+  e.nis_imu = nis_.nis_imu;
+  e.nis_inclinometer = nis_.nis_inclinometer;
+  e.nis_gnss_position = nis_.nis_gnss_position;
+  e.nis_gnss_heading = nis_.nis_gnss_heading;
+  e.nis_gnss_velocity = nis_.nis_gnss_velocity;
   if (initialised_) {
     e.sigma = P_.diagonal().cwiseMax(0.0).cwiseSqrt();
     e.time_since_fix_s = ns_to_s(t_ - last_fix_t_);
+  } else {
+    e.sigma.setConstant(kNaN);
+    e.time_since_fix_s = kNaN;
   }
-  return e;
 }
 
 } // namespace asvnav::filter

@@ -36,6 +36,8 @@ public:
   Status process(const ThrusterMeasurement& m) override;
 
   Estimate estimate() const override;
+  /// The same into e (every field written): no temporaries on the per-epoch path.
+  void estimate(Estimate& e) const;
   const Counters& counters() const override { return counters_; }
   bool initialised() const override { return initialised_; }
   std::string_view name() const override { return "ekf"; }
