@@ -125,7 +125,7 @@ template <int n, int kMaxTerms, int ldx = n>
 ASVNAV_ALWAYS_INLINE bool combine_columns(int nt, double* __restrict y, const int* col,
                                           const double* val, const double* X) {
   return detail::combine_columns_n<n, ldx>(nt, y, col, val, X,
-                                      std::make_integer_sequence<int, kMaxTerms + 1>{});
+                                           std::make_integer_sequence<int, kMaxTerms + 1>{});
 }
 
 } // namespace asvnav::core

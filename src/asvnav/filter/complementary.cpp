@@ -137,8 +137,8 @@ void ComplementaryFilter::estimate(Estimate& e) const {
   e.x.setZero();
   e.sigma.setConstant(kNaN);
   e.time_since_fix_s = kNaN;
-  e.nis_imu = e.nis_inclinometer = e.nis_gnss_position = e.nis_gnss_heading =
-      e.nis_gnss_velocity = kNaN;
+  e.nis_imu = e.nis_inclinometer = e.nis_gnss_position = e.nis_gnss_heading = e.nis_gnss_velocity =
+      kNaN;
   e.t_ns = t_;
   e.mode = !initialised()                               ? Mode::kUninitialised
            : (have_fix_ && ns_to_s(t_ - t_fix_) <= 1.0) ? Mode::kAided

@@ -187,8 +187,8 @@ template <int M> void sparse_rows(const MeasJacobian<M>& H, SparseH<M>& h) {
 }
 
 // U = P H^T (n x M, column-major, leading dimension kLd) by contiguous column operations (P
-// symmetric):
-// U.col(r) = sum_c H(r,c) P.col(c), with a fixed trip count for up to 16 terms.
+// symmetric): U.col(r) = sum_c H(r,c) P.col(c), with a fixed trip count for rows of up to 16
+// terms (all of the current models' rows; longer ones take the loop below).
 template <int M>
 ASVNAV_SIMD_CLONES void P_times_Ht(const double* __restrict P, const SparseH<M>& h,
                                    double* __restrict U) {

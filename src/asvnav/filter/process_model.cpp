@@ -187,21 +187,22 @@ SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
 }
 
 // Y = X F^T by contiguous column operations on X: column i of Y is sum_c F(i,c) X.col(c)
-// (leading dimensions ldx and ldy).
+// (leading dimensions ldx and ldy). A row has at most kMaxRowTerms terms (SparseRows' size),
+// so combine_columns always finds its count.
 template <int ldx, int ldy>
 ASVNAV_ALWAYS_INLINE void times_Ft(const SparseRows& F, const double* X, double* __restrict Y) {
   constexpr int n = kStateDim;
   for (int i = 0; i < n; ++i)
-    core::combine_columns<n, kMaxRowTerms, ldx>(F.n[i], Y + static_cast<std::ptrdiff_t>(i) * ldy,
-                                                F.col[i].data(), F.val[i].data(), X);
+    (void)core::combine_columns<n, kMaxRowTerms, ldx>(
+        F.n[i], Y + static_cast<std::ptrdiff_t>(i) * ldy, F.col[i].data(), F.val[i].data(), X);
 }
 
 // P_out = F P F^T for symmetric P (P_out may be P): B = P F^T and A = B^T = F P by column
 // operations and a tile transpose, then A F^T, its lower triangle mirrored (exact symmetry).
 // The second product is computed whole: full columns have a fixed trip count, and that is
-// faster than the lower triangle's shrinking ones. B and A have columns of 40 (a multiple of
-// 8): aligned to the cache lines, so the second product's loads are never split across two
-// (docs/filter.md, Performance).
+// faster than the lower triangle's shrinking ones. Both products work on arrays with columns of
+// 40 (a multiple of 8, aligned to 64 bytes), P copied into A first, so that no load straddles
+// two cache lines (docs/filter.md, Performance).
 ASVNAV_SIMD_CLONES void F_P_Ft(const SparseRows& F, const double* P, double* P_out) {
   constexpr int n = kStateDim;
   constexpr int ld = (n + 7) / 8 * 8;
