@@ -30,9 +30,8 @@ namespace asvnav::core {
 using V4d = double __attribute__((vector_size(32)));
 
 /// out(j..j+3, i..i+3) = in(i..i+3, j..j+3)^T for the 4 x 4 tiles at in and out (leading
-/// dimensions n and ldo), in registers with two shuffle stages.
-template <int n, int ldo = n>
-ASVNAV_ALWAYS_INLINE void transpose_tile(const double* in, double* out) {
+/// dimension n), in registers with two shuffle stages.
+template <int n> ASVNAV_ALWAYS_INLINE void transpose_tile(const double* in, double* out) {
   V4d c0, c1, c2, c3;
   std::memcpy(&c0, in, sizeof(V4d));
   std::memcpy(&c1, in + n, sizeof(V4d));
@@ -47,15 +46,15 @@ ASVNAV_ALWAYS_INLINE void transpose_tile(const double* in, double* out) {
   const V4d r2 = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
   const V4d r3 = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
   std::memcpy(out, &r0, sizeof(V4d));
-  std::memcpy(out + ldo, &r1, sizeof(V4d));
-  std::memcpy(out + 2 * ldo, &r2, sizeof(V4d));
-  std::memcpy(out + 3 * ldo, &r3, sizeof(V4d));
+  std::memcpy(out + n, &r1, sizeof(V4d));
+  std::memcpy(out + 2 * n, &r2, sizeof(V4d));
+  std::memcpy(out + 3 * n, &r3, sizeof(V4d));
 }
 #else
-template <int n, int ldo = n> inline void transpose_tile(const double* in, double* out) {
+template <int n> inline void transpose_tile(const double* in, double* out) {
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i)
-      out[j + i * ldo] = in[i + j * n];
+      out[j + i * n] = in[i + j * n];
 }
 #endif
 

@@ -133,12 +133,7 @@ Estimate ComplementaryFilter::estimate() const {
 }
 
 void ComplementaryFilter::estimate(Estimate& e) const {
-  // The fields of a default Estimate, then what this filter knows.
-  e.x.setZero();
-  e.sigma.setConstant(kNaN);
-  e.time_since_fix_s = kNaN;
-  e.nis_imu = e.nis_inclinometer = e.nis_gnss_position = e.nis_gnss_heading = e.nis_gnss_velocity =
-      kNaN;
+  e = Estimate{}; // the fields this filter does not know keep their defaults
   e.t_ns = t_;
   e.mode = !initialised()                               ? Mode::kUninitialised
            : (have_fix_ && ns_to_s(t_ - t_fix_) <= 1.0) ? Mode::kAided
