@@ -1,8 +1,7 @@
 #include "asvnav/io/csv_writer.h"
 
-#include <charconv>
-
 #include "asvnav/core/error.h"
+#include "asvnav/io/format_g9.h"
 
 namespace asvnav::io {
 
@@ -34,14 +33,18 @@ void CsvWriter::row(const double* values, std::size_t n) {
   if (n != ncols_)
     throw Error("CSV '" + path_ + "': row has " + std::to_string(n) + " values, header has " +
                 std::to_string(ncols_));
-  char tmp[32];
+  // Each number takes at most 16 characters and its comma or newline one more.
+  const std::size_t at = buf_.size();
+  buf_.resize(at + 17 * n + 1);
+  char* p = buf_.data() + at;
+  char* const end = buf_.data() + buf_.size();
   for (std::size_t i = 0; i < n; ++i) {
-    if (i)
-      buf_ += ',';
-    auto r = std::to_chars(tmp, tmp + sizeof tmp, values[i], std::chars_format::general, 9);
-    buf_.append(tmp, r.ptr);
+    p = to_chars_g9(p, end, values[i]).ptr;
+    *p++ = i + 1 < n ? ',' : '\n';
   }
-  buf_ += '\n';
+  if (n == 0)
+    *p++ = '\n';
+  buf_.resize(static_cast<std::size_t>(p - buf_.data()));
   if (buf_.size() > (1 << 16) - 512) {
     std::fwrite(buf_.data(), 1, buf_.size(), f_);
     buf_.clear();
