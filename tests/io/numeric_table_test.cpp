@@ -43,6 +43,28 @@ TEST(NumericTable, ReadsHeaderCommentsAndColumns) {
   EXPECT_EQ(w.column("2"), (std::vector<double>{2.0, 4.0}));
 }
 
+// Every separator split() knows gives the same table: commas (its memchr path), semicolons,
+// tabs, a mix of those, and runs of spaces; blanks and '\r' around fields are dropped, and an
+// empty field between separators is an error, not a skipped column.
+TEST(NumericTable, SeparatorsAndBlanks) {
+  const std::vector<std::string> texts = {
+      "t,x,y\n0,1.5,-2\n1,2,3\n",
+      "t;x;y\r\n0;1.5;-2\r\n1;2;3\r\n",
+      "t\tx\ty\n0\t1.5\t-2\n1\t2\t3\n",
+      "t, x;y\n 0 ,1.5 ;-2\r\n1;2\t3\n",
+      "  t   x  y \n0 1.5   -2\r\n  1 2 3\n",
+  };
+  for (const std::string& text : texts) {
+    const io::NumericTable t = io::NumericTable::parse(text, "sep.csv");
+    ASSERT_EQ(t.cols(), 3u) << text;
+    EXPECT_EQ(t.column("t"), (std::vector<double>{0.0, 1.0})) << text;
+    EXPECT_EQ(t.column("x"), (std::vector<double>{1.5, 2.0})) << text;
+    EXPECT_EQ(t.column("y"), (std::vector<double>{-2.0, 3.0})) << text;
+  }
+  for (const char* bad : {"t,x,y\n0, ,2\n", "t;x;y\n0;;2\n", "t,x,y\n0,1,2,\n"})
+    EXPECT_NE(file_error([&] { (void)io::NumericTable::parse(bad, "sep.csv"); }), "") << bad;
+}
+
 TEST(NumericTable, BadInputIsAFileErrorNamingTheLine) {
   const auto parse = [](const std::string& text) {
     return file_error([&] { (void)io::NumericTable::parse(text, "bad.csv"); });

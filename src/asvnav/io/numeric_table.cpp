@@ -15,28 +15,44 @@ namespace asvnav::io {
 
 namespace {
 
-// Fields of one line as views into it (no copies: truth files have 10^5 lines).
+// Fields of one line as views into it (no copies: truth files have 10^5 lines). Separators are
+// ',', ';' and tab, or runs of spaces when the line has none of those; spaces and '\r' around a
+// field are dropped. Plain character tests: string_view's find_first_not_of calls memchr for
+// every character it looks at, which made this most of reading a truth file.
 void split(std::string_view line, std::vector<std::string_view>& out) {
   out.clear();
-  const bool any_sep_char = line.find_first_of(",;\t") != std::string_view::npos;
+  const char* const s = line.data();
+  const std::size_t n = line.size();
+  auto is_sep = [](char c) { return c == ',' || c == ';' || c == '\t'; };
+  bool any_sep_char = false;
+  for (std::size_t k = 0; k < n && !any_sep_char; ++k)
+    any_sep_char = is_sep(s[k]);
+  auto blank = [](char c) { return c == ' ' || c == '\r'; };
   std::size_t start = 0;
   auto flush = [&](std::size_t end, bool keep_empty) {
-    std::string_view f = line.substr(start, end - start);
-    const auto b = f.find_first_not_of(" \r");
-    const auto e = f.find_last_not_of(" \r");
-    f = b == std::string_view::npos ? std::string_view{} : f.substr(b, e - b + 1);
-    if (!f.empty() || keep_empty)
-      out.push_back(f);
+    std::size_t b = start, e = end;
+    while (b < e && blank(s[b]))
+      ++b;
+    while (e > b && blank(s[e - 1]))
+      --e;
+    if (e > b || keep_empty)
+      out.emplace_back(s + b, e - b);
     start = end + 1;
   };
-  for (std::size_t k = 0; k < line.size(); ++k) {
-    const char ch = line[k];
-    if (ch == ',' || ch == ';' || ch == '\t')
-      flush(k, true);
-    else if (ch == ' ' && !any_sep_char)
-      flush(k, false);
+  if (any_sep_char && !std::memchr(s, ';', n) && !std::memchr(s, '\t', n)) {
+    // Commas only (every CSV asvnav writes): memchr finds them faster than a loop.
+    for (const char* c = s; (c = static_cast<const char*>(std::memchr(c, ',', n - (c - s)))); ++c)
+      flush(static_cast<std::size_t>(c - s), true);
+  } else if (any_sep_char) {
+    for (std::size_t k = 0; k < n; ++k)
+      if (is_sep(s[k]))
+        flush(k, true);
+  } else {
+    for (std::size_t k = 0; k < n; ++k)
+      if (s[k] == ' ')
+        flush(k, false);
   }
-  flush(line.size(), any_sep_char);
+  flush(n, any_sep_char);
 }
 
 bool to_number(std::string_view s, double& v) {
