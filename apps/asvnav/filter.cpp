@@ -367,6 +367,7 @@ int run(const Options& o) {
   j["predict_steps"] = c.predict_steps;
   j["imu_gaps"] = c.imu_gaps;
   j["replays"] = c.replays;
+  j["replayed_epochs"] = c.replayed_epochs;
   j["covariance_repairs"] = c.covariance_repairs;
   {
     // The water current at the end (north, east in {n}) and its sigma.

@@ -101,6 +101,9 @@ TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
   // Every fix is replayed in real time (each completes after its time of validity); with a
   // fusion delay none is, and the results still meet the checks above.
   EXPECT_GT(s["replays"].get<double>(), 0.9 * pos["applied"].get<double>());
+  // Each replay re-runs the epochs from its fix's time to the present, at least the receiver's
+  // 20 ms latency (config/sensors/mb-two.yaml) of 5 ms epochs and the fix's own.
+  EXPECT_GE(s["replayed_epochs"].get<double>(), 5.0 * s["replays"].get<double>());
   const std::string cfg = tmp("delay.yaml");
   std::ofstream(cfg) << "pipeline:\n  fusion_delay_s: 0.05\n";
   const std::string delayed = tmp("delayed");
@@ -109,6 +112,7 @@ TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
             0);
   const auto s3 = load(delayed + "/summary.json");
   EXPECT_EQ(s3["replays"], 0);
+  EXPECT_EQ(s3["replayed_epochs"], 0);
   EXPECT_EQ(s3["updates"]["gnss_position"]["applied_late"], 0);
   EXPECT_GE(s3["updates"]["gnss_position"]["applied"].get<double>(),
             pos["applied"].get<double>());

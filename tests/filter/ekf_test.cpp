@@ -499,6 +499,78 @@ TEST(Ekf, LateReplayFromTheCheckpointBeforeTheFixMatchesOnTimeExactly) {
   EXPECT_EQ(late.counters().replays, 0u);
 }
 
+// In real time every fix comes late, at the same interval. The filter keeps the prior of the
+// epoch where it expects the next fix (the last fix's time plus the last interval), so that
+// fix replays from its own epoch instead of from the checkpoint before it: fixes every 41
+// epochs (most not on a checkpoint), each delivered 7 epochs late, replay 8 epochs each once
+// two fixes have set the interval. The result is the on-time run's, exactly.
+TEST(Ekf, LateFixAtTheExpectedEpochReplaysFromThatEpoch) {
+  const EkfOptions o = test::matched_options();
+  test::SimConfig c;
+  c.duration_s = 3.0;
+  c.seed = 14;
+  c.gnss_period_s = 0.205; // fixes at epochs 41, 82, 123, ...
+  const auto sim = test::simulate(o, c);
+  constexpr std::size_t kDelay = 7;
+  Ekf on_time = start_filter(o, sim[0], 14), late = start_filter(o, sim[0], 14);
+  std::size_t n_fix = 0;
+  std::uint64_t expected_replayed = 0;
+  for (std::size_t k = 1; k < sim.size(); ++k) {
+    test::feed(on_time, sim[k]);
+    late.process(sim[k].imu);
+    late.process(sim[k].incl);
+    if (k > kDelay && sim[k - kDelay].has_gnss) {
+      const std::size_t kf = k - kDelay;
+      ++n_fix;
+      // Until two fixes have set the interval, from the checkpoint kf % 4 epochs earlier.
+      expected_replayed += kDelay + 1 + (n_fix <= 2 ? kf % 4 : 0);
+      EXPECT_EQ(late.process(sim[kf].gnss), Status::kAppliedLate) << kf;
+    }
+    late.process(sim[k].thruster);
+  }
+  ASSERT_EQ(n_fix, 14u);
+  EXPECT_EQ(late.counters().replays, 14u);
+  EXPECT_EQ(late.counters().replayed_epochs, expected_replayed);
+  EXPECT_EQ(expected_replayed, 14u * (kDelay + 1) + 41 % 4 + 82 % 4);
+  EXPECT_LT((on_time.x() - late.x()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+// The kept priors of expected-fix epochs are few and reused in turn: a late inclinometer sample
+// at such an epoch after its slot went to a newer one replays from the checkpoint instead. Fixes
+// at 20 Hz (every 10 epochs, on time) set expected epochs 30, 50, 70, 90, 110, ...; the samples
+// from epoch 30 on are held back and delivered at epoch 130, when slot 30's prior has been
+// replaced by epoch 110's: the first replay starts 2 epochs before 30.
+TEST(Ekf, LateSampleAtAnExpectedFixEpochWhosePriorWasReplacedReplaysFromItsCheckpoint) {
+  const EkfOptions o = test::matched_options();
+  test::SimConfig c;
+  c.duration_s = 1.0;
+  c.seed = 15;
+  c.gnss_period_s = 0.05;
+  const auto sim = test::simulate(o, c);
+  constexpr std::size_t kLate = 30, kAt = 130;
+  ASSERT_TRUE(sim[kLate].has_gnss);
+  Ekf on_time = start_filter(o, sim[0], 15), late = start_filter(o, sim[0], 15);
+  for (std::size_t k = 1; k < sim.size(); ++k) {
+    test::feed(on_time, sim[k]);
+    late.process(sim[k].imu);
+    if (k < kLate || k > kAt)
+      late.process(sim[k].incl);
+    if (k == kAt) {
+      EXPECT_EQ(late.process(sim[kLate].incl), Status::kAppliedLate);
+      EXPECT_EQ(late.counters().replayed_epochs, kAt - kLate + 1 + kLate % 4);
+      for (std::size_t j = kLate + 1; j <= kAt; ++j)
+        EXPECT_NE(late.process(sim[j].incl), Status::kRejectedTooLate) << j;
+    }
+    if (sim[k].has_gnss)
+      late.process(sim[k].gnss);
+    late.process(sim[k].thruster);
+  }
+  EXPECT_EQ(late.counters().replays, kAt - kLate);
+  EXPECT_LT((on_time.x() - late.x()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
+}
+
 TEST(Ekf, RejectsMeasurementOlderThanBuffer) {
   EkfOptions o = test::matched_options();
   o.buffer_s = 0.5;

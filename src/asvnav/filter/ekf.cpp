@@ -149,6 +149,7 @@ Ekf::Epoch& Ekf::push_epoch() {
     idx = (head_ + size_ - 1) % cap;
   }
   ring_[idx].seq = seq_++;
+  ring_[idx].fix_slot = -1;
   return ring_[idx];
 }
 
@@ -520,6 +521,13 @@ Status Ekf::process(const ImuMeasurement& m) {
   adapt_wave_noise(static_cast<double>(nsteps) * opt_.Ts_s);
   Epoch& e = push_epoch();
   e.wave_moment = wave_moment_;
+  if (expected_fix_t_ >= 0 && e.seq % kCheckpointEvery != 0 &&
+      m.t_ns - Ts_ns / 2 <= expected_fix_t_ && expected_fix_t_ < m.t_ns + Ts_ns / 2) {
+    // The epoch find_epoch() will give the next fix (at regular epochs): keep its prior.
+    e.fix_slot = static_cast<int>(next_fix_slot_);
+    P_fix_seq_[next_fix_slot_] = e.seq;
+    next_fix_slot_ = (next_fix_slot_ + 1) % kFixSlots;
+  }
   for (long long k = 0; k + 1 < nsteps; ++k)
     predict_step(u_);
   StateCov& prior = prior_of(e);
@@ -620,6 +628,8 @@ Status Ekf::process(const GnssMeasurement& m) {
     count_all(&ChannelCounters::rejected_time);
     return Status::kRejectedTime;
   }
+  if (have_gnss_t_) // the next fix, if they keep their interval
+    expected_fix_t_ = m.t_ns + (m.t_ns - last_gnss_t_);
   last_gnss_t_ = m.t_ns;
   have_gnss_t_ = true;
   // Validate each part once, here; invalid parts are dropped and counted.
@@ -685,9 +695,12 @@ void Ekf::replay_from(int i) {
   // re-applied silently (no counters) on the way back to the present.
   ++counters_.replays;
   const bool late_is_incl = late_kind_incl_;
-  // From the checkpoint at or before epoch i (the ring keeps it: accept_ + kCheckpointEvery - 1
+  // From epoch i itself when its prior is kept (a checkpoint, or the epoch the fix was expected
+  // at), else from the checkpoint before it (the ring keeps it: accept_ + kCheckpointEvery - 1
   // epochs), re-applying the epochs up to i silently as well.
-  const int c = i - static_cast<int>(epoch(i).seq % kCheckpointEvery);
+  const int c =
+      holds_fix_prior(epoch(i)) ? i : i - static_cast<int>(epoch(i).seq % kCheckpointEvery);
+  counters_.replayed_epochs += size_ - static_cast<std::size_t>(c);
   x_ = epoch(c).x_prior;
   wave_moment_ = epoch(c).wave_moment;
   const Estimate nis_keep = nis_;

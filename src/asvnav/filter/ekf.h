@@ -71,11 +71,13 @@ private:
     bool counted = false;
   };
   // One filter epoch in the buffer: the prior state at that epoch and everything applied
-  // there. The prior covariance is kept for every kCheckpointEvery-th epoch only (P_slots_);
-  // a replay starts from the newest such epoch at or before the late measurement's.
+  // there. The prior covariance is kept for every kCheckpointEvery-th epoch (P_slots_) and for
+  // the epoch a GNSS fix is expected at (P_fix_); a replay starts from the late measurement's
+  // epoch when its prior is kept, else from the newest checkpoint before it.
   struct Epoch {
     TimeNs t = 0;
     std::uint64_t seq = 0; // epochs since initialisation
+    int fix_slot = -1;     // its slot in P_fix_ (valid while P_fix_seq_ there is seq)
     StateVector x_prior;
     vessel::ThrusterInput u; // input of the prediction that led to this epoch
     int nsteps = 0;
@@ -117,8 +119,12 @@ private:
   // Where the prior covariance of e goes: its checkpoint slot, or the scratch matrix that only
   // carries it to the epoch's IMU update.
   StateCov& prior_of(const Epoch& e) {
-    return e.seq % kCheckpointEvery == 0 ? P_slots_[(e.seq / kCheckpointEvery) % P_slots_.size()]
-                                         : P_scratch_;
+    if (e.seq % kCheckpointEvery == 0)
+      return P_slots_[(e.seq / kCheckpointEvery) % P_slots_.size()];
+    return holds_fix_prior(e) ? P_fix_[static_cast<std::size_t>(e.fix_slot)] : P_scratch_;
+  }
+  bool holds_fix_prior(const Epoch& e) const {
+    return e.fix_slot >= 0 && P_fix_seq_[static_cast<std::size_t>(e.fix_slot)] == e.seq;
   }
   void replay_from(int i);
   bool try_initialise(const GnssMeasurement& m);
@@ -161,6 +167,15 @@ private:
   std::uint64_t seq_ = 0; // seq of the next epoch
   std::vector<StateCov> P_slots_;
   StateCov P_scratch_;
+  // Priors of the epochs where a GNSS fix is expected (the last fix's time plus the interval
+  // between the last two): a fix that comes late, as fixes do in real time, replays from its
+  // own epoch and not from the checkpoint up to 3 epochs before it. The slots are reused in
+  // turn; an epoch whose slot was taken falls back to its checkpoint.
+  static constexpr std::size_t kFixSlots = 4;
+  std::array<StateCov, kFixSlots> P_fix_;
+  std::array<std::uint64_t, kFixSlots> P_fix_seq_{};
+  std::size_t next_fix_slot_ = 0;
+  TimeNs expected_fix_t_ = -1; // -1: not known (fewer than two fixes seen)
   // Measurements ahead of the filter time.
   std::vector<InclinometerMeasurement> pending_incl_;
   std::vector<GnssMeasurement> pending_gnss_;

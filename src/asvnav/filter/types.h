@@ -98,6 +98,7 @@ struct Counters {
   std::uint64_t predict_steps = 0;      ///< model steps of Ts
   std::uint64_t imu_gaps = 0;           ///< IMU intervals longer than 1.5 Ts
   std::uint64_t replays = 0;            ///< buffer replays for late measurements
+  std::uint64_t replayed_epochs = 0;    ///< epochs those replays re-ran (from their start)
   std::uint64_t covariance_repairs = 0; ///< updates undone because P lost definiteness
 };
 
