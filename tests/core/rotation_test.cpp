@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "asvnav/core/error.h"
 #include "asvnav/core/random.h"
@@ -118,4 +119,25 @@ TEST(Rotation, WrapAngle) {
   EXPECT_NEAR(wrap_angle(deg2rad(190)), deg2rad(-170), 1e-12);
   EXPECT_NEAR(wrap_angle(deg2rad(-190)), deg2rad(170), 1e-12);
   EXPECT_DOUBLE_EQ(wrap_angle(0.5), 0.5);
+}
+
+// wrap_angle's shortcut for angles already in (-pi, pi] gives exactly what the full wrap gives,
+// bit for bit, at random angles, at both ends of the interval and next to them, and for the
+// values outside it (NaN stays NaN).
+TEST(Rotation, WrapAngleShortcutIsTheFullWrapBitForBit) {
+  auto same = [](double a) {
+    const double f = wrap_angle(a), g = wrap_angle_outside(a);
+    return std::isnan(a) ? std::isnan(f) && std::isnan(g)
+                         : std::memcmp(&f, &g, sizeof f) == 0 && f > -kPi && f <= kPi;
+  };
+  RandomStream rng(5);
+  for (int i = 0; i < 20000; ++i) {
+    const double a = 4.0 * kPi * rng.normal();
+    EXPECT_TRUE(same(a)) << a;
+  }
+  for (double e : {kPi, -kPi, 0.0, -0.0, 2.0 * kPi, -2.0 * kPi, 1e-300, 1e300})
+    for (double a : {e, std::nextafter(e, 10.0), std::nextafter(e, -10.0)})
+      EXPECT_TRUE(same(a)) << a;
+  EXPECT_TRUE(same(std::nan("")));
+  EXPECT_TRUE(std::isnan(wrap_angle(INFINITY)));
 }

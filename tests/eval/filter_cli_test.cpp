@@ -114,8 +114,7 @@ TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
   EXPECT_EQ(s3["replays"], 0);
   EXPECT_EQ(s3["replayed_epochs"], 0);
   EXPECT_EQ(s3["updates"]["gnss_position"]["applied_late"], 0);
-  EXPECT_GE(s3["updates"]["gnss_position"]["applied"].get<double>(),
-            pos["applied"].get<double>());
+  EXPECT_GE(s3["updates"]["gnss_position"]["applied"].get<double>(), pos["applied"].get<double>());
   EXPECT_LT(s3["roll_error_p95_deg"].get<double>(),
             s3["complementary_roll_error_p95_deg"].get<double>());
   EXPECT_LT(s3["pitch_error_p95_deg"].get<double>(),

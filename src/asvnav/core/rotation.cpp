@@ -76,7 +76,7 @@ Matrix3d skew(const Vector3d& a) {
   return S;
 }
 
-double wrap_angle(double a) {
+double wrap_angle_outside(double a) {
   double w = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
   if (w <= -kPi) w += 2.0 * kPi;
   return w;

@@ -1,6 +1,7 @@
 #pragma once
 // Rotations of thesis ch. 2: ZYX Euler angles, R_nb, T_nb and the 6-DOF J.
 #include "asvnav/core/types.h"
+#include "asvnav/core/units.h"
 
 namespace asvnav::core {
 
@@ -34,7 +35,10 @@ Vector3d euler_from_R(const Matrix3d& R);
 /// Skew-symmetric matrix S(a) with S(a) b = a x b.
 Matrix3d skew(const Vector3d& a);
 
-/// Wraps an angle [rad] into (-pi, pi].
-double wrap_angle(double a);
+/// Wraps an angle [rad] into (-pi, pi] (std::remainder by 2 pi, then -pi to pi).
+double wrap_angle_outside(double a);
+/// Wraps an angle [rad] into (-pi, pi]. Angles already there, nearly all, return as they are,
+/// which is what wrap_angle_outside gives them, without its call to std::remainder.
+inline double wrap_angle(double a) { return a > -kPi && a <= kPi ? a : wrap_angle_outside(a); }
 
 }  // namespace asvnav::core
