@@ -227,22 +227,18 @@ std::size_t RecordingReader::chunks(std::size_t device) const {
   return in_.at(device).n;
 }
 
-const std::pair<std::uint64_t, TimeNs>& RecordingReader::record(std::size_t dev, std::size_t i) {
+void RecordingReader::load_records(std::size_t dev, std::size_t i) {
   In& in = in_[dev];
-  const std::size_t need = std::min(i + 2, in.n); // records i and i + 1
-  if (i < in.buf_first || need > in.buf_first + in.buf.size()) {
-    const std::size_t m = std::min(kIndexBlock, in.n - i);
-    std::vector<unsigned char> raw(m * 16);
-    const std::string ipath = dir_ + "/" + manifest_.devices[dev].file + ".idx";
-    if (std::fseek(in.idx.get(), static_cast<long>(8 + 16 * i), SEEK_SET) != 0 ||
-        std::fread(raw.data(), 16, m, in.idx.get()) != m)
-      throw FileError("recording: cannot read " + ipath);
-    in.buf.resize(m);
-    for (std::size_t k = 0; k < m; ++k)
-      in.buf[k] = {get_u64(&raw[16 * k]), static_cast<TimeNs>(get_u64(&raw[16 * k + 8]))};
-    in.buf_first = i;
-  }
-  return in.buf[i - in.buf_first];
+  const std::size_t m = std::min(kIndexBlock, in.n - i);
+  std::vector<unsigned char> raw(m * 16);
+  const std::string ipath = dir_ + "/" + manifest_.devices[dev].file + ".idx";
+  if (std::fseek(in.idx.get(), static_cast<long>(8 + 16 * i), SEEK_SET) != 0 ||
+      std::fread(raw.data(), 16, m, in.idx.get()) != m)
+    throw FileError("recording: cannot read " + ipath);
+  in.buf.resize(m);
+  for (std::size_t k = 0; k < m; ++k)
+    in.buf[k] = {get_u64(&raw[16 * k]), static_cast<TimeNs>(get_u64(&raw[16 * k + 8]))};
+  in.buf_first = i;
 }
 
 void RecordingReader::rewind() {

@@ -135,7 +135,15 @@ private:
     std::uint64_t file_pos = std::uint64_t(-1);
   };
   /// Record i < n of the device's index; record i + 1 is then in the buffer too (if i + 1 < n).
-  const std::pair<std::uint64_t, TimeNs>& record(std::size_t dev, std::size_t i);
+  /// Called a few times per chunk: the check is inline, the reading of a block is not.
+  const std::pair<std::uint64_t, TimeNs>& record(std::size_t dev, std::size_t i) {
+    const In& in = in_[dev];
+    const std::size_t need = i + 2 < in.n ? i + 2 : in.n; // records i and i + 1
+    if (i < in.buf_first || need > in.buf_first + in.buf.size())
+      load_records(dev, i);
+    return in.buf[i - in.buf_first];
+  }
+  void load_records(std::size_t dev, std::size_t i);
   bool read_chunk(std::size_t device, RecordingChunk& out);
 
   std::string dir_;
