@@ -260,7 +260,9 @@ bool RecordingReader::read_chunk(std::size_t dev, RecordingChunk& out) {
     in.file_pos = std::uint64_t(-1);
     throw FileError("recording: cannot read " + dir_ + "/" + manifest_.devices[dev].file);
   }
-  if (std::fread(out.bytes.data(), 1, out.bytes.size(), in.data.get()) != out.bytes.size()) {
+  // The stream is this reader's alone (one thread): glibc's fread_unlocked spares the lock that
+  // fread takes for every chunk of a few tens of bytes.
+  if (fread_unlocked(out.bytes.data(), 1, out.bytes.size(), in.data.get()) != out.bytes.size()) {
     in.file_pos = std::uint64_t(-1);
     throw FileError("recording: cannot read " + dir_ + "/" + manifest_.devices[dev].file);
   }
