@@ -15,6 +15,12 @@ foreach(src ${fuzz_srcs})
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_${name} PRIVATE asvnav_protocol)
+  if(name STREQUAL "numeric_table")
+    # The reader's two sources only, instrumented with the harness (the io library as a whole
+    # would bring the filter, vessel and sensor libraries into the fuzz build).
+    target_sources(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/asvnav/io/numeric_table.cpp
+                                        ${PROJECT_SOURCE_DIR}/src/asvnav/io/output.cpp)
+  endif()
   set_target_properties(fuzz_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
   add_dependencies(fuzz_all fuzz_${name})
 endforeach()

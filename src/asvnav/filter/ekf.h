@@ -116,8 +116,8 @@ private:
   int find_epoch(TimeNs t) const;
   Epoch& epoch(int i) { return ring_[(head_ + i) % ring_.size()]; }
   Epoch& push_epoch();
-  // Where the prior covariance of e goes: its checkpoint slot, or the scratch matrix that only
-  // carries it to the epoch's IMU update.
+  // Where the prior covariance of e goes: its checkpoint slot, its expected-fix slot while it
+  // still holds it, or the scratch matrix that only carries it to the epoch's IMU update.
   StateCov& prior_of(const Epoch& e) {
     if (e.seq % kCheckpointEvery == 0)
       return P_slots_[(e.seq / kCheckpointEvery) % P_slots_.size()];
@@ -146,7 +146,6 @@ private:
   Mode mode_ = Mode::kUninitialised;
   double wave_moment_ = 0.0; // running mean of e^2 + P_ee, roll and pitch model error
   TimeNs last_fix_t_ = 0;
-  TimeNs last_incl_t_ = 0;
   TimeNs last_gnss_t_ = 0;
   TimeNs last_thruster_t_ = 0;
   bool have_incl_ = false, have_imu_ = false, have_gnss_t_ = false, have_thruster_t_ = false;
