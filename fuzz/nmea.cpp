@@ -5,15 +5,10 @@
 #include <vector>
 
 #include "asvnav/protocol/nmea.h"
+#include "fuzz_check.h"
 
 using namespace asvnav::protocol;
-
-namespace {
-void check(bool ok) {
-  if (!ok)
-    std::abort();
-}
-} // namespace
+using asvnav::fuzz::check;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1)

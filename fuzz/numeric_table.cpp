@@ -3,21 +3,15 @@
 // per row, all finite, a row's line number increases, and a column subset parses to the same
 // values as the full table.
 #include <cmath>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "asvnav/core/error.h"
 #include "asvnav/io/numeric_table.h"
+#include "fuzz_check.h"
 
+using asvnav::fuzz::check;
 using asvnav::io::NumericTable;
-
-namespace {
-void check(bool ok) {
-  if (!ok)
-    std::abort();
-}
-} // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -6,15 +6,12 @@
 #include <vector>
 
 #include "asvnav/protocol/stim300_framer.h"
+#include "fuzz_check.h"
 
 using namespace asvnav::protocol;
+using asvnav::fuzz::check;
 
 namespace {
-
-void check(bool ok) {
-  if (!ok)
-    std::abort();
-}
 
 bool contains(const std::uint8_t* hay, std::size_t n, const std::vector<std::uint8_t>& needle) {
   if (needle.size() > n)
