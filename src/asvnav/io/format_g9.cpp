@@ -39,9 +39,10 @@ std::to_chars_result to_chars_g9(char* first, char* last, double v) {
     s = scale(a, 8 - e);
   }
   // s carries a relative error of at most 2^-53 (below 1.2e-7 in absolute terms): away from a
-  // rounding tie, rounding s gives the digits of the exact value. Near one, the library decides.
+  // rounding tie, rounding s gives the digits of the exact value. Near one, the library decides,
+  // and also for an s just below 10^8 that rounds to fewer than nine digits.
   const auto fl = static_cast<double>(static_cast<std::int64_t>(s)); // floor: s > 0
-  if (std::fabs(s - fl - 0.5) < 1e-6 || fl < 1e8 - 1)
+  if (std::fabs(s - fl - 0.5) < 1e-6)
     return std::to_chars(first, last, v, std::chars_format::general, 9);
   auto m = static_cast<std::uint32_t>(s - fl > 0.5 ? fl + 1 : fl);
   if (m >= 1000000000u) { // rounded up to the next power of ten
