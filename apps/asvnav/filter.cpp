@@ -203,7 +203,9 @@ int run(const Options& o) {
   const double t0 = ns_to_s(rec.manifest().start_host_ns);
   // 32 blocks (8192 epochs, 41 s of data): the estimators run on while the truth is read (25-30
   // ms for 120 s of truth; 8 blocks held them up for part of that).
-  core::BoundedQueue<RowBlock> queue(32);
+  // The output thread, faster than the estimators, waits for 8 blocks before it resumes: one
+  // wake-up (a system call and an interrupt on the estimators' side) per 8 blocks, not per block.
+  core::BoundedQueue<RowBlock> queue(32, 8);
   // Blocks the output thread is done with, back to the estimators for reuse (fresh pages for
   // every block cost the estimator thread page faults). At most the 32 queued and the two in
   // hand are in circulation, so this queue does not fill (it would drop a block if it did).

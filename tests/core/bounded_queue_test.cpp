@@ -1,5 +1,5 @@
-// core::BoundedQueue: order, the bound, resuming at half, close() draining, abort() releasing a
-// waiting producer.
+// core::BoundedQueue: order, the bound, resuming at half, a consumer resuming at its wake-up
+// size, close() draining, abort() releasing a waiting producer.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -79,6 +79,62 @@ TEST(BoundedQueue, AWaitingProducerResumesAtHalf) {
   while (q.try_pop(v))
     rest.push_back(v);
   EXPECT_EQ(rest, (std::vector<int>{2, 3, 4}));
+}
+
+// A consumer that found the queue empty sleeps until wake_at blocks are queued (one wake-up per
+// wake_at blocks), or until close(); one that finds blocks queued takes them at once.
+TEST(BoundedQueue, AWaitingConsumerResumesAtItsWakeUpSize) {
+  BoundedQueue<int> q(8, 3);
+  std::atomic<int> got{-1};
+  std::thread consumer([&] {
+    int v = -1;
+    EXPECT_TRUE(q.pop(v));
+    got = v;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(20)); // the consumer is waiting
+  ASSERT_TRUE(q.push(10));
+  ASSERT_TRUE(q.push(11));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(got.load(), -1); // 2 queued: not yet
+  ASSERT_TRUE(q.push(12));   // 3: it resumes, with the oldest
+  consumer.join();
+  EXPECT_EQ(got.load(), 10);
+  int v = -1;
+  EXPECT_TRUE(q.pop(v)); // blocks queued: no wait
+  EXPECT_EQ(v, 11);
+  EXPECT_TRUE(q.pop(v));
+  EXPECT_EQ(v, 12);
+  // close() releases a consumer waiting with fewer than wake_at queued, and it drains them.
+  std::vector<int> rest;
+  std::atomic<int> n_rest{0};
+  std::thread drain([&] {
+    int w = -1;
+    while (q.pop(w)) {
+      rest.push_back(w);
+      ++n_rest;
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(q.push(13));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(n_rest.load(), 0); // 1 queued: still waiting
+  q.close();
+  drain.join();
+  EXPECT_EQ(rest, (std::vector<int>{13}));
+  // A wake-up size above the capacity is the capacity (else a waiting consumer would never
+  // resume before close()).
+  BoundedQueue<int> small(2, 5);
+  std::atomic<bool> popped{false};
+  std::thread c2([&] {
+    int w = -1;
+    EXPECT_TRUE(small.pop(w));
+    popped = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(small.push(1));
+  ASSERT_TRUE(small.push(2));
+  c2.join();
+  EXPECT_TRUE(popped.load());
 }
 
 TEST(BoundedQueue, AbortReleasesAWaitingProducerAndDropsTheRest) {

@@ -343,10 +343,12 @@ TEST(Ekf, UpdateEqualsTheTextbookFormula) {
   const StateVector d = f.initial_covariance().diagonal().cwiseSqrt();
   const StateCov C = A * A.transpose() / kStateDim + StateCov::Identity();
   const StateCov P0 = d.asDiagonal() * C * d.asDiagonal();
-  // The filter's state after one update from (x0, P0) against the textbook update with the
-  // innovation y, Jacobian H and noise R.
-  auto expect_textbook = [&](const auto& y, const auto& H, const auto& R) {
+  // The filter's state after one update from (x0, P0), and the NIS it reported, against the
+  // textbook update with the innovation y, Jacobian H and noise R.
+  auto expect_textbook = [&](const auto& y, const auto& H, const auto& R, double nis) {
     const auto S_ = (H * P0 * H.transpose() + R).eval();
+    const double nis_ref = y.dot(S_.inverse() * y);
+    EXPECT_LT(std::abs(nis - nis_ref), 1e-11 * nis_ref) << nis << " " << nis_ref;
     const auto K = (P0 * H.transpose() * S_.inverse()).eval();
     const StateVector xr = x0 + K * y;
     StateCov Pr = (StateCov::Identity() - K * H) * P0;
@@ -370,7 +372,8 @@ TEST(Ekf, UpdateEqualsTheTextbookFormula) {
     ASSERT_EQ(f.process(m), Status::kApplied);
     const double s2 = o.inclinometer_noise_rad * o.inclinometer_noise_rad;
     expect_textbook(Vector2d(0.002, -0.001), H,
-                    Eigen::Matrix2d(Vector2d::Constant(s2).asDiagonal()));
+                    Eigen::Matrix2d(Vector2d::Constant(s2).asDiagonal()),
+                    f.estimate().nis_inclinometer);
   }
   {
     f.initialise(t0, x0, P0);
@@ -386,7 +389,7 @@ TEST(Ekf, UpdateEqualsTheTextbookFormula) {
     m.sigma_down_m = 0.08;
     ASSERT_EQ(f.process(m), Status::kApplied);
     const Eigen::Matrix3d R = Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.08 * 0.08).asDiagonal();
-    expect_textbook(dy, H, R);
+    expect_textbook(dy, H, R, f.estimate().nis_gnss_position);
   }
 }
 

@@ -3,7 +3,9 @@
 // while `cap` blocks are queued, so memory stays bounded when the consumer falls behind. A
 // producer that found the queue full resumes once the consumer has taken it down to half: one
 // wake-up per half queue instead of one per block (a wake-up is a system call and an
-// inter-processor interrupt, several microseconds on a virtual machine).
+// inter-processor interrupt, several microseconds on a virtual machine). Likewise a consumer
+// that found it empty resumes once `wake_at` blocks are queued (1 unless given), or at close()
+// or abort(): for a consumer faster than its producer, one wake-up per `wake_at` blocks.
 // close() ends the stream from the producer's side (pop() drains what is queued, then returns
 // false); abort() ends it from the consumer's side (push() then drops the block and returns
 // false, so the producer can stop).
@@ -17,7 +19,9 @@ namespace asvnav::core {
 
 template <class T> class BoundedQueue {
 public:
-  explicit BoundedQueue(std::size_t cap) : cap_(cap < 1 ? 1 : cap), resume_(cap_ / 2) {}
+  explicit BoundedQueue(std::size_t cap, std::size_t wake_at = 1)
+      : cap_(cap < 1 ? 1 : cap), resume_(cap_ / 2),
+        wake_at_(wake_at < 1 ? 1 : (wake_at > cap_ ? cap_ : wake_at)) {}
 
   /// Like push() but never waits: false (the block dropped) when full or aborted.
   bool try_push(T&& b) {
@@ -34,7 +38,8 @@ public:
   /// False once the producer has closed the queue and it is empty, or after abort().
   bool pop(T& b) {
     std::unique_lock l(m_);
-    not_empty_.wait(l, [&] { return !q_.empty() || closed_ || aborted_; });
+    if (q_.empty())
+      not_empty_.wait(l, [&] { return q_.size() >= wake_at_ || closed_ || aborted_; });
     return dequeue(b);
   }
   /// Like pop() but never waits: false when nothing is queued (or after abort()).
@@ -60,7 +65,8 @@ private:
     if (aborted_ || q_.size() >= cap_)
       return false;
     q_.push_back(std::move(b));
-    not_empty_.notify_one();
+    if (q_.size() == wake_at_) // a waiting consumer waits for exactly this size (or the end)
+      not_empty_.notify_one();
     return true;
   }
   bool dequeue(T& b) {
@@ -74,7 +80,8 @@ private:
   }
 
   std::size_t cap_;
-  std::size_t resume_; ///< a producer waiting on a full queue resumes at this size
+  std::size_t resume_;  ///< a producer waiting on a full queue resumes at this size
+  std::size_t wake_at_; ///< a consumer waiting on an empty queue resumes at this size
   std::mutex m_;
   std::condition_variable not_full_, not_empty_;
   std::deque<T> q_;

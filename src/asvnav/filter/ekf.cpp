@@ -1,6 +1,5 @@
 #include "asvnav/filter/ekf.h"
 
-#include <Eigen/Cholesky>
 #include <boost/math/distributions/chi_squared.hpp>
 
 #include <algorithm>
@@ -196,6 +195,8 @@ ASVNAV_SIMD_CLONES void P_times_Ht(const double* __restrict P, const SparseH<M>&
   constexpr int n = kStateDim;
   for (int r = 0; r < M; ++r) {
     double* __restrict u = U + static_cast<std::ptrdiff_t>(r) * kLd;
+    for (int i = n; i < kLd; ++i) // the padding: zero, so that the gain's columns of kLd are
+      u[i] = 0.0;                 // finite there
     const auto rr = static_cast<std::size_t>(r);
     if (core::combine_columns<n, 16>(h.n[rr], u, h.col[rr].data(), h.val[rr].data(), P))
       continue;
@@ -213,11 +214,11 @@ ASVNAV_SIMD_CLONES void P_times_Ht(const double* __restrict P, const SparseH<M>&
 
 // y -= a x and y *= a over the n entries of one column (inlined into the kernels' clones).
 ASVNAV_ALWAYS_INLINE void sub_scaled(double* __restrict y, double a, const double* __restrict x) {
-  for (int i = 0; i < kStateDim; ++i)
+  for (int i = 0; i < kLd; ++i)
     y[i] -= a * x[i];
 }
 ASVNAV_ALWAYS_INLINE void scale(double* y, double a) {
-  for (int i = 0; i < kStateDim; ++i)
+  for (int i = 0; i < kLd; ++i)
     y[i] *= a;
 }
 
@@ -268,6 +269,41 @@ ASVNAV_SIMD_CLONES bool gain(const double* __restrict P, const double* __restric
     ok &= ((p == 0.0) | ((d[i] > 0.0) & (d[i] - d[i] == 0.0))) & (dx[i] - dx[i] == 0.0);
   }
   return ok;
+}
+
+// The Cholesky factor S = L L^T of the symmetric M x M S (its lower triangle is read; S and L
+// column-major, L's upper triangle zero) and the NIS y^T S^-1 y = |L^-1 y|^2. False when S is
+// not positive definite or an entry is not finite. Fixed size, fully unrolled: Eigen's LLT
+// goes through its blocked, run-time-sized code even for a 6 x 6 matrix.
+template <int M>
+ASVNAV_ALWAYS_INLINE bool cholesky_nis(const double* S, const double* y, double* L, double& nis) {
+  for (int i = 0; i < M * M; ++i)
+    L[i] = 0.0;
+  for (int j = 0; j < M; ++j) {
+    double d = S[j * M + j];
+    for (int k = 0; k < j; ++k)
+      d -= L[k * M + j] * L[k * M + j];
+    if (!(d > 0.0) || !std::isfinite(d)) // false for NaN too
+      return false;
+    const double ljj = std::sqrt(d);
+    L[j * M + j] = ljj;
+    for (int i = j + 1; i < M; ++i) {
+      double s = S[j * M + i];
+      for (int k = 0; k < j; ++k)
+        s -= L[k * M + i] * L[k * M + j];
+      L[j * M + i] = s / ljj;
+    }
+  }
+  double z[M];
+  nis = 0.0;
+  for (int i = 0; i < M; ++i) { // L z = y
+    double s = y[i];
+    for (int k = 0; k < i; ++k)
+      s -= L[k * M + i] * z[k];
+    z[i] = s / L[i * M + i];
+    nis += z[i] * z[i];
+  }
+  return std::isfinite(nis);
 }
 
 // Column j of the Joseph update's lower triangle: out(i) = in(i) - K(i,:) a - W(i,:) b for
@@ -323,11 +359,8 @@ Ekf::UpdateResult Ekf::try_update(const StateCov& P, const Eigen::Matrix<double,
       Sm.row(r) +=
           h.val[rr][static_cast<std::size_t>(t)] * U.row(h.col[rr][static_cast<std::size_t>(t)]);
   }
-  Eigen::LLT<Eigen::Matrix<double, M, M>> llt(Sm);
-  if (llt.info() != Eigen::Success)
-    return UpdateResult::kNumerical;
-  nis = y.dot(llt.solve(y));
-  if (!std::isfinite(nis))
+  Eigen::Matrix<double, M, M> L;
+  if (!cholesky_nis<M>(Sm.data(), y.data(), L.data(), nis))
     return UpdateResult::kNumerical;
   if (!force && nis > gate)
     return UpdateResult::kGated;
@@ -336,7 +369,6 @@ Ekf::UpdateResult Ekf::try_update(const StateCov& P, const Eigen::Matrix<double,
   // (docs/filter.md). The result is symmetric, so only the lower triangle is computed:
   // P - K U^T - W K^T with W = U - K S. The new diagonal is checked before P_ is written, so
   // a failed update leaves P_ and x_ as they were.
-  const Eigen::Matrix<double, M, M> L = llt.matrixL();
   alignas(64) MatNM K, W;
   StateVector dx;
   if (!gain<M>(P.data(), U.data(), L.data(), Sm.data(), y.data(), K.data(), W.data(), dx.data())) {
