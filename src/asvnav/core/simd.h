@@ -14,8 +14,10 @@
 // For the inner loops of such a kernel: inlined into each clone, so compiled for its target.
 #if defined(__GNUC__)
 #define ASVNAV_ALWAYS_INLINE inline __attribute__((always_inline))
+#define ASVNAV_ALWAYS_INLINE_LAMBDA __attribute__((always_inline))
 #else
 #define ASVNAV_ALWAYS_INLINE inline
+#define ASVNAV_ALWAYS_INLINE_LAMBDA
 #endif
 
 #include <cstring>

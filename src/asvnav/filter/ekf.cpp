@@ -330,15 +330,62 @@ ASVNAV_ALWAYS_INLINE void joseph_column(double* out, const double* in, const dou
 }
 
 // P_out = P - K U^T - W K^T (n x n column-major; K, U, W n x M, leading dimension kLd; P_out
-// may be P): the lower triangle column by column (each column reads only the lower part of its
-// own column of P), then mirrored into the upper triangle.
+// may be P): the lower triangle column by column (each column reads only its own column of P),
+// then mirrored into the upper triangle.
+//
+// With GCC's vector extensions the columns go in blocks of 8 rows that start at a multiple of 8
+// (K's and W's blocks aligned, no loop tails): the rows above the diagonal in the first block
+// come out too, and are overwritten by the mirror. The last block of a column (rows 32..39)
+// reads 3 rows past it, which are the next column's first 3 entries (finite, not yet written),
+// and stores only its 5 rows of this column; the last column, whose block would read past P,
+// takes the scalar loop.
 template <int M>
 ASVNAV_SIMD_CLONES void joseph_update(double* P_out, const double* P, const double* K,
                                       const double* U, const double* W) {
   constexpr int n = kStateDim;
+#if defined(__GNUC__)
+  using V8d = double __attribute__((vector_size(64)));
+  constexpr int kLast = (n - 1) / 8 * 8; // the first row of a column's last block
+  static_assert(kLd == kLast + 8 && n - kLast <= 8);
+  for (int j = 0; j + 1 < n; ++j) {
+    V8d a[M], b[M];
+    for (int k = 0; k < M; ++k) {
+      a[k] = V8d{} + U[j + k * kLd];
+      b[k] = V8d{} + K[j + k * kLd];
+    }
+    const double* in = P + static_cast<std::ptrdiff_t>(j) * n;
+    double* out = P_out + static_cast<std::ptrdiff_t>(j) * n;
+    auto block = [&](int r, V8d& x) ASVNAV_ALWAYS_INLINE_LAMBDA {
+      V8d w, s0, s1;
+      std::memcpy(&x, K + r, sizeof(V8d));
+      std::memcpy(&w, W + r, sizeof(V8d));
+      s0 = x * a[0];
+      s1 = w * b[0];
+      for (int k = 1; k < M; ++k) {
+        std::memcpy(&x, K + k * kLd + r, sizeof(V8d));
+        std::memcpy(&w, W + k * kLd + r, sizeof(V8d));
+        s0 += x * a[k];
+        s1 += w * b[k];
+      }
+      std::memcpy(&x, in + r, sizeof(V8d));
+      x -= s0 + s1;
+    };
+    V8d x;
+    for (int r = j / 8 * 8; r < kLast; r += 8) {
+      block(r, x);
+      std::memcpy(out + r, &x, sizeof(V8d));
+    }
+    block(kLast, x);
+    std::memcpy(out + kLast, &x, sizeof(double) * (n - kLast));
+  }
+  joseph_column<M>(P_out + static_cast<std::ptrdiff_t>(n - 1) * n,
+                   P + static_cast<std::ptrdiff_t>(n - 1) * n, K, W, U + (n - 1), K + (n - 1),
+                   n - 1);
+#else
   for (int j = 0; j < n; ++j)
     joseph_column<M>(P_out + static_cast<std::ptrdiff_t>(j) * n,
                      P + static_cast<std::ptrdiff_t>(j) * n, K, W, U + j, K + j, j);
+#endif
   core::mirror_lower<n>(P_out);
 }
 } // namespace
