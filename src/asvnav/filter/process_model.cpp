@@ -187,13 +187,14 @@ SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
 }
 
 // Y = X F^T by contiguous column operations on X: column i of Y is sum_c F(i,c) X.col(c)
-// (leading dimensions ldx and ldy). A row has at most kMaxRowTerms terms (SparseRows' size),
-// so combine_columns always finds its count.
-template <int ldx, int ldy>
-ASVNAV_ALWAYS_INLINE void times_Ft(const SparseRows& F, const double* X, double* __restrict Y) {
-  constexpr int n = kStateDim;
-  for (int i = 0; i < n; ++i)
-    (void)core::combine_columns<n, kMaxRowTerms, ldx>(
+// (leading dimensions ldx and ldy), for its first `rows` rows and the columns i0 <= i < i1. A
+// row has at most kMaxRowTerms terms (SparseRows' size), so combine_columns always finds its
+// count.
+template <int ldx, int ldy, int rows>
+ASVNAV_ALWAYS_INLINE void times_Ft(const SparseRows& F, const double* X, double* __restrict Y,
+                                   int i0, int i1) {
+  for (int i = i0; i < i1; ++i)
+    (void)core::combine_columns<rows, kMaxRowTerms, ldx>(
         F.n[i], Y + static_cast<std::ptrdiff_t>(i) * ldy, F.col[i].data(), F.val[i].data(), X);
 }
 
@@ -201,17 +202,24 @@ ASVNAV_ALWAYS_INLINE void times_Ft(const SparseRows& F, const double* X, double*
 // operations and a tile transpose, then A F^T, its lower triangle mirrored (exact symmetry).
 // The second product is computed whole: full columns have a fixed trip count, and that is
 // faster than the lower triangle's shrinking ones. Both products work on arrays with columns of
-// 40 (a multiple of 8, aligned to 64 bytes), P copied into A first, so that no load straddles
-// two cache lines (docs/filter.md, Performance).
+// 40 (a multiple of 8, aligned to 64 bytes), P copied into A first with its padding rows zero,
+// so that no load straddles two cache lines and every column operation runs over all 40 rows
+// (no loop tails; the padding rows stay zero). Into P_out, whose columns are 37 long, each
+// column's 40 rows run 3 rows into the next column, which is written after it; the last column
+// takes its 37 (docs/filter.md, Performance).
 ASVNAV_SIMD_CLONES void F_P_Ft(const SparseRows& F, const double* P, double* P_out) {
   constexpr int n = kStateDim;
   constexpr int ld = (n + 7) / 8 * 8;
   alignas(64) double B[ld * n], A[ld * n];
-  for (int j = 0; j < n; ++j)
+  for (int j = 0; j < n; ++j) {
     std::memcpy(A + j * ld, P + j * n, sizeof(double) * n);
-  times_Ft<ld, ld>(F, A, B);
+    for (int r = n; r < ld; ++r)
+      A[j * ld + r] = 0.0;
+  }
+  times_Ft<ld, ld, ld>(F, A, B, 0, n);
   core::transpose<n, ld>(B, A);
-  times_Ft<ld, n>(F, A, P_out);
+  times_Ft<ld, n, ld>(F, A, P_out, 0, n - 1);
+  times_Ft<ld, n, n>(F, A, P_out, n - 1, n);
   core::mirror_lower<n>(P_out);
 }
 
