@@ -232,6 +232,55 @@ ASVNAV_SIMD_CLONES bool gain(const double* __restrict P, const double* __restric
                              const double* L, const double* Sm, const double* y,
                              double* __restrict K, double* __restrict W, double* __restrict dx) {
   constexpr int n = kStateDim;
+#if defined(__GNUC__)
+  // Row i of K, W and dx depends on row i of U only: blocks of 8 rows, each done in registers
+  // (the same operations, in the same order, as the column operations below).
+  using V8d = double __attribute__((vector_size(64)));
+  double inv[M];
+  for (int j = 0; j < M; ++j)
+    inv[j] = 1.0 / L[j * M + j];
+  alignas(64) double dxb[kLd], db[kLd];
+  for (int i = 0; i < kLd; ++i)
+    db[i] = i < n ? P[i * (n + 1)] : 1.0;
+  for (int r = 0; r < kLd; r += 8) {
+    V8d u[M], k[M];
+    for (int j = 0; j < M; ++j)
+      std::memcpy(&u[j], U + j * kLd + r, sizeof(V8d));
+    for (int j = 0; j < M; ++j) { // Z L^T = U (Z in k)
+      k[j] = u[j];
+      for (int q = 0; q < j; ++q)
+        k[j] -= L[q * M + j] * k[q];
+      k[j] *= inv[j];
+    }
+    for (int j = M - 1; j >= 0; --j) { // K L = Z
+      for (int q = j + 1; q < M; ++q)
+        k[j] -= L[j * M + q] * k[q];
+      k[j] *= inv[j];
+    }
+    V8d dxv = {}, dv;
+    std::memcpy(&dv, db + r, sizeof(V8d));
+    for (int j = 0; j < M; ++j) {
+      V8d w = u[j]; // W = U - K S
+      for (int q = 0; q < M; ++q)
+        w -= Sm[j * M + q] * k[q];
+      std::memcpy(K + j * kLd + r, &k[j], sizeof(V8d));
+      std::memcpy(W + j * kLd + r, &w, sizeof(V8d));
+      dxv += k[j] * y[j];
+      dv -= k[j] * (u[j] + w);
+    }
+    std::memcpy(dxb + r, &dxv, sizeof(V8d));
+    std::memcpy(db + r, &dv, sizeof(V8d));
+  }
+  bool ok = true;
+  for (int i = 0; i < n; ++i) {
+    const double p = P[i * (n + 1)];
+    const double di = db[i];
+    dx[i] = dxb[i];
+    // (x - x == 0) is false for NaN and +-inf.
+    ok &= ((p == 0.0) | ((di > 0.0) & (di - di == 0.0))) & (dx[i] - dx[i] == 0.0);
+  }
+  return ok;
+#else
   std::memcpy(K, U, sizeof(double) * kLd * M);
   for (int j = 0; j < M; ++j) { // Z L^T = U, column by column (Z in K)
     for (int k = 0; k < j; ++k)
@@ -269,6 +318,7 @@ ASVNAV_SIMD_CLONES bool gain(const double* __restrict P, const double* __restric
     ok &= ((p == 0.0) | ((d[i] > 0.0) & (d[i] - d[i] == 0.0))) & (dx[i] - dx[i] == 0.0);
   }
   return ok;
+#endif
 }
 
 // The Cholesky factor S = L L^T of the symmetric M x M S (its lower triangle is read; S and L
