@@ -218,8 +218,26 @@ ASVNAV_SIMD_CLONES void F_P_Ft(const SparseRows& F, const double* P, double* P_o
   }
   times_Ft<ld, ld, ld>(F, A, B, 0, n);
   core::transpose<n, ld>(B, A);
-  times_Ft<ld, n, ld>(F, A, P_out, 0, n - 1);
-  times_Ft<ld, n, n>(F, A, P_out, n - 1, n);
+  // The second product's lower triangle only, in whole blocks of 8 rows: column i from row
+  // i / 8 * 8 (the rows above the diagonal in that block are overwritten by the mirror).
+  static_assert(ld == 40 && n > 32);
+  for (int i = 0; i + 1 < n; ++i) {
+    const int r0 = i / 8 * 8;
+    double* y = P_out + static_cast<std::ptrdiff_t>(i) * n + r0;
+    const int nt = F.n[i];
+    const int* col = F.col[i].data();
+    const double* val = F.val[i].data();
+    switch (r0) {
+    case 0: (void)core::combine_columns<40, kMaxRowTerms, ld>(nt, y, col, val, A); break;
+    case 8: (void)core::combine_columns<32, kMaxRowTerms, ld>(nt, y, col, val, A + 8); break;
+    case 16: (void)core::combine_columns<24, kMaxRowTerms, ld>(nt, y, col, val, A + 16); break;
+    case 24: (void)core::combine_columns<16, kMaxRowTerms, ld>(nt, y, col, val, A + 24); break;
+    default: (void)core::combine_columns<8, kMaxRowTerms, ld>(nt, y, col, val, A + 32); break;
+    }
+  }
+  (void)core::combine_columns<n - 32, kMaxRowTerms, ld>(
+      F.n[n - 1], P_out + static_cast<std::ptrdiff_t>(n - 1) * n + 32, F.col[n - 1].data(),
+      F.val[n - 1].data(), A + 32);
   core::mirror_lower<n>(P_out);
 }
 
