@@ -970,7 +970,8 @@ void Ekf::estimate(Estimate& e) const {
   e.nis_gnss_heading = nis_.nis_gnss_heading;
   e.nis_gnss_velocity = nis_.nis_gnss_velocity;
   if (initialised_) {
-    e.sigma = P_.diagonal().cwiseMax(0.0).cwiseSqrt();
+    e.sigma = P_.diagonal(); // contiguous first, so that the square roots go by packets
+    e.sigma = e.sigma.cwiseMax(0.0).cwiseSqrt();
     e.time_since_fix_s = ns_to_s(t_ - last_fix_t_);
   } else {
     e.sigma.setConstant(kNaN);
