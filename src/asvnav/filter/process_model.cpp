@@ -199,14 +199,13 @@ ASVNAV_ALWAYS_INLINE void times_Ft(const SparseRows& F, const double* X, double*
 }
 
 // P_out = F P F^T for symmetric P (P_out may be P): B = P F^T and A = B^T = F P by column
-// operations and a tile transpose, then A F^T, its lower triangle mirrored (exact symmetry).
-// The second product is computed whole: full columns have a fixed trip count, and that is
-// faster than the lower triangle's shrinking ones. Both products work on arrays with columns of
-// 40 (a multiple of 8, aligned to 64 bytes), P copied into A first with its padding rows zero,
-// so that no load straddles two cache lines and every column operation runs over all 40 rows
-// (no loop tails; the padding rows stay zero). Into P_out, whose columns are 37 long, each
-// column's 40 rows run 3 rows into the next column, which is written after it; the last column
-// takes its 37 (docs/filter.md, Performance).
+// operations and a tile transpose, then the lower triangle of A F^T, mirrored (exact symmetry).
+// Both products work on arrays with columns of 40 (a multiple of 8, aligned to 64 bytes), P
+// copied into A first with its padding rows zero, so that no load straddles two cache lines and
+// every column operation runs over whole blocks of 8 rows (no loop tails; the padding rows stay
+// zero). The second product's column i starts at row i / 8 * 8, and its last block runs 3 rows
+// into P_out's next column (columns of 37): those rows are either computed again by that column
+// or above its diagonal, and the mirror overwrites them (docs/filter.md, Performance).
 ASVNAV_SIMD_CLONES void F_P_Ft(const SparseRows& F, const double* P, double* P_out) {
   constexpr int n = kStateDim;
   constexpr int ld = (n + 7) / 8 * 8;
@@ -218,8 +217,6 @@ ASVNAV_SIMD_CLONES void F_P_Ft(const SparseRows& F, const double* P, double* P_o
   }
   times_Ft<ld, ld, ld>(F, A, B, 0, n);
   core::transpose<n, ld>(B, A);
-  // The second product's lower triangle only, in whole blocks of 8 rows: column i from row
-  // i / 8 * 8 (the rows above the diagonal in that block are overwritten by the mirror).
   static_assert(ld == 40 && n > 32);
   for (int i = 0; i + 1 < n; ++i) {
     const int r0 = i / 8 * 8;
@@ -228,11 +225,21 @@ ASVNAV_SIMD_CLONES void F_P_Ft(const SparseRows& F, const double* P, double* P_o
     const int* col = F.col[i].data();
     const double* val = F.val[i].data();
     switch (r0) {
-    case 0: (void)core::combine_columns<40, kMaxRowTerms, ld>(nt, y, col, val, A); break;
-    case 8: (void)core::combine_columns<32, kMaxRowTerms, ld>(nt, y, col, val, A + 8); break;
-    case 16: (void)core::combine_columns<24, kMaxRowTerms, ld>(nt, y, col, val, A + 16); break;
-    case 24: (void)core::combine_columns<16, kMaxRowTerms, ld>(nt, y, col, val, A + 24); break;
-    default: (void)core::combine_columns<8, kMaxRowTerms, ld>(nt, y, col, val, A + 32); break;
+    case 0:
+      (void)core::combine_columns<40, kMaxRowTerms, ld>(nt, y, col, val, A);
+      break;
+    case 8:
+      (void)core::combine_columns<32, kMaxRowTerms, ld>(nt, y, col, val, A + 8);
+      break;
+    case 16:
+      (void)core::combine_columns<24, kMaxRowTerms, ld>(nt, y, col, val, A + 16);
+      break;
+    case 24:
+      (void)core::combine_columns<16, kMaxRowTerms, ld>(nt, y, col, val, A + 24);
+      break;
+    default:
+      (void)core::combine_columns<8, kMaxRowTerms, ld>(nt, y, col, val, A + 32);
+      break;
     }
   }
   (void)core::combine_columns<n - 32, kMaxRowTerms, ld>(
