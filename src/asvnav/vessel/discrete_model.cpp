@@ -8,13 +8,19 @@ namespace asvnav::vessel {
 
 namespace {
 
-// Normalised coefficients of the acceleration row of A(x) (thesis eq. 5.6, 5.8, 5.11).
-struct Coeffs {
-  double dx, dxnl, dy, dz, dphi, dtheta, dpsi;
-  double Bz, Bphi, Btheta;
-};
+// T(phi, theta) (eta_dot_att = T omega) and its partial derivatives, from the cosines and sines
+// of phi and theta.
+void T_and_derivatives(double cf, double sf, double ct, double st, Matrix3d& T, Matrix3d& dTf,
+                       Matrix3d& dTt) {
+  const double tt = st / ct, sec = 1.0 / ct;
+  T << 1, sf * tt, cf * tt, 0, cf, -sf, 0, sf * sec, cf * sec;
+  dTf << 0, cf * tt, -sf * tt, 0, -sf, -cf, 0, cf * sec, -sf * sec;
+  dTt << 0, sf * sec * sec, cf * sec * sec, 0, 0, 0, 0, sf * st * sec * sec, cf * st * sec * sec;
+}
 
-Coeffs coeffs(const VesselParams& p, bool heave) {
+} // namespace
+
+DiscreteModel::Coeffs DiscreteModel::coeffs(const VesselParams& p, bool heave) {
   Coeffs c{};
   c.dx = p.d_x_per_s;
   c.dxnl = p.d_x_nl_per_m;
@@ -29,29 +35,17 @@ Coeffs coeffs(const VesselParams& p, bool heave) {
   return c;
 }
 
-// T(phi, theta) (eta_dot_att = T omega) and its partial derivatives, from the cosines and sines
-// of phi and theta.
-void T_and_derivatives(double cf, double sf, double ct, double st, Matrix3d& T, Matrix3d& dTf,
-                       Matrix3d& dTt) {
-  const double tt = st / ct, sec = 1.0 / ct;
-  T << 1, sf * tt, cf * tt, 0, cf, -sf, 0, sf * sec, cf * sec;
-  dTf << 0, cf * tt, -sf * tt, 0, -sf, -cf, 0, cf * sec, -sf * sec;
-  dTt << 0, sf * sec * sec, cf * sec * sec, 0, 0, 0, 0, sf * st * sec * sec, cf * st * sec * sec;
-}
-
-} // namespace
-
-DiscreteModel::DiscreteModel(const VesselParams& p, Options o) : p_(p), opt_(o) {
-  const Vector6d M = p.total_inertia();
-  m_lin_ = M.head<3>();
+DiscreteModel::DiscreteModel(const VesselParams& p, Options o)
+    : p_(p), opt_(o), inertia_(p.total_inertia()), c_(coeffs(p, o.heave_restoring)) {
+  m_lin_ = inertia_.head<3>();
   a_lin_ = m_lin_ - Vector3d::Constant(p.mass_kg);
-  i_rot_ = M.tail<3>();
+  i_rot_ = inertia_.tail<3>();
 }
 
 ModelVector DiscreteModel::b(double alpha_rad) const {
   // Eq. 5.5 with m_x, ..., I_z the total (rigid-body + added) inertia of each axis and the
   // moments of eq. 3.26 (including the -F_x l_y yaw term, zero for l_y = 0).
-  const Vector6d M = p_.total_inertia();
+  const Vector6d& M = inertia_;
   const double ca = std::cos(alpha_rad), sa = std::sin(alpha_rad);
   ModelVector bv = ModelVector::Zero();
   bv(12) = ca / M(0);
@@ -72,7 +66,7 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
                                        const Vector2d& current_n, ModelVector& x_next,
                                        ModelJacobian& F, CurrentJacobian* G) const {
   const double Ts = opt_.Ts_s;
-  const Coeffs c = coeffs(p_, opt_.heave_restoring);
+  const Coeffs& c = c_;
   const double phi = x(3), theta = x(4), psi = x(5);
   const double h = opt_.midpoint_kinematics ? 0.5 * Ts : 0.0;
   // Velocities the kinematic rows integrate: nu (Euler) or nu + Ts/2 nu_dot (midpoint).

@@ -61,9 +61,19 @@ public:
   const VesselParams& params() const { return p_; }
 
 private:
+  /// Normalised coefficients of the acceleration row of A(x) (thesis eq. 5.6, 5.8, 5.11), from
+  /// the parameters once at construction.
+  struct Coeffs {
+    double dx, dxnl, dy, dz, dphi, dtheta, dpsi;
+    double Bz, Bphi, Btheta;
+  };
+  static Coeffs coeffs(const VesselParams& p, bool heave);
+
   VesselParams p_;
   Options opt_;
+  Vector6d inertia_;               ///< p_.total_inertia()
   Vector3d m_lin_, a_lin_, i_rot_; ///< total mass, added mass, total inertia of each axis
+  Coeffs c_;
 };
 
 } // namespace asvnav::vessel
