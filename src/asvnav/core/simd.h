@@ -30,6 +30,9 @@ namespace asvnav::core {
 // clone, two SSE2 registers in the baseline one).
 #if defined(__GNUC__)
 using V4d = double __attribute__((vector_size(32)));
+/// Eight doubles: one AVX-512 register in the x86-64-v4 clone, two AVX2 or four SSE2 registers
+/// in the others. Not passed by value across calls (the baseline clone would pass it in memory).
+using V8d = double __attribute__((vector_size(64)));
 
 /// out(j..j+3, i..i+3) = in(i..i+3, j..j+3)^T for the 4 x 4 tiles at in and out (leading
 /// dimension n), in registers with two shuffle stages.

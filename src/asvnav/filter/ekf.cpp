@@ -235,7 +235,7 @@ ASVNAV_SIMD_CLONES bool gain(const double* __restrict P, const double* __restric
 #if defined(__GNUC__)
   // Row i of K, W and dx depends on row i of U only: blocks of 8 rows, each done in registers
   // (the same operations, in the same order, as the column operations below).
-  using V8d = double __attribute__((vector_size(64)));
+  using core::V8d;
   double inv[M];
   for (int j = 0; j < M; ++j)
     inv[j] = 1.0 / L[j * M + j];
@@ -394,7 +394,7 @@ ASVNAV_SIMD_CLONES void joseph_update(double* P_out, const double* P, const doub
                                       const double* U, const double* W) {
   constexpr int n = kStateDim;
 #if defined(__GNUC__)
-  using V8d = double __attribute__((vector_size(64)));
+  using core::V8d;
   constexpr int kLast = (n - 1) / 8 * 8; // the first row of a column's last block
   static_assert(kLd == kLast + 8 && n - kLast <= 8);
   for (int j = 0; j + 1 < n; ++j) {
