@@ -203,9 +203,11 @@ int run(const Options& o) {
   const double t0 = ns_to_s(rec.manifest().start_host_ns);
   // 32 blocks (8192 epochs, 41 s of data): the estimators run on while the truth is read (25-30
   // ms for 120 s of truth; 8 blocks held them up for part of that).
-  // The output thread, faster than the estimators, waits for 8 blocks before it resumes: one
-  // wake-up (a system call and an interrupt on the estimators' side) per 8 blocks, not per block.
-  core::BoundedQueue<RowBlock> queue(32, 8);
+  // The output thread, faster than the estimators, waits for 4 blocks before it resumes: one
+  // wake-up (a system call and an interrupt on the estimators' side) per 4 blocks, not per block,
+  // and at the end at most 3 blocks (about 1 ms of formatting) left after the estimators stop
+  // (with 8 blocks, up to 2.5 ms).
+  core::BoundedQueue<RowBlock> queue(32, 4);
   // Blocks the output thread is done with, back to the estimators for reuse (fresh pages for
   // every block cost the estimator thread page faults). At most the 32 queued and the two in
   // hand are in circulation, so this queue does not fill (it would drop a block if it did).

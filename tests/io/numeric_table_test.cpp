@@ -65,6 +65,46 @@ TEST(NumericTable, SeparatorsAndBlanks) {
     EXPECT_NE(file_error([&] { (void)io::NumericTable::parse(bad, "sep.csv"); }), "") << bad;
 }
 
+// Long lines take split()'s 16-character pass: a separator other than a comma anywhere in the
+// line (past the first 16 characters too) sends it to the general loops, and commas on either
+// side of a 16-character boundary, in the tail and at the ends are all found.
+TEST(NumericTable, LongLinesAndSeparatorsPastTheFirst16Characters) {
+  const std::string head = "time_seconds_abc,position_x_long,y\n";
+  const std::vector<std::string> rows = {
+      "0.000000000000001,1.25,-2\n",           // a comma at character 17
+      "1.00000000000000,2.5,3.000000000001\n", // a comma at character 16
+      "2 , 3.75\t4\r\n",                       // short, a tab: general loops
+  };
+  std::string text = head;
+  for (const std::string& r : rows)
+    text += r;
+  const io::NumericTable t = io::NumericTable::parse(text, "long.csv");
+  ASSERT_EQ(t.cols(), 3u);
+  EXPECT_EQ(t.column("time_seconds_abc"), (std::vector<double>{1e-15, 1.0, 2.0}));
+  EXPECT_EQ(t.column("position_x_long"), (std::vector<double>{1.25, 2.5, 3.75}));
+  EXPECT_EQ(t.column("y"), (std::vector<double>{-2.0, 3.000000000001, 4.0}));
+  // A semicolon or a tab after the first 16 characters of a line with commas, inside a whole
+  // block of 16 (characters 16-31) and in the tail.
+  const io::NumericTable u = io::NumericTable::parse(
+      "aaaaaaaaaaaaaaaaaaaa,b;cccccccccccccccc\n1.00000000000000000,2;3.0000000000000000\n"
+      "4,5.000000000000000000\t6.00000000000000\n7.000000000000000000,8;9\n",
+      "mixed.csv");
+  ASSERT_EQ(u.cols(), 3u);
+  EXPECT_EQ(u.column("b"), (std::vector<double>{2.0, 5.0, 8.0}));
+  EXPECT_EQ(u.column("cccccccccccccccc"), (std::vector<double>{3.0, 6.0, 9.0}));
+  // A long line without any separator is one field; an empty field past character 16 and a
+  // trailing comma are errors.
+  const io::NumericTable one =
+      io::NumericTable::parse("a_single_long_column_name\n12345678901234567890\n", "one.csv");
+  EXPECT_EQ(one.column("a_single_long_column_name"), (std::vector<double>{12345678901234567890.0}));
+  EXPECT_NE(
+      file_error([] { (void)io::NumericTable::parse("t,x,y\n0.0000000000000001,,2\n", "e.csv"); }),
+      "");
+  EXPECT_NE(file_error(
+                [] { (void)io::NumericTable::parse("t,x,y\n0.0000000000000001,1,2,\n", "e.csv"); }),
+            "");
+}
+
 TEST(NumericTable, BadInputIsAFileErrorNamingTheLine) {
   const auto parse = [](const std::string& text) {
     return file_error([&] { (void)io::NumericTable::parse(text, "bad.csv"); });

@@ -8,6 +8,10 @@
 #include <filesystem>
 #include <string_view>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "asvnav/core/error.h"
 #include "asvnav/io/output.h"
 
@@ -23,10 +27,6 @@ void split(std::string_view line, std::vector<std::string_view>& out) {
   out.clear();
   const char* const s = line.data();
   const std::size_t n = line.size();
-  auto is_sep = [](char c) { return c == ',' || c == ';' || c == '\t'; };
-  bool any_sep_char = false;
-  for (std::size_t k = 0; k < n && !any_sep_char; ++k)
-    any_sep_char = is_sep(s[k]);
   auto blank = [](char c) { return c == ' ' || c == '\r'; };
   std::size_t start = 0;
   auto flush = [&](std::size_t end, bool keep_empty) {
@@ -39,6 +39,38 @@ void split(std::string_view line, std::vector<std::string_view>& out) {
       out.emplace_back(s + b, e - b);
     start = end + 1;
   };
+#if defined(__SSE2__)
+  // Commas only (every CSV asvnav writes), 16 characters at a time: the commas' bit mask gives
+  // the fields, and a ';' or tab anywhere sends the line to the general loops below. A memchr
+  // call per field was half of reading a truth file of 22 columns.
+  {
+    const __m128i comma = _mm_set1_epi8(','), semi = _mm_set1_epi8(';'), tab = _mm_set1_epi8('\t');
+    bool other = false;
+    std::size_t k = 0;
+    for (; k + 16 <= n && !other; k += 16) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + k));
+      other = _mm_movemask_epi8(_mm_or_si128(_mm_cmpeq_epi8(v, semi), _mm_cmpeq_epi8(v, tab)));
+      for (auto m = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, comma)));
+           m != 0 && !other; m &= m - 1)
+        flush(k + static_cast<std::size_t>(__builtin_ctz(m)), true);
+    }
+    for (; k < n && !other; ++k) {
+      other = s[k] == ';' || s[k] == '\t';
+      if (s[k] == ',' && !other)
+        flush(k, true);
+    }
+    if (!other && !out.empty()) {
+      flush(n, true);
+      return;
+    }
+    out.clear();
+    start = 0;
+  }
+#endif
+  auto is_sep = [](char c) { return c == ',' || c == ';' || c == '\t'; };
+  bool any_sep_char = false;
+  for (std::size_t k = 0; k < n && !any_sep_char; ++k)
+    any_sep_char = is_sep(s[k]);
   if (any_sep_char && !std::memchr(s, ';', n) && !std::memchr(s, '\t', n)) {
     // Commas only (every CSV asvnav writes): memchr finds them faster than a loop.
     for (const char* c = s; (c = static_cast<const char*>(std::memchr(c, ',', n - (c - s)))); ++c)
@@ -77,9 +109,10 @@ NumericTable NumericTable::read(const std::string& path, const std::vector<std::
 }
 
 NumericTable NumericTable::read(const std::string& path, const std::vector<std::string>* only) {
-  // In blocks of 1 MiB, one buffer for the whole file: a first touch of fresh memory costs about
-  // 2.4 ms per MB on the virtual machine of docs/filter.md ("Performance"), which for a 6.4 MB
-  // truth file read whole was most of reading it.
+  // In blocks of 128 KiB, one buffer for the whole file: a first touch of fresh memory costs
+  // about 2.4 ms per MB on the virtual machine of docs/filter.md ("Performance"), which for a
+  // 6.4 MB truth file read whole was most of reading it, and a 1 MiB buffer still cost a fifth
+  // of reading it (13.5 -> 10.6 ms; a buffer of 32-64 KiB does no better than 128 KiB).
   const FilePtr file(open_or_throw(path, "rb"));
   std::FILE* f = file.get();
   std::error_code ec;
@@ -87,7 +120,7 @@ NumericTable NumericTable::read(const std::string& path, const std::vector<std::
   NumericTable t;
   t.file_ = path;
   Parse st{only, ec ? 0 : static_cast<std::size_t>(size), 0, true, {}};
-  std::vector<char> buf(std::size_t{1} << 20);
+  std::vector<char> buf(std::size_t{1} << 17);
   std::size_t have = 0;
   for (;;) {
     if (have == buf.size())
