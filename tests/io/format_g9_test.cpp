@@ -102,6 +102,25 @@ TEST(FormatG9, MatchesTheLibraryInEveryDecadeOfTheFastPath) {
   EXPECT_EQ(c.bad, 0) << "of " << c.n;
 }
 
+// Numbers of 1 to 9 significant digits in every decade of the fast path and past its edges:
+// every count of trailing zeros that %g drops, with the point before, inside and after the
+// digits, and in scientific notation.
+TEST(FormatG9, MatchesTheLibraryOnShortDecimalsInEveryDecade) {
+  std::mt19937_64 g(11);
+  Checker c;
+  for (int k = -16; k <= 17; ++k)
+    for (int digits = 1; digits <= 9; ++digits) {
+      const auto lo = static_cast<std::int64_t>(std::pow(10.0, digits - 1));
+      std::uniform_int_distribution<std::int64_t> m(lo, 10 * lo - 1);
+      for (int i = 0; i < 200; ++i) {
+        const double v = static_cast<double>(m(g)) * std::pow(10.0, k - digits + 1);
+        c(v);
+        c(-v);
+      }
+    }
+  EXPECT_EQ(c.bad, 0) << "of " << c.n;
+}
+
 TEST(FormatG9, MatchesTheLibraryNextToPowersOfTenAndRoundingTies) {
   Checker c;
   for (int k = -16; k <= 17; ++k) {

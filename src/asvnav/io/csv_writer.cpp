@@ -33,9 +33,10 @@ void CsvWriter::row(const double* values, std::size_t n) {
   if (n != ncols_)
     throw Error("CSV '" + path_ + "': row has " + std::to_string(n) + " values, header has " +
                 std::to_string(ncols_));
-  // Each number takes at most 16 characters and its comma or newline one more.
+  // Each number takes at most 16 characters and its comma or newline one more; to_chars_g9 may
+  // write 2 bytes past that.
   const std::size_t at = buf_.size();
-  buf_.resize(at + 17 * n + 1);
+  buf_.resize(at + 17 * n + 2);
   char* p = buf_.data() + at;
   char* const end = buf_.data() + buf_.size();
   for (std::size_t i = 0; i < n; ++i) {

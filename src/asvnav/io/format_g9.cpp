@@ -3,6 +3,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace asvnav::io {
 namespace {
@@ -25,10 +26,12 @@ double scale(double a, int k) {
 } // namespace
 
 std::to_chars_result to_chars_g9(char* first, char* last, double v) {
+  if constexpr (std::endian::native != std::endian::little) // the digit word's byte order
+    return std::to_chars(first, last, v, std::chars_format::general, 9);
   const double a = std::fabs(v);
   // The fast path covers magnitudes whose scaling to nine digits needs one exact power of ten;
   // zero, NaN, infinities and the rest take the library's path.
-  if (!(a >= 1e-13 && a < 1e15) || last - first < 16)
+  if (!(a >= 1e-13 && a < 1e15) || last - first < 18)
     return std::to_chars(first, last, v, std::chars_format::general, 9);
   // The decimal exponent: floor(e2 log10 2) is the true one or one less.
   const int e2 = static_cast<int>((std::bit_cast<std::uint64_t>(a) >> 52) & 0x7ff) - 1023;
@@ -51,47 +54,54 @@ std::to_chars_result to_chars_g9(char* first, char* last, double v) {
   } else if (m < 100000000u) {
     return std::to_chars(first, last, v, std::chars_format::general, 9);
   }
-  char d[9];
-  for (int i = 7; i >= 1; i -= 2) {
-    const std::uint32_t r = m % 100;
-    m /= 100;
-    d[i] = kDigits2[2 * r];
-    d[i + 1] = kDigits2[2 * r + 1];
-  }
-  d[0] = static_cast<char>('0' + m);
-  int nd = 9;
-  while (d[nd - 1] == '0')
-    --nd;
+  // The nine digits: the first, then the other eight as ASCII in one 64-bit word (the first of
+  // them in its lowest byte) by splitting in lanes: 4 + 4 digits in 32-bit lanes, 2 + 2 in
+  // 16-bit lanes, 1 + 1 in bytes, each by a multiply and shift that divides exactly in its range
+  // (x / 100 = x * 5243 >> 19 for x < 43699, x / 10 = x * 103 >> 10 for x < 179). Its zero
+  // bytes at the top are the trailing zeros %g drops.
+  const std::uint32_t d0 = m / 100000000u, r = m % 100000000u;
+  std::uint64_t w = (r / 10000u) | (std::uint64_t{r % 10000u} << 32);
+  const std::uint64_t h = ((w * 5243u) >> 19) & 0x0000007F0000007Full;
+  w = h | ((w - h * 100u) << 16);
+  const std::uint64_t t = ((w * 103u) >> 10) & 0x000F000F000F000Full;
+  w = t | ((w - t * 10u) << 8);
+  const int nd = w == 0 ? 1 : 9 - std::countl_zero(w) / 8; // significant digits
+  const std::uint64_t ascii = w | 0x3030303030303030ull;   // digits 2..9
+  const char c0 = static_cast<char>('0' + d0);
+  // Written straight into [first, first + 18) by stores of fixed size, digits 2..9 as one
+  // 8-byte word (shifted in a register where the point goes in): bytes past the text's end are
+  // scratch. (A scratch buffer copied out at the end cost a failed store-to-load forwarding.)
   char* p = first;
   if (v < 0)
     *p++ = '-';
   if (e < -4 || e >= 9) { // printf's %g: scientific notation, exponent of two digits at least
-    *p++ = d[0];
-    if (nd > 1) {
-      *p++ = '.';
-      for (int i = 1; i < nd; ++i)
-        *p++ = d[i];
-    }
-    *p++ = 'e';
-    *p++ = e < 0 ? '-' : '+';
+    p[0] = c0;
+    p[1] = '.';
+    std::memcpy(p + 2, &ascii, 8);
+    p += nd > 1 ? nd + 1 : 1;
     const int ae = e < 0 ? -e : e;
-    *p++ = static_cast<char>('0' + ae / 10);
-    *p++ = static_cast<char>('0' + ae % 10);
-  } else if (e >= 0) {
-    for (int i = 0; i <= e; ++i)
-      *p++ = d[i];
+    p[0] = 'e';
+    p[1] = e < 0 ? '-' : '+';
+    p[2] = static_cast<char>('0' + ae / 10);
+    p[3] = static_cast<char>('0' + ae % 10);
+    p += 4;
+  } else if (e >= 0) { // digits 1..e+1, then '.' and the rest if there is one
+    p[0] = c0;
+    std::memcpy(p + 1, &ascii, 8);
     if (nd > e + 1) {
-      *p++ = '.';
-      for (int i = e + 1; i < nd; ++i)
-        *p++ = d[i];
+      p[e + 1] = '.';
+      const std::uint64_t rest = ascii >> (8 * e); // digits e+2.. in the low bytes (e <= 7)
+      std::memcpy(p + e + 2, &rest, 8);
+      p += nd + 1;
+    } else {
+      p += e + 1;
     }
-  } else {
-    *p++ = '0';
-    *p++ = '.';
-    for (int i = 0; i < -e - 1; ++i)
-      *p++ = '0';
-    for (int i = 0; i < nd; ++i)
-      *p++ = d[i];
+  } else { // "0.", -e - 1 zeros, the digits
+    static constexpr char kZeros[8] = {'0', '.', '0', '0', '0', '0', '0', '0'};
+    std::memcpy(p, kZeros, 8);
+    p[1 - e] = c0;
+    std::memcpy(p + 2 - e, &ascii, 8);
+    p += 1 - e + nd;
   }
   return {p, std::errc{}};
 }

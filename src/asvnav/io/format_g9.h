@@ -8,7 +8,8 @@
 namespace asvnav::io {
 
 /// Writes v into [first, last) as std::to_chars(first, last, v, std::chars_format::general, 9)
-/// does and returns the same result (at most 16 characters).
+/// does and returns the same result (at most 16 characters). Given 18 bytes or more, it may
+/// also write bytes of [result.ptr, first + 18).
 std::to_chars_result to_chars_g9(char* first, char* last, double v);
 
 } // namespace asvnav::io
