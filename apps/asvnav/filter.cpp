@@ -197,9 +197,9 @@ int run(const Options& o) {
   if (cols.size() != kRow || cols[kColCf] != "cf_phi_rad")
     throw Error("asvnav filter: estimates.csv layout out of step with its columns");
 
-  // The output thread: reads the truth (before writing anything, so a bad truth file stops the
-  // run with no output), writes config.used.yaml, then formats estimates.csv and compares with
-  // the truth while the pipeline runs on this thread.
+  // The output thread: once the first rows are queued, reads the truth (before writing
+  // anything, so a bad truth file stops the run with no output), writes config.used.yaml, then
+  // formats estimates.csv and compares with the truth while the pipeline runs on this thread.
   const double t0 = ns_to_s(rec.manifest().start_host_ns);
   // 32 blocks (8192 epochs, 41 s of data): the estimators run on while the truth is read (25-30
   // ms for 120 s of truth; 8 blocks held them up for part of that).
@@ -219,6 +219,12 @@ int run(const Options& o) {
   double out_cpu_s = 0.0;
   std::thread out_thread([&] {
     try {
+      // The first rows first: the decoding thread and the estimators are then under way, before
+      // this thread takes a core for reading the truth (the estimators wait for nothing: the
+      // queue holds 8192 epochs). Started at once, it held up the start of decoding by up to
+      // 5 ms, a time slice of the scheduler's, in about half the runs.
+      RowBlock b;
+      bool have = queue.pop(b);
       const Truth truth = truth_path.empty() ? Truth{} : read_truth(truth_path);
       have_truth = truth.rows() > 0;
       // One error per epoch within the truth's span: the truth's rows bound that at 200 Hz.
@@ -237,8 +243,7 @@ int run(const Options& o) {
       // are Earth-fixed Cartesian frames).
       std::optional<geo::NedTransform> to_sim;
       std::uint64_t n = 0;
-      RowBlock b;
-      while (queue.pop(b)) {
+      for (; have; have = queue.pop(b)) {
         if (b.gnss_ref && sim_origin && !to_sim)
           to_sim.emplace(geo::LocalNed(*b.gnss_ref), *sim_origin);
         for (std::size_t r = 0; r + kRow <= b.rows.size(); r += kRow) {
