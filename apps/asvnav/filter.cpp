@@ -68,20 +68,29 @@ Truth read_truth(const std::string& path) {
   return tr;
 }
 
-// Truth eta at time t by linear interpolation (angles through wrap_angle); false outside.
-bool truth_at(const Truth& tr, double t, Vector6d& out) {
-  if (tr.rows() < 2)
+// Truth eta at time t by linear interpolation (angles through wrap_angle); false outside. The
+// rows j - 1, j that hold t are found from `hint`, the previous call's j, by stepping on (the
+// epochs' times increase, so it is the same row or the next), or by binary search when t lies
+// before it; either way j is the first row after t (the last row for t at the end).
+bool truth_at(const Truth& tr, double t, Vector6d& out, std::size_t& hint) {
+  const std::size_t n = tr.rows();
+  if (n < 2)
     return false;
   const std::vector<double>& ts = tr.col(0);
   if (t < ts.front() || t > ts.back())
     return false;
-  const auto it = std::upper_bound(ts.begin(), ts.end(), t);
-  const std::size_t j =
-      std::min<std::size_t>(static_cast<std::size_t>(it - ts.begin()), ts.size() - 1);
+  std::size_t j = hint;
+  if (j < 1 || j >= n || ts[j - 1] > t)
+    j = std::min<std::size_t>(
+        static_cast<std::size_t>(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin()), n - 1);
+  else
+    while (j + 1 < n && ts[j] <= t)
+      ++j;
+  hint = j;
   const std::size_t i = j - 1;
   const double a = (t - ts[i]) / std::max(1e-12, ts[j] - ts[i]);
   for (std::size_t k = 0; k < 6; ++k) {
-    const std::vector<double>& c = tr.col(k + 1);
+    const double* c = tr.col(k + 1).data();
     const double d = k >= 3 ? core::wrap_angle(c[j] - c[i]) : c[j] - c[i];
     out(static_cast<int>(k)) = c[i] + a * d;
   }
@@ -243,13 +252,14 @@ int run(const Options& o) {
       // are Earth-fixed Cartesian frames).
       std::optional<geo::NedTransform> to_sim;
       std::uint64_t n = 0;
+      std::size_t truth_row = 0;
       for (; have; have = queue.pop(b)) {
         if (b.gnss_ref && sim_origin && !to_sim)
           to_sim.emplace(geo::LocalNed(*b.gnss_ref), *sim_origin);
         for (std::size_t r = 0; r + kRow <= b.rows.size(); r += kRow) {
           const double* row = b.rows.data() + r;
           Vector6d eta;
-          if (have_truth && truth_at(truth, row[kColT] - t0, eta)) {
+          if (have_truth && truth_at(truth, row[kColT] - t0, eta, truth_row)) {
             const double* x = row + kColEta;
             const double* c = row + kColCf;
             err.roll.push_back(rad2deg(std::abs(core::wrap_angle(x[3] - eta(3)))));
