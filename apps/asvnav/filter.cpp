@@ -210,8 +210,9 @@ int run(const Options& o) {
   // anything, so a bad truth file stops the run with no output), writes config.used.yaml, then
   // formats estimates.csv and compares with the truth while the pipeline runs on this thread.
   const double t0 = ns_to_s(rec.manifest().start_host_ns);
-  // 32 blocks (8192 epochs, 41 s of data): the estimators run on while the truth is read (25-30
-  // ms for 120 s of truth; 8 blocks held them up for part of that).
+  // 32 blocks (8192 epochs, 41 s of data): the estimators run on while the truth is read (about
+  // 10 ms of CPU for 120 s of truth, up to twice that in wall time when it shares a core; 8
+  // blocks held them up for part of that).
   // The output thread, faster than the estimators, waits for 4 blocks before it resumes: one
   // wake-up (a system call and an interrupt on the estimators' side) per 4 blocks, not per block,
   // and at the end at most 3 blocks (about 1 ms of formatting) left after the estimators stop

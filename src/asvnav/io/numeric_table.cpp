@@ -41,8 +41,8 @@ void split(std::string_view line, std::vector<std::string_view>& out) {
   };
 #if defined(__SSE2__)
   // Commas only (every CSV asvnav writes), 16 characters at a time: the commas' bit mask gives
-  // the fields, and a ';' or tab anywhere sends the line to the general loops below. A memchr
-  // call per field was half of reading a truth file of 22 columns.
+  // the fields, and a ';' or tab anywhere sends the line to the general loops below (a memchr
+  // call per field: the 120 s truth file of 22 columns in 10.8 instead of 9.6 ms).
   {
     const __m128i comma = _mm_set1_epi8(','), semi = _mm_set1_epi8(';'), tab = _mm_set1_epi8('\t');
     bool other = false;
