@@ -51,6 +51,28 @@ Vector3d gravity_in_body(double phi, double theta, double g, Matrix3d* d) {
   return {g * st, -g * sf * ct, -g * cf * ct};
 }
 
+// specific_force() with its gravity part fg = -R_nb^T g_n and that part's attitude columns dfg
+// (set when H is given) handed back, for h_inclinometer's delay term.
+Vector3d specific_force_with_gravity(const StateVector& x, const Vector3d& r, double g_m_s2,
+                                     MeasJacobian<3>* H, Vector3d& fg, Matrix3d& dfg) {
+  const Vector3d v = x.segment<3>(S::kVel);
+  const Vector3d w = x.segment<3>(S::kRate);
+  const Vector3d a = x.segment<3>(S::kAcc);
+  const Vector3d wd = x.segment<3>(S::kAngAcc);
+  fg = gravity_in_body(x(S::kRoll), x(S::kPitch), g_m_s2, H ? &dfg : nullptr);
+  if (H) {
+    H->setZero();
+    H->block<3, 3>(0, S::kAtt) = dfg;
+    H->block<3, 3>(0, S::kVel) = core::skew(w);
+    // d/dw [w x v + w x (w x r)] = -skew(v) + (w.r) I + w r^T - 2 r w^T
+    H->block<3, 3>(0, S::kRate) = -core::skew(v) + w.dot(r) * Matrix3d::Identity() +
+                                  w * r.transpose() - 2.0 * r * w.transpose();
+    H->block<3, 3>(0, S::kAcc).setIdentity();
+    H->block<3, 3>(0, S::kAngAcc) = -core::skew(r);
+  }
+  return a + w.cross(v) + wd.cross(r) + w.cross(w.cross(r)) + fg;
+}
+
 } // namespace
 
 Vector3d h_gnss_position(const StateVector& x, const Vector3d& lever_b_m, MeasJacobian<3>* H) {
@@ -93,12 +115,12 @@ Vector2d h_inclinometer(const StateVector& x, const InclinometerModel& model, Me
     H->setZero();
   if (model.specific_force) {
     MeasJacobian<3> Hf;
-    Vector3d f = specific_force(x, model.r_b_m, model.g_m_s2, H ? &Hf : nullptr);
+    Vector3d fg;
+    Matrix3d dfg;
+    Vector3d f =
+        specific_force_with_gravity(x, model.r_b_m, model.g_m_s2, H ? &Hf : nullptr, fg, dfg);
     if (model.delay_s > 0.0) {
       // d/dt (-R^T g) = -omega x (-R^T g): a delay tau adds tau omega x (-R^T g).
-      Matrix3d dfg;
-      const Vector3d fg =
-          gravity_in_body(x(S::kRoll), x(S::kPitch), model.g_m_s2, H ? &dfg : nullptr);
       const Vector3d w = x.segment<3>(S::kRate);
       const double tau = model.delay_s;
       f += tau * w.cross(fg);
@@ -151,23 +173,9 @@ Vector3d h_gyro(const StateVector& x, MeasJacobian<3>* H) {
 
 Vector3d specific_force(const StateVector& x, const Vector3d& r, double g_m_s2,
                         MeasJacobian<3>* H) {
-  const Vector3d v = x.segment<3>(S::kVel);
-  const Vector3d w = x.segment<3>(S::kRate);
-  const Vector3d a = x.segment<3>(S::kAcc);
-  const Vector3d wd = x.segment<3>(S::kAngAcc);
+  Vector3d fg;
   Matrix3d dfg;
-  const Vector3d fg = gravity_in_body(x(S::kRoll), x(S::kPitch), g_m_s2, H ? &dfg : nullptr);
-  if (H) {
-    H->setZero();
-    H->block<3, 3>(0, S::kAtt) = dfg;
-    H->block<3, 3>(0, S::kVel) = core::skew(w);
-    // d/dw [w x v + w x (w x r)] = -skew(v) + (w.r) I + w r^T - 2 r w^T
-    H->block<3, 3>(0, S::kRate) = -core::skew(v) + w.dot(r) * Matrix3d::Identity() +
-                                  w * r.transpose() - 2.0 * r * w.transpose();
-    H->block<3, 3>(0, S::kAcc).setIdentity();
-    H->block<3, 3>(0, S::kAngAcc) = -core::skew(r);
-  }
-  return a + w.cross(v) + wd.cross(r) + w.cross(w.cross(r)) + fg;
+  return specific_force_with_gravity(x, r, g_m_s2, H, fg, dfg);
 }
 
 Vector3d h_accel(const StateVector& x, const Vector3d& r, double g_m_s2, MeasJacobian<3>* H) {
