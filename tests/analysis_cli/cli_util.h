@@ -9,6 +9,8 @@
 #include <unistd.h>
 #include <vector>
 
+#include "../tmp_dirs.h"
+
 namespace asvnav::testing {
 
 struct RunResult {
@@ -24,29 +26,13 @@ inline std::string data(const std::string& rel) {
   return s;
 }
 
-/// The folders tmpdir() handed out, removed when the test program ends (their names carry the
-/// process id, so no later run would reuse and clear them).
-struct TmpDirs {
-  std::vector<std::filesystem::path> dirs;
-  ~TmpDirs() {
-    for (const auto& d : dirs) {
-      std::error_code ec;
-      std::filesystem::remove_all(d, ec);
-    }
-  }
-};
-inline TmpDirs& tmp_dirs() {
-  static TmpDirs t;
-  return t;
-}
-
 /// A fresh folder in the temp area (per process, so parallel ctest runs do not collide).
 inline std::string tmpdir(const std::string& name) {
   const auto p = std::filesystem::temp_directory_path() /
                  ("asvnav_cli_test_" + std::to_string(getpid()) + "_" + name);
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
-  tmp_dirs().dirs.push_back(p);
+  remove_at_exit(p);
   return p.string();
 }
 

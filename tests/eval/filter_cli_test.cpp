@@ -14,6 +14,8 @@
 
 #include <unistd.h>
 
+#include "../tmp_dirs.h"
+
 namespace {
 
 const std::string kBin = ASVNAV_BIN;
@@ -30,24 +32,12 @@ nlohmann::json load(const std::string& path) {
   return nlohmann::json::parse(f);
 }
 
-// The folders tmp() handed out (the shared recording is 19 MB), removed when the test program
-// ends: their names carry the process id, so no later run would reuse and clear them.
-struct TmpDirs {
-  std::vector<std::filesystem::path> dirs;
-  ~TmpDirs() {
-    for (const auto& d : dirs) {
-      std::error_code ec;
-      std::filesystem::remove_all(d, ec);
-    }
-  }
-};
-
+// A fresh path in the temp area (per process), removed when the test program ends.
 std::string tmp(const std::string& name) {
-  static TmpDirs made;
   const auto d = std::filesystem::temp_directory_path() /
                  ("asvnav_filter_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
-  made.dirs.push_back(d);
+  asvnav::testing::remove_at_exit(d);
   return d.string();
 }
 
