@@ -7,6 +7,7 @@
 #include "asvnav/core/error.h"
 #include "asvnav/filter/ekf.h"
 #include "model_sim.h"
+#include "simd_levels.h"
 
 namespace asvnav::filter {
 namespace {
@@ -328,69 +329,127 @@ double run_with_a_late_fix(Ekf& on_time, Ekf& late, const std::vector<test::SimE
 // inclinometer (M = 2) and a GNSS position fix (M = 3). The tolerance is rounding: each entry
 // is a sum of 35 products, S's condition is below 1e3 here, so the two evaluations agree to
 // about 35 * 2.2e-16 * 1e3 < 1e-11 relative to the largest entry of P.
+// At every SIMD level this machine has (each has its own variant of the update kernels).
 TEST(Ekf, UpdateEqualsTheTextbookFormula) {
-  const EkfOptions o = test::matched_options();
-  Ekf f(vessel::falcon360t_defaults(), o);
-  core::RandomStream rs(21, 1);
-  StateVector x0 = StateVector::Zero();
-  x0.head<12>() << 3.0, -2.0, 0.1, 0.05, -0.03, 2.9, 1.2, 0.1, 0.02, 0.01, -0.02, 0.05;
-  x0(S::kHeaveRef) = 0.08;
-  // P0 = D (A A^T / n + I) D with D the configured initial sigmas: correlated, positive definite.
-  Eigen::Matrix<double, kStateDim, kStateDim> A;
-  for (int i = 0; i < kStateDim; ++i)
-    for (int j = 0; j < kStateDim; ++j)
-      A(i, j) = rs.normal();
-  const StateVector d = f.initial_covariance().diagonal().cwiseSqrt();
-  const StateCov C = A * A.transpose() / kStateDim + StateCov::Identity();
-  const StateCov P0 = d.asDiagonal() * C * d.asDiagonal();
-  // The filter's state after one update from (x0, P0), and the NIS it reported, against the
-  // textbook update with the innovation y, Jacobian H and noise R.
-  auto expect_textbook = [&](const auto& y, const auto& H, const auto& R, double nis) {
-    const auto S_ = (H * P0 * H.transpose() + R).eval();
+  test::for_each_simd_level([] {
+    const EkfOptions o = test::matched_options();
+    Ekf f(vessel::falcon360t_defaults(), o);
+    core::RandomStream rs(21, 1);
+    StateVector x0 = StateVector::Zero();
+    x0.head<12>() << 3.0, -2.0, 0.1, 0.05, -0.03, 2.9, 1.2, 0.1, 0.02, 0.01, -0.02, 0.05;
+    x0(S::kHeaveRef) = 0.08;
+    // P0 = D (A A^T / n + I) D with D the configured initial sigmas: correlated, positive definite.
+    Eigen::Matrix<double, kStateDim, kStateDim> A;
+    for (int i = 0; i < kStateDim; ++i)
+      for (int j = 0; j < kStateDim; ++j)
+        A(i, j) = rs.normal();
+    const StateVector d = f.initial_covariance().diagonal().cwiseSqrt();
+    const StateCov C = A * A.transpose() / kStateDim + StateCov::Identity();
+    const StateCov P0 = d.asDiagonal() * C * d.asDiagonal();
+    // The filter's state after one update from (x0, P0), and the NIS it reported, against the
+    // textbook update with the innovation y, Jacobian H and noise R.
+    auto expect_textbook = [&](const auto& y, const auto& H, const auto& R, double nis) {
+      const auto S_ = (H * P0 * H.transpose() + R).eval();
+      const double nis_ref = y.dot(S_.inverse() * y);
+      EXPECT_LT(std::abs(nis - nis_ref), 1e-11 * nis_ref) << nis << " " << nis_ref;
+      const auto K = (P0 * H.transpose() * S_.inverse()).eval();
+      const StateVector xr = x0 + K * y;
+      StateCov Pr = (StateCov::Identity() - K * H) * P0;
+      Pr = (0.5 * (Pr + Pr.transpose())).eval();
+      const StateVector& x = f.x();
+      const StateCov& P = f.P();
+      const double tol = 1e-11 * Pr.cwiseAbs().maxCoeff();
+      EXPECT_LT((P - Pr).cwiseAbs().maxCoeff(), tol);
+      EXPECT_LT((x - xr).cwiseAbs().maxCoeff(), 1e-11 * x.cwiseAbs().maxCoeff());
+      EXPECT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0); // exactly symmetric
+    };
+    const TimeNs t0 = s_to_ns(10.0);
+    {
+      f.initialise(t0, x0, P0);
+      MeasJacobian<2> H;
+      const Vector2d h = h_inclinometer(x0, f.inclinometer_model(), &H);
+      InclinometerMeasurement m;
+      m.t_ns = t0;
+      m.roll_rad = h(0) + 0.002;
+      m.pitch_rad = h(1) - 0.001;
+      ASSERT_EQ(f.process(m), Status::kApplied);
+      const double s2 = o.inclinometer_noise_rad * o.inclinometer_noise_rad;
+      expect_textbook(Vector2d(0.002, -0.001), H,
+                      Eigen::Matrix2d(Vector2d::Constant(s2).asDiagonal()),
+                      f.estimate().nis_inclinometer);
+    }
+    {
+      f.initialise(t0, x0, P0);
+      MeasJacobian<3> H;
+      const Vector3d h = h_gnss_position(x0, o.gnss_lever_arm_b_m, &H);
+      GnssMeasurement m;
+      m.t_ns = t0;
+      m.quality = FixQuality::kRtkFixed;
+      m.has_position = true;
+      const Vector3d dy(0.03, -0.02, 0.05);
+      m.p_n_m = h + dy;
+      m.sigma_north_m = m.sigma_east_m = 0.05;
+      m.sigma_down_m = 0.08;
+      ASSERT_EQ(f.process(m), Status::kApplied);
+      const Eigen::Matrix3d R = Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.08 * 0.08).asDiagonal();
+      expect_textbook(dy, H, R, f.estimate().nis_gnss_position);
+    }
+  });
+}
+
+// The 200 Hz step (prediction, then the 6-row IMU update, the kernels' hottest instantiation)
+// against F P F^T + Q and the textbook update, at every SIMD level this machine has.
+TEST(Ekf, ImuStepEqualsTheTextbookFormulaAtEverySimdLevel) {
+  test::for_each_simd_level([] {
+    EkfOptions o = test::matched_options();
+    o.adaptive_wave_noise = false; // Q stays the model's
+    Ekf f(vessel::falcon360t_defaults(), o);
+    core::RandomStream rs(22, 1);
+    StateVector x0 = StateVector::Zero();
+    x0.head<18>() << 3.0, -2.0, 0.1, 0.05, -0.03, 2.9, 1.2, 0.1, 0.02, 0.01, -0.02, 0.05, 0.1,
+        -0.05, 0.02, 0.01, 0.02, -0.01;
+    Eigen::Matrix<double, kStateDim, kStateDim> A;
+    for (int i = 0; i < kStateDim; ++i)
+      for (int j = 0; j < kStateDim; ++j)
+        A(i, j) = rs.normal();
+    const StateVector d = f.initial_covariance().diagonal().cwiseSqrt();
+    const StateCov C = A * A.transpose() / kStateDim + StateCov::Identity();
+    const StateCov P0 = d.asDiagonal() * C * d.asDiagonal();
+    const TimeNs t0 = s_to_ns(10.0);
+    f.initialise(t0, x0, P0);
+    // The prior: one step of the model with the filter's input (none received: zero).
+    StateVector xp;
+    StateCov F;
+    f.process_model().step(x0, vessel::ThrusterInput{}, xp, &F);
+    xp(S::kYaw) = core::wrap_angle(xp(S::kYaw));
+    const StateCov Pp = F * P0 * F.transpose() + StateCov(f.process_model().Q_diag().asDiagonal());
+    MeasJacobian<6> H;
+    const Eigen::Matrix<double, 6, 1> h = h_imu(xp, o.imu_lever_arm_b_m, o.gravity_m_s2, &H);
+    Eigen::Matrix<double, 6, 1> y;
+    y << 2e-4, -3e-4, 1e-4, 0.01, -0.005, 0.008;
+    ImuMeasurement m;
+    m.t_ns = t0 + s_to_ns(o.Ts_s);
+    m.gyro_rad_s = h.head<3>() + y.head<3>();
+    m.accel_m_s2 = h.tail<3>() + y.tail<3>();
+    ASSERT_EQ(f.process(m), Status::kApplied);
+    Eigen::Matrix<double, 6, 1> r;
+    r.head<3>().setConstant(o.gyro_noise_rad_s * o.gyro_noise_rad_s);
+    r.tail<3>().setConstant(o.accel_noise_m_s2 * o.accel_noise_m_s2);
+    const Eigen::Matrix<double, 6, 6> S_ =
+        H * Pp * H.transpose() + Eigen::Matrix<double, 6, 6>(r.asDiagonal());
     const double nis_ref = y.dot(S_.inverse() * y);
-    EXPECT_LT(std::abs(nis - nis_ref), 1e-11 * nis_ref) << nis << " " << nis_ref;
-    const auto K = (P0 * H.transpose() * S_.inverse()).eval();
-    const StateVector xr = x0 + K * y;
-    StateCov Pr = (StateCov::Identity() - K * H) * P0;
+    EXPECT_LT(std::abs(f.estimate().nis_imu - nis_ref), 1e-10 * nis_ref);
+    const Eigen::Matrix<double, kStateDim, 6> K = Pp * H.transpose() * S_.inverse();
+    const StateVector xr = xp + K * y;
+    StateCov Pr = (StateCov::Identity() - K * H) * Pp;
     Pr = (0.5 * (Pr + Pr.transpose())).eval();
-    const StateVector& x = f.x();
-    const StateCov& P = f.P();
-    const double tol = 1e-11 * Pr.cwiseAbs().maxCoeff();
-    EXPECT_LT((P - Pr).cwiseAbs().maxCoeff(), tol);
-    EXPECT_LT((x - xr).cwiseAbs().maxCoeff(), 1e-11 * x.cwiseAbs().maxCoeff());
-    EXPECT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0); // exactly symmetric
-  };
-  const TimeNs t0 = s_to_ns(10.0);
-  {
-    f.initialise(t0, x0, P0);
-    MeasJacobian<2> H;
-    const Vector2d h = h_inclinometer(x0, f.inclinometer_model(), &H);
-    InclinometerMeasurement m;
-    m.t_ns = t0;
-    m.roll_rad = h(0) + 0.002;
-    m.pitch_rad = h(1) - 0.001;
-    ASSERT_EQ(f.process(m), Status::kApplied);
-    const double s2 = o.inclinometer_noise_rad * o.inclinometer_noise_rad;
-    expect_textbook(Vector2d(0.002, -0.001), H,
-                    Eigen::Matrix2d(Vector2d::Constant(s2).asDiagonal()),
-                    f.estimate().nis_inclinometer);
-  }
-  {
-    f.initialise(t0, x0, P0);
-    MeasJacobian<3> H;
-    const Vector3d h = h_gnss_position(x0, o.gnss_lever_arm_b_m, &H);
-    GnssMeasurement m;
-    m.t_ns = t0;
-    m.quality = FixQuality::kRtkFixed;
-    m.has_position = true;
-    const Vector3d dy(0.03, -0.02, 0.05);
-    m.p_n_m = h + dy;
-    m.sigma_north_m = m.sigma_east_m = 0.05;
-    m.sigma_down_m = 0.08;
-    ASSERT_EQ(f.process(m), Status::kApplied);
-    const Eigen::Matrix3d R = Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.08 * 0.08).asDiagonal();
-    expect_textbook(dy, H, R, f.estimate().nis_gnss_position);
-  }
+    // Relative 1e-10: the dense reference's own rounding, through S^-1 of condition ~1e4.
+    EXPECT_LT((f.P() - Pr).cwiseAbs().maxCoeff(), 1e-10 * Pr.cwiseAbs().maxCoeff());
+    StateVector dxe = f.x() - xr;
+    dxe(S::kYaw) = core::wrap_angle(dxe(S::kYaw));
+    EXPECT_LT(dxe.cwiseAbs().maxCoeff(), 1e-10 * xr.cwiseAbs().maxCoeff());
+    EXPECT_EQ((f.P() - f.P().transpose()).cwiseAbs().maxCoeff(), 0.0);
+  });
 }
 
 // Options built in code are checked as the loader's are: the Ekf constructor throws a

@@ -7,6 +7,7 @@
 
 #include "asvnav/filter/measurement_models.h"
 #include "asvnav/filter/process_model.h"
+#include "simd_levels.h"
 #include "test_support.h"
 
 namespace asvnav::filter {
@@ -213,30 +214,33 @@ TEST_P(ProcessJacobian, MatchesCentralDifferences) {
   }
 }
 
+// At every SIMD level this machine has (each has its own variant of F_P_Ft).
 TEST_P(ProcessJacobian, StructuredPredictEqualsDenseProduct) {
-  EkfOptions o;
-  o.inclinometer_colored = GetParam();
-  const ProcessModel pm(vessel::falcon360t_defaults(), o);
-  EXPECT_TRUE(pm.structured()); // else the fast path is not what is being tested
-  core::RandomStream rs(18);
-  for (int i = 0; i < 10; ++i) {
-    StateVector x = test::random_state(rs, i);
-    const vessel::ThrusterInput u{30.0, kPi / 5};
-    Eigen::Matrix<double, kStateDim, kStateDim> A;
-    for (int r = 0; r < kStateDim; ++r)
-      for (int c = 0; c < kStateDim; ++c)
-        A(r, c) = rs.normal();
-    StateCov P = A * A.transpose() + StateCov::Identity();
-    StateVector xn;
-    StateCov F;
-    pm.step(x, u, xn, &F);
-    const StateCov expected = F * P * F.transpose() + StateCov(pm.Q_diag().asDiagonal());
-    pm.predict(x, P, u);
-    EXPECT_LT((P - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.cwiseAbs().maxCoeff());
-    EXPECT_TRUE(P == P.transpose()) << "the predicted covariance is not exactly symmetric";
-    EXPECT_NEAR(core::wrap_angle(x(S::kYaw) - xn(S::kYaw)), 0.0, 1e-12);
-    EXPECT_LT((x - xn).tail<kStateDim - 6>().cwiseAbs().maxCoeff(), 1e-12);
-  }
+  test::for_each_simd_level([this] {
+    EkfOptions o;
+    o.inclinometer_colored = GetParam();
+    const ProcessModel pm(vessel::falcon360t_defaults(), o);
+    EXPECT_TRUE(pm.structured()); // else the fast path is not what is being tested
+    core::RandomStream rs(18);
+    for (int i = 0; i < 10; ++i) {
+      StateVector x = test::random_state(rs, i);
+      const vessel::ThrusterInput u{30.0, kPi / 5};
+      Eigen::Matrix<double, kStateDim, kStateDim> A;
+      for (int r = 0; r < kStateDim; ++r)
+        for (int c = 0; c < kStateDim; ++c)
+          A(r, c) = rs.normal();
+      StateCov P = A * A.transpose() + StateCov::Identity();
+      StateVector xn;
+      StateCov F;
+      pm.step(x, u, xn, &F);
+      const StateCov expected = F * P * F.transpose() + StateCov(pm.Q_diag().asDiagonal());
+      pm.predict(x, P, u);
+      EXPECT_LT((P - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.cwiseAbs().maxCoeff());
+      EXPECT_TRUE(P == P.transpose()) << "the predicted covariance is not exactly symmetric";
+      EXPECT_NEAR(core::wrap_angle(x(S::kYaw) - xn(S::kYaw)), 0.0, 1e-12);
+      EXPECT_LT((x - xn).tail<kStateDim - 6>().cwiseAbs().maxCoeff(), 1e-12);
+    }
+  });
 }
 
 INSTANTIATE_TEST_SUITE_P(Colored, ProcessJacobian, ::testing::Bool());

@@ -1,17 +1,22 @@
 #pragma once
-// ASVNAV_SIMD_CLONES: compile a hot numeric kernel three times, for x86-64-v4 (AVX-512: the
-// masked loop tails matter for the filter's 37-row columns), x86-64-v3 (AVX2, FMA) and the
-// baseline, and pick one at load time by the CPU (GCC function multi-versioning). The
-// build itself stays baseline x86-64, so the binaries run on any x86-64 machine. Only for
-// kernels on raw arrays: Eigen's own packets are fixed at compile time.
+// Hot numeric kernels in several variants, one per x86-64 level (x86-64-v4: AVX-512, whose
+// masked loop tails suit the filter's 37-row columns; x86-64-v3: AVX2 and FMA; the baseline),
+// picked at run time by core::simd_level(). The build itself stays baseline x86-64, so the
+// binaries run on any x86-64 machine.
+//
+// ASVNAV_SIMD_VARIANTS is defined where the variants exist (GCC on x86-64 Linux, not in
+// sanitizer builds): a kernel's body is then written once, as an always-inline template on its
+// vector type, and compiled into a function per level with ASVNAV_TARGET_V4 / _V3, each with the
+// vector type native to it (V8d, V4d; V2d for the baseline). A vector type wider than the
+// target's registers is not split well by GCC: the AVX2 variant of the update kernels on V8d
+// ran the 200 Hz step in 15 us against 3.3 us (docs/filter.md, Performance).
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) &&       \
-    !defined(__SANITIZE_ADDRESS__) && !defined(ASVNAV_NO_SIMD_CLONES)
-#define ASVNAV_SIMD_CLONES                                                                         \
-  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define ASVNAV_SIMD_CLONES
+    !defined(__SANITIZE_ADDRESS__) && !defined(ASVNAV_NO_SIMD_VARIANTS)
+#define ASVNAV_SIMD_VARIANTS 1
+#define ASVNAV_TARGET_V4 __attribute__((target("arch=x86-64-v4")))
+#define ASVNAV_TARGET_V3 __attribute__((target("arch=x86-64-v3")))
 #endif
-// For the inner loops of such a kernel: inlined into each clone, so compiled for its target.
+// For the inner loops of such a kernel: inlined into each variant, so compiled for its target.
 #if defined(__GNUC__)
 #define ASVNAV_ALWAYS_INLINE inline __attribute__((always_inline))
 #define ASVNAV_ALWAYS_INLINE_LAMBDA __attribute__((always_inline))
@@ -25,13 +30,26 @@
 
 namespace asvnav::core {
 
+/// The x86-64 levels of the kernels' variants (1 = the baseline, 3 = x86-64-v3, 4 = x86-64-v4).
+enum class SimdLevel { kBaseline = 1, kV3 = 3, kV4 = 4 };
+/// The level the kernels run at: the highest this CPU supports (kBaseline without
+/// ASVNAV_SIMD_VARIANTS), or lower if the environment variable ASVNAV_SIMD_LEVEL (1, 3 or 4) says
+/// so, to test or measure another variant on the same machine. Fixed at the first call.
+SimdLevel simd_level();
+/// The highest level this CPU and build support.
+SimdLevel simd_level_supported();
+/// For tests: sets the level (capped at simd_level_supported()) and returns the one set.
+SimdLevel set_simd_level(SimdLevel level);
+
 // Dense helpers for the kernels above, on n x n column-major matrices, to be inlined into a
-// kernel (GCC and clang vector extensions: one AVX2 register per 4 doubles in the x86-64-v3
-// clone, two SSE2 registers in the baseline one).
+// kernel (GCC and clang vector extensions).
 #if defined(__GNUC__)
+/// Two doubles: one SSE2 register (the baseline variant's vector).
+using V2d = double __attribute__((vector_size(16)));
+/// Four doubles: one AVX2 register (the x86-64-v3 variant's vector; the transposes' tiles).
 using V4d = double __attribute__((vector_size(32)));
-/// Eight doubles: one AVX-512 register in the x86-64-v4 clone, two AVX2 or four SSE2 registers
-/// in the others. Not passed by value across calls (the baseline clone would pass it in memory).
+/// Eight doubles: one AVX-512 register (the x86-64-v4 variant's vector). Not passed by value
+/// across calls.
 using V8d = double __attribute__((vector_size(64)));
 
 /// out(j..j+3, i..i+3) = in(i..i+3, j..j+3)^T for the 4 x 4 tiles at in and out (leading

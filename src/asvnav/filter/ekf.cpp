@@ -190,8 +190,8 @@ template <int M> void sparse_rows(const MeasJacobian<M>& H, SparseH<M>& h) {
 // symmetric): U.col(r) = sum_c H(r,c) P.col(c), with a fixed trip count for rows of up to 16
 // terms (all of the current models' rows; longer ones take the loop below).
 template <int M>
-ASVNAV_SIMD_CLONES void P_times_Ht(const double* __restrict P, const SparseH<M>& h,
-                                   double* __restrict U) {
+ASVNAV_ALWAYS_INLINE void P_times_Ht_body(const double* __restrict P, const SparseH<M>& h,
+                                          double* __restrict U) {
   constexpr int n = kStateDim;
   for (int r = 0; r < M; ++r) {
     double* __restrict u = U + static_cast<std::ptrdiff_t>(r) * kLd;
@@ -212,7 +212,33 @@ ASVNAV_SIMD_CLONES void P_times_Ht(const double* __restrict P, const SparseH<M>&
   }
 }
 
-// y -= a x and y *= a over the n entries of one column (inlined into the kernels' clones).
+#if defined(ASVNAV_SIMD_VARIANTS)
+template <int M>
+ASVNAV_TARGET_V4 void P_times_Ht_v4(const double* __restrict P, const SparseH<M>& h,
+                                    double* __restrict U) {
+  P_times_Ht_body<M>(P, h, U);
+}
+template <int M>
+ASVNAV_TARGET_V3 void P_times_Ht_v3(const double* __restrict P, const SparseH<M>& h,
+                                    double* __restrict U) {
+  P_times_Ht_body<M>(P, h, U);
+}
+#endif
+template <int M> void P_times_Ht(const double* P, const SparseH<M>& h, double* U) {
+#if defined(ASVNAV_SIMD_VARIANTS)
+  switch (core::simd_level()) {
+  case core::SimdLevel::kV4:
+    return P_times_Ht_v4<M>(P, h, U);
+  case core::SimdLevel::kV3:
+    return P_times_Ht_v3<M>(P, h, U);
+  case core::SimdLevel::kBaseline:
+    break;
+  }
+#endif
+  P_times_Ht_body<M>(P, h, U);
+}
+
+// y -= a x and y *= a over the n entries of one column (inlined into the kernels' variants).
 ASVNAV_ALWAYS_INLINE void sub_scaled(double* __restrict y, double a, const double* __restrict x) {
   for (int i = 0; i < kLd; ++i)
     y[i] -= a * x[i];
@@ -227,25 +253,28 @@ ASVNAV_ALWAYS_INLINE void scale(double* y, double a) {
 // that the new diagonal P_ii - K(i,:) U(i,:)^T - W(i,:) K(i,:)^T stays positive and finite
 // wherever P_ii is not zero (a state frozen with zero covariance stays so). All n x M
 // column-major; L and S are M x M column-major. Returns false when the check fails.
-template <int M>
-ASVNAV_SIMD_CLONES bool gain(const double* __restrict P, const double* __restrict U,
-                             const double* L, const double* Sm, const double* y,
-                             double* __restrict K, double* __restrict W, double* __restrict dx) {
-  constexpr int n = kStateDim;
 #if defined(__GNUC__)
-  // Row i of K, W and dx depends on row i of U only: blocks of 8 rows, each done in registers
-  // (the same operations, in the same order, as the column operations below).
-  using core::V8d;
+// Row i of K, W and dx depends on row i of U only: blocks of as many rows as the vector type V
+// holds, each done in registers (the same operations, in the same order, as the column
+// operations of the portable version below).
+template <int M, class V>
+ASVNAV_ALWAYS_INLINE bool gain_blocks(const double* __restrict P, const double* __restrict U,
+                                      const double* L, const double* Sm, const double* y,
+                                      double* __restrict K, double* __restrict W,
+                                      double* __restrict dx) {
+  constexpr int n = kStateDim;
+  constexpr int w = static_cast<int>(sizeof(V) / sizeof(double));
+  static_assert(kLd % w == 0);
   double inv[M];
   for (int j = 0; j < M; ++j)
     inv[j] = 1.0 / L[j * M + j];
   alignas(64) double dxb[kLd], db[kLd];
   for (int i = 0; i < kLd; ++i)
     db[i] = i < n ? P[i * (n + 1)] : 1.0;
-  for (int r = 0; r < kLd; r += 8) {
-    V8d u[M], k[M];
+  for (int r = 0; r < kLd; r += w) {
+    V u[M], k[M];
     for (int j = 0; j < M; ++j)
-      std::memcpy(&u[j], U + j * kLd + r, sizeof(V8d));
+      std::memcpy(&u[j], U + j * kLd + r, sizeof(V));
     for (int j = 0; j < M; ++j) { // Z L^T = U (Z in k)
       k[j] = u[j];
       for (int q = 0; q < j; ++q)
@@ -257,19 +286,19 @@ ASVNAV_SIMD_CLONES bool gain(const double* __restrict P, const double* __restric
         k[j] -= L[j * M + q] * k[q];
       k[j] *= inv[j];
     }
-    V8d dxv = {}, dv;
-    std::memcpy(&dv, db + r, sizeof(V8d));
+    V dxv = {}, dv;
+    std::memcpy(&dv, db + r, sizeof(V));
     for (int j = 0; j < M; ++j) {
-      V8d w = u[j]; // W = U - K S
+      V wj = u[j]; // W = U - K S
       for (int q = 0; q < M; ++q)
-        w -= Sm[j * M + q] * k[q];
-      std::memcpy(K + j * kLd + r, &k[j], sizeof(V8d));
-      std::memcpy(W + j * kLd + r, &w, sizeof(V8d));
+        wj -= Sm[j * M + q] * k[q];
+      std::memcpy(K + j * kLd + r, &k[j], sizeof(V));
+      std::memcpy(W + j * kLd + r, &wj, sizeof(V));
       dxv += k[j] * y[j];
-      dv -= k[j] * (u[j] + w);
+      dv -= k[j] * (u[j] + wj);
     }
-    std::memcpy(dxb + r, &dxv, sizeof(V8d));
-    std::memcpy(db + r, &dv, sizeof(V8d));
+    std::memcpy(dxb + r, &dxv, sizeof(V));
+    std::memcpy(db + r, &dv, sizeof(V));
   }
   bool ok = true;
   for (int i = 0; i < n; ++i) {
@@ -280,7 +309,41 @@ ASVNAV_SIMD_CLONES bool gain(const double* __restrict P, const double* __restric
     ok &= ((p == 0.0) | ((di > 0.0) & (di - di == 0.0))) & (dx[i] - dx[i] == 0.0);
   }
   return ok;
+}
+#endif
+
+#if defined(ASVNAV_SIMD_VARIANTS)
+template <int M>
+ASVNAV_TARGET_V4 bool gain_v4(const double* __restrict P, const double* __restrict U,
+                              const double* L, const double* Sm, const double* y,
+                              double* __restrict K, double* __restrict W, double* __restrict dx) {
+  return gain_blocks<M, core::V8d>(P, U, L, Sm, y, K, W, dx);
+}
+template <int M>
+ASVNAV_TARGET_V3 bool gain_v3(const double* __restrict P, const double* __restrict U,
+                              const double* L, const double* Sm, const double* y,
+                              double* __restrict K, double* __restrict W, double* __restrict dx) {
+  return gain_blocks<M, core::V4d>(P, U, L, Sm, y, K, W, dx);
+}
+#endif
+
+template <int M>
+bool gain(const double* __restrict P, const double* __restrict U, const double* L, const double* Sm,
+          const double* y, double* __restrict K, double* __restrict W, double* __restrict dx) {
+#if defined(ASVNAV_SIMD_VARIANTS)
+  switch (core::simd_level()) {
+  case core::SimdLevel::kV4:
+    return gain_v4<M>(P, U, L, Sm, y, K, W, dx);
+  case core::SimdLevel::kV3:
+    return gain_v3<M>(P, U, L, Sm, y, K, W, dx);
+  case core::SimdLevel::kBaseline:
+    break;
+  }
+#endif
+#if defined(__GNUC__)
+  return gain_blocks<M, core::V2d>(P, U, L, Sm, y, K, W, dx);
 #else
+  constexpr int n = kStateDim;
   std::memcpy(K, U, sizeof(double) * kLd * M);
   for (int j = 0; j < M; ++j) { // Z L^T = U, column by column (Z in K)
     for (int k = 0; k < j; ++k)
@@ -383,47 +446,48 @@ ASVNAV_ALWAYS_INLINE void joseph_column(double* out, const double* in, const dou
 // may be P): the lower triangle column by column (each column reads only its own column of P),
 // then mirrored into the upper triangle.
 //
-// With GCC's vector extensions the columns go in blocks of 8 rows that start at a multiple of 8
-// (K's and W's blocks aligned, no loop tails): the rows above the diagonal in the first block
-// come out too, and are overwritten by the mirror. The last block of a column (rows 32..39)
-// reads 3 rows past it, which are the next column's first 3 entries (finite, not yet written),
-// and stores only its 5 rows of this column; the last column, whose block would read past P,
-// takes the scalar loop.
-template <int M>
-ASVNAV_SIMD_CLONES void joseph_update(double* P_out, const double* P, const double* K,
-                                      const double* U, const double* W) {
-  constexpr int n = kStateDim;
+// With GCC's vector extensions the columns go in blocks of w rows (the vector type's: 8 in the
+// AVX-512 variant, 4 in the AVX2 one, 2 in the baseline) that start at a multiple of w (K's and
+// W's blocks aligned, no loop tails): the rows above the diagonal in the first block come out
+// too, and are overwritten by the mirror. The last block of a column (rows 32..39 for w = 8,
+// 36..39 for 4, 36..37 for 2) reads up to 3 rows past it, which are the next column's first
+// entries (finite, not yet written), and stores only the rows of this column; the last column,
+// whose block would read past P, takes the scalar loop.
 #if defined(__GNUC__)
-  using core::V8d;
-  constexpr int kLast = (n - 1) / 8 * 8; // the first row of a column's last block
-  static_assert(kLd == kLast + 8 && n - kLast <= 8);
+template <int M, class V>
+ASVNAV_ALWAYS_INLINE void joseph_blocks(double* P_out, const double* P, const double* K,
+                                        const double* U, const double* W) {
+  constexpr int n = kStateDim;
+  constexpr int w = static_cast<int>(sizeof(V) / sizeof(double));
+  constexpr int kLast = (n - 1) / w * w; // the first row of a column's last block
+  static_assert(kLd >= kLast + w && n - kLast <= w);
   for (int j = 0; j + 1 < n; ++j) {
-    V8d a[M], b[M];
+    V a[M], b[M];
     for (int k = 0; k < M; ++k) {
-      a[k] = V8d{} + U[j + k * kLd];
-      b[k] = V8d{} + K[j + k * kLd];
+      a[k] = V{} + U[j + k * kLd];
+      b[k] = V{} + K[j + k * kLd];
     }
     const double* in = P + static_cast<std::ptrdiff_t>(j) * n;
     double* out = P_out + static_cast<std::ptrdiff_t>(j) * n;
-    auto block = [&](int r, V8d& x) ASVNAV_ALWAYS_INLINE_LAMBDA {
-      V8d w, s0, s1;
-      std::memcpy(&x, K + r, sizeof(V8d));
-      std::memcpy(&w, W + r, sizeof(V8d));
+    auto block = [&](int r, V& x) ASVNAV_ALWAYS_INLINE_LAMBDA {
+      V wk, s0, s1;
+      std::memcpy(&x, K + r, sizeof(V));
+      std::memcpy(&wk, W + r, sizeof(V));
       s0 = x * a[0];
-      s1 = w * b[0];
+      s1 = wk * b[0];
       for (int k = 1; k < M; ++k) {
-        std::memcpy(&x, K + k * kLd + r, sizeof(V8d));
-        std::memcpy(&w, W + k * kLd + r, sizeof(V8d));
+        std::memcpy(&x, K + k * kLd + r, sizeof(V));
+        std::memcpy(&wk, W + k * kLd + r, sizeof(V));
         s0 += x * a[k];
-        s1 += w * b[k];
+        s1 += wk * b[k];
       }
-      std::memcpy(&x, in + r, sizeof(V8d));
+      std::memcpy(&x, in + r, sizeof(V));
       x -= s0 + s1;
     };
-    V8d x;
-    for (int r = j / 8 * 8; r < kLast; r += 8) {
+    V x;
+    for (int r = j / w * w; r < kLast; r += w) {
       block(r, x);
-      std::memcpy(out + r, &x, sizeof(V8d));
+      std::memcpy(out + r, &x, sizeof(V));
     }
     block(kLast, x);
     std::memcpy(out + kLast, &x, sizeof(double) * (n - kLast));
@@ -431,12 +495,45 @@ ASVNAV_SIMD_CLONES void joseph_update(double* P_out, const double* P, const doub
   joseph_column<M>(P_out + static_cast<std::ptrdiff_t>(n - 1) * n,
                    P + static_cast<std::ptrdiff_t>(n - 1) * n, K, W, U + (n - 1), K + (n - 1),
                    n - 1);
+  core::mirror_lower<n>(P_out);
+}
+#endif
+
+#if defined(ASVNAV_SIMD_VARIANTS)
+template <int M>
+ASVNAV_TARGET_V4 void joseph_v4(double* P_out, const double* P, const double* K, const double* U,
+                                const double* W) {
+  joseph_blocks<M, core::V8d>(P_out, P, K, U, W);
+}
+template <int M>
+ASVNAV_TARGET_V3 void joseph_v3(double* P_out, const double* P, const double* K, const double* U,
+                                const double* W) {
+  joseph_blocks<M, core::V4d>(P_out, P, K, U, W);
+}
+#endif
+
+template <int M>
+void joseph_update(double* P_out, const double* P, const double* K, const double* U,
+                   const double* W) {
+#if defined(ASVNAV_SIMD_VARIANTS)
+  switch (core::simd_level()) {
+  case core::SimdLevel::kV4:
+    return joseph_v4<M>(P_out, P, K, U, W);
+  case core::SimdLevel::kV3:
+    return joseph_v3<M>(P_out, P, K, U, W);
+  case core::SimdLevel::kBaseline:
+    break;
+  }
+#endif
+#if defined(__GNUC__)
+  joseph_blocks<M, core::V2d>(P_out, P, K, U, W);
 #else
+  constexpr int n = kStateDim;
   for (int j = 0; j < n; ++j)
     joseph_column<M>(P_out + static_cast<std::ptrdiff_t>(j) * n,
                      P + static_cast<std::ptrdiff_t>(j) * n, K, W, U + j, K + j, j);
-#endif
   core::mirror_lower<n>(P_out);
+#endif
 }
 } // namespace
 

@@ -206,7 +206,7 @@ ASVNAV_ALWAYS_INLINE void times_Ft(const SparseRows& F, const double* X, double*
 // zero). The second product's column i starts at row i / 8 * 8, and its last block runs 3 rows
 // into P_out's next column (columns of 37): those rows are either computed again by that column
 // or above its diagonal, and the mirror overwrites them (docs/filter.md, Performance).
-ASVNAV_SIMD_CLONES void F_P_Ft(const SparseRows& F, const double* P, double* P_out) {
+ASVNAV_ALWAYS_INLINE void F_P_Ft_body(const SparseRows& F, const double* P, double* P_out) {
   constexpr int n = kStateDim;
   constexpr int ld = (n + 7) / 8 * 8;
   alignas(64) double B[ld * n], A[ld * n];
@@ -246,6 +246,29 @@ ASVNAV_SIMD_CLONES void F_P_Ft(const SparseRows& F, const double* P, double* P_o
       F.n[n - 1], P_out + static_cast<std::ptrdiff_t>(n - 1) * n + 32, F.col[n - 1].data(),
       F.val[n - 1].data(), A + 32);
   core::mirror_lower<n>(P_out);
+}
+
+#if defined(ASVNAV_SIMD_VARIANTS)
+ASVNAV_TARGET_V4 void F_P_Ft_v4(const SparseRows& F, const double* P, double* P_out) {
+  F_P_Ft_body(F, P, P_out);
+}
+ASVNAV_TARGET_V3 void F_P_Ft_v3(const SparseRows& F, const double* P, double* P_out) {
+  F_P_Ft_body(F, P, P_out);
+}
+#endif
+
+void F_P_Ft(const SparseRows& F, const double* P, double* P_out) {
+#if defined(ASVNAV_SIMD_VARIANTS)
+  switch (core::simd_level()) {
+  case core::SimdLevel::kV4:
+    return F_P_Ft_v4(F, P, P_out);
+  case core::SimdLevel::kV3:
+    return F_P_Ft_v3(F, P, P_out);
+  case core::SimdLevel::kBaseline:
+    break;
+  }
+#endif
+  F_P_Ft_body(F, P, P_out);
 }
 
 } // namespace
