@@ -11,12 +11,14 @@
 #include <cstdio>
 #include <exception>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "asvnav/core/bounded_queue.h"
 #include "asvnav/core/error.h"
+#include "asvnav/core/huge_pages.h"
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/time.h"
 #include "asvnav/core/units.h"
@@ -133,7 +135,8 @@ io::Json channel_json(const filter::ChannelCounters& c) {
 // Blocks of estimate rows from the estimators (producer) to the output thread (consumer),
 // through a core::BoundedQueue.
 struct RowBlock {
-  std::vector<double> rows;                   ///< row after row, kRow values each
+  double* rows = nullptr; ///< row after row, kRow values each, in the block pool
+  std::size_t n = 0;      ///< values written
   std::optional<geo::GeodeticPoint> gnss_ref; ///< the GNSS driver's {n} reference, once known
 };
 
@@ -217,11 +220,22 @@ int run(const Options& o) {
   // wake-up (a system call and an interrupt on the estimators' side) per 4 blocks, not per block,
   // and at the end at most 3 blocks (about 1 ms of formatting) left after the estimators stop
   // (with 8 blocks, up to 2.5 ms).
-  core::BoundedQueue<RowBlock> queue(32, 4);
-  // Blocks the output thread is done with, back to the estimators for reuse (fresh pages for
-  // every block cost the estimator thread page faults). At most the 32 queued and the two in
-  // hand are in circulation, so this queue does not fill (it would drop a block if it did).
-  core::BoundedQueue<RowBlock> spent(40);
+  constexpr std::size_t kQueueBlocks = 32, kBlockRows = 256, kBlockValues = kBlockRows * kRow;
+  core::BoundedQueue<RowBlock> queue(kQueueBlocks, 4);
+  // The blocks' memory: one pool in huge pages (core/huge_pages.h; 2.4 MB, in 4 KiB pages about
+  // 280 page faults on the estimators' thread, 2.7 ms of its time). At most the 32 queued, one
+  // at the output thread and the one being filled are in circulation. Blocks the output thread
+  // is done with come back through `spent` and are reused before a fresh one is taken, so that
+  // without huge pages no more of the pool is touched than before.
+  constexpr std::size_t kPoolBlocks = kQueueBlocks + 2;
+  core::HugePageArray<double> pool(kPoolBlocks * kBlockValues);
+  std::size_t fresh_blocks = 0;
+  auto fresh_block = [&] {
+    if (fresh_blocks == kPoolBlocks) // cannot happen while the queue holds at most 32
+      throw std::logic_error("asvnav filter: estimate row blocks exhausted");
+    return RowBlock{pool.data() + kBlockValues * fresh_blocks++, 0, std::nullopt};
+  };
+  core::BoundedQueue<RowBlock> spent(kPoolBlocks);
 
   Errors err;
   bool have_truth = false;
@@ -257,8 +271,8 @@ int run(const Options& o) {
       for (; have; have = queue.pop(b)) {
         if (b.gnss_ref && sim_origin && !to_sim)
           to_sim.emplace(geo::LocalNed(*b.gnss_ref), *sim_origin);
-        for (std::size_t r = 0; r + kRow <= b.rows.size(); r += kRow) {
-          const double* row = b.rows.data() + r;
+        for (std::size_t r = 0; r + kRow <= b.n; r += kRow) {
+          const double* row = b.rows + r;
           Vector6d eta;
           if (have_truth && truth_at(truth, row[kColT] - t0, eta, truth_row)) {
             const double* x = row + kColEta;
@@ -299,23 +313,24 @@ int run(const Options& o) {
 
   eval::Pipeline p(po);
   std::uint64_t n = 0;
-  constexpr std::size_t kBlockRows = 256;
-  RowBlock block;
-  block.rows.reserve(kBlockRows * kRow);
+  RowBlock block = fresh_block();
   bool out_alive = true;
   auto send = [&] {
     block.gnss_ref = p.gnss_reference();
-    out_alive = out_alive && queue.push(std::move(block));
-    if (!spent.try_pop(block))
-      block = RowBlock{};
-    block.rows.clear();
+    if (out_alive)
+      out_alive = queue.push(std::move(block));
+    // After an abort push() has not taken the block, and it is refilled: the rows are no longer
+    // wanted.
+    if (out_alive && !spent.try_pop(block))
+      block = fresh_block();
+    block.n = 0;
     block.gnss_ref.reset();
-    block.rows.reserve(kBlockRows * kRow);
   };
   p.set_epoch_sink([&](const eval::PipelineEpoch& e) {
     const filter::Estimate& k = e.ekf;
     ++n;
-    double* row = &*block.rows.insert(block.rows.end(), kRow, 0.0);
+    double* row = block.rows + block.n;
+    block.n += kRow;
     std::size_t i = 0;
     row[i++] = ns_to_s(k.t_ns);
     for (int s = 0; s < 12; ++s)
@@ -331,7 +346,7 @@ int run(const Options& o) {
     row[i++] = k.nis_gnss_velocity;
     for (int s = 0; s < 3; ++s)
       row[i++] = e.complementary.x(S::kAtt + s);
-    if (block.rows.size() >= kBlockRows * kRow)
+    if (block.n == kBlockValues)
       send();
   });
   // Reading and decoding on a second thread, the estimators on this one (eval::run_threaded).

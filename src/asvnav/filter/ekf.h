@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "asvnav/core/huge_pages.h"
 #include "asvnav/filter/estimator.h"
 #include "asvnav/filter/measurement_models.h"
 #include "asvnav/filter/options.h"
@@ -164,7 +165,9 @@ private:
   std::vector<Epoch> ring_;
   std::size_t head_ = 0, size_ = 0, accept_ = 0;
   std::uint64_t seq_ = 0; // seq of the next epoch
-  std::vector<StateCov> P_slots_;
+  // 0.6 MB for a 1 s buffer, written at every 4th epoch: in huge pages, its first pass costs
+  // one page fault instead of about 140 (core/huge_pages.h).
+  std::vector<StateCov, core::HugePageAllocator<StateCov>> P_slots_;
   StateCov P_scratch_;
   // Priors of the epochs where a GNSS fix is expected (the last fix's time plus the interval
   // between the last two): a fix that comes late, as fixes do in real time, replays from its
