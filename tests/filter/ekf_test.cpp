@@ -323,6 +323,18 @@ double run_with_a_late_fix(Ekf& on_time, Ekf& late, const std::vector<test::SimE
   return scale_at_fix;
 }
 
+// P0 = D (A A^T / n + I) D with A standard normal and D the filter's configured initial sigmas:
+// correlated, positive definite.
+StateCov correlated_covariance(const Ekf& f, core::RandomStream& rs) {
+  Eigen::Matrix<double, kStateDim, kStateDim> A;
+  for (int i = 0; i < kStateDim; ++i)
+    for (int j = 0; j < kStateDim; ++j)
+      A(i, j) = rs.normal();
+  const StateVector d = f.initial_covariance().diagonal().cwiseSqrt();
+  const StateCov C = A * A.transpose() / kStateDim + StateCov::Identity();
+  return d.asDiagonal() * C * d.asDiagonal();
+}
+
 // The update kernels (U = P H^T over H's nonzeros, K by substitutions with the Cholesky factor
 // of S, the Joseph form P - K U^T - (U - K S) K^T on the lower triangle) against the textbook
 // update of thesis eq. 4.14-4.17 with dense Eigen products, from a dense random covariance: the
@@ -338,14 +350,7 @@ TEST(Ekf, UpdateEqualsTheTextbookFormula) {
     StateVector x0 = StateVector::Zero();
     x0.head<12>() << 3.0, -2.0, 0.1, 0.05, -0.03, 2.9, 1.2, 0.1, 0.02, 0.01, -0.02, 0.05;
     x0(S::kHeaveRef) = 0.08;
-    // P0 = D (A A^T / n + I) D with D the configured initial sigmas: correlated, positive definite.
-    Eigen::Matrix<double, kStateDim, kStateDim> A;
-    for (int i = 0; i < kStateDim; ++i)
-      for (int j = 0; j < kStateDim; ++j)
-        A(i, j) = rs.normal();
-    const StateVector d = f.initial_covariance().diagonal().cwiseSqrt();
-    const StateCov C = A * A.transpose() / kStateDim + StateCov::Identity();
-    const StateCov P0 = d.asDiagonal() * C * d.asDiagonal();
+    const StateCov P0 = correlated_covariance(f, rs);
     // The filter's state after one update from (x0, P0), and the NIS it reported, against the
     // textbook update with the innovation y, Jacobian H and noise R.
     auto expect_textbook = [&](const auto& y, const auto& H, const auto& R, double nis) {
@@ -408,13 +413,7 @@ TEST(Ekf, ImuStepEqualsTheTextbookFormulaAtEverySimdLevel) {
     StateVector x0 = StateVector::Zero();
     x0.head<18>() << 3.0, -2.0, 0.1, 0.05, -0.03, 2.9, 1.2, 0.1, 0.02, 0.01, -0.02, 0.05, 0.1,
         -0.05, 0.02, 0.01, 0.02, -0.01;
-    Eigen::Matrix<double, kStateDim, kStateDim> A;
-    for (int i = 0; i < kStateDim; ++i)
-      for (int j = 0; j < kStateDim; ++j)
-        A(i, j) = rs.normal();
-    const StateVector d = f.initial_covariance().diagonal().cwiseSqrt();
-    const StateCov C = A * A.transpose() / kStateDim + StateCov::Identity();
-    const StateCov P0 = d.asDiagonal() * C * d.asDiagonal();
+    const StateCov P0 = correlated_covariance(f, rs);
     const TimeNs t0 = s_to_ns(10.0);
     f.initialise(t0, x0, P0);
     // The prior: one step of the model with the filter's input (none received: zero).

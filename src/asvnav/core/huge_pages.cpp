@@ -65,9 +65,9 @@ void huge_page_free(void* p, std::size_t bytes, std::size_t align) noexcept {
   }
 #endif
   if (align > alignof(std::max_align_t))
-    ::operator delete(p, std::align_val_t(align));
+    ::operator delete(p, bytes, std::align_val_t(align));
   else
-    ::operator delete(p);
+    ::operator delete(p, bytes);
 }
 
 } // namespace asvnav::core
