@@ -64,10 +64,11 @@ void huge_page_free(void* p, std::size_t bytes, std::size_t align) noexcept {
     return;
   }
 #endif
+  (void)bytes; // not sized: clang without -fsized-deallocation has no sized operator delete
   if (align > alignof(std::max_align_t))
-    ::operator delete(p, bytes, std::align_val_t(align));
+    ::operator delete(p, std::align_val_t(align));
   else
-    ::operator delete(p, bytes);
+    ::operator delete(p);
 }
 
 } // namespace asvnav::core
