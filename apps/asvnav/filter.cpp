@@ -143,8 +143,19 @@ struct RowBlock {
 // Layout of one estimates.csv row (and of the rows handed to the output thread).
 constexpr std::size_t kColT = 0, kColEta = 1, kColCf = 32, kRow = 35;
 
+// The errors against the truth, epoch after epoch, kCols values each. One block of memory
+// (1.3 MB for 120 s) in huge pages (core/huge_pages.h): seven separate columns were about 330
+// page faults on the output thread.
 struct Errors {
-  std::vector<double> roll, pitch, head, hor, cf_roll, cf_pitch, cf_head;
+  enum Col : std::size_t { kRoll, kPitch, kHead, kHor, kCfRoll, kCfPitch, kCfHead, kCols };
+  core::HugePageVector<double> rows;
+  std::size_t size() const { return rows.size() / kCols; }
+  std::vector<double> column(Col k) const {
+    std::vector<double> v(size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+      v[i] = rows[i * kCols + k];
+    return v;
+  }
 };
 
 int run(const Options& o) {
@@ -252,9 +263,7 @@ int run(const Options& o) {
       const Truth truth = truth_path.empty() ? Truth{} : read_truth(truth_path);
       have_truth = truth.rows() > 0;
       // One error per epoch within the truth's span: the truth's rows bound that at 200 Hz.
-      for (auto* v :
-           {&err.roll, &err.pitch, &err.head, &err.hor, &err.cf_roll, &err.cf_pitch, &err.cf_head})
-        v->reserve(truth.rows() + 16);
+      err.rows.reserve((truth.rows() + 16) * Errors::kCols);
       io::make_dir(o.out);
       io::write_text(o.out + "/config.used.yaml",
                      "# asvnav filter on " + o.recording +
@@ -277,16 +286,17 @@ int run(const Options& o) {
           if (have_truth && truth_at(truth, row[kColT] - t0, eta, truth_row)) {
             const double* x = row + kColEta;
             const double* c = row + kColCf;
-            err.roll.push_back(rad2deg(std::abs(core::wrap_angle(x[3] - eta(3)))));
-            err.pitch.push_back(rad2deg(std::abs(x[4] - eta(4))));
-            err.head.push_back(rad2deg(std::abs(core::wrap_angle(x[5] - eta(5)))));
             Vector3d p_n(x[0], x[1], x[2]);
             if (to_sim)
               p_n = (*to_sim)(p_n);
-            err.hor.push_back((p_n.head<2>() - eta.head<2>()).norm());
-            err.cf_roll.push_back(rad2deg(std::abs(core::wrap_angle(c[0] - eta(3)))));
-            err.cf_pitch.push_back(rad2deg(std::abs(c[1] - eta(4))));
-            err.cf_head.push_back(rad2deg(std::abs(core::wrap_angle(c[2] - eta(5)))));
+            const double e[Errors::kCols] = {rad2deg(std::abs(core::wrap_angle(x[3] - eta(3)))),
+                                             rad2deg(std::abs(x[4] - eta(4))),
+                                             rad2deg(std::abs(core::wrap_angle(x[5] - eta(5)))),
+                                             (p_n.head<2>() - eta.head<2>()).norm(),
+                                             rad2deg(std::abs(core::wrap_angle(c[0] - eta(3)))),
+                                             rad2deg(std::abs(c[1] - eta(4))),
+                                             rad2deg(std::abs(core::wrap_angle(c[2] - eta(5))))};
+            err.rows.insert(err.rows.end(), e, e + Errors::kCols);
           }
           if (n++ % static_cast<std::uint64_t>(o.decimate) == 0)
             csv.row(row, kRow);
@@ -420,18 +430,25 @@ int run(const Options& o) {
                           {"gnss_velocity", channel_json(c.gnss_velocity)},
                           {"thruster", channel_json(c.thruster)}};
   if (have_truth) {
-    j["truth_epochs"] = err.roll.size();
-    j["roll_error_p95_deg"] = percentile(err.roll, 0.95);
-    j["pitch_error_p95_deg"] = percentile(err.pitch, 0.95);
-    j["heading_error_p95_deg"] = percentile(err.head, 0.95);
-    j["horizontal_error_p95_m"] = percentile(err.hor, 0.95);
-    j["roll_error_rmse_deg"] = rmse(err.roll);
-    j["pitch_error_rmse_deg"] = rmse(err.pitch);
-    j["heading_error_rmse_deg"] = rmse(err.head);
-    j["horizontal_error_rmse_m"] = rmse(err.hor);
-    j["complementary_roll_error_p95_deg"] = percentile(err.cf_roll, 0.95);
-    j["complementary_pitch_error_p95_deg"] = percentile(err.cf_pitch, 0.95);
-    j["complementary_heading_error_p95_deg"] = percentile(err.cf_head, 0.95);
+    j["truth_epochs"] = err.size();
+    // Each column once: the RMSE, then the percentile (which reorders it); the keys in the
+    // order the summary has always had.
+    const Errors::Col ekf_cols[4] = {Errors::kRoll, Errors::kPitch, Errors::kHead, Errors::kHor};
+    const char* p95_keys[4] = {"roll_error_p95_deg", "pitch_error_p95_deg", "heading_error_p95_deg",
+                               "horizontal_error_p95_m"};
+    const char* rmse_keys[4] = {"roll_error_rmse_deg", "pitch_error_rmse_deg",
+                                "heading_error_rmse_deg", "horizontal_error_rmse_m"};
+    double rms[4];
+    for (int k = 0; k < 4; ++k) {
+      std::vector<double> v = err.column(ekf_cols[k]);
+      rms[k] = rmse(v);
+      j[p95_keys[k]] = percentile(std::move(v), 0.95);
+    }
+    for (int k = 0; k < 4; ++k)
+      j[rmse_keys[k]] = rms[k];
+    j["complementary_roll_error_p95_deg"] = percentile(err.column(Errors::kCfRoll), 0.95);
+    j["complementary_pitch_error_p95_deg"] = percentile(err.column(Errors::kCfPitch), 0.95);
+    j["complementary_heading_error_p95_deg"] = percentile(err.column(Errors::kCfHead), 0.95);
   }
   io::write_json(o.out + "/summary.json", j);
   std::printf("asvnav filter: %.1f s of data in %.3f s (%.0fx real time), %llu epochs\n", duration,

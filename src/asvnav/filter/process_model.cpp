@@ -211,7 +211,12 @@ ASVNAV_ALWAYS_INLINE void F_P_Ft_body(const SparseRows& F, const double* P, doub
   constexpr int ld = (n + 7) / 8 * 8;
   alignas(64) double B[ld * n], A[ld * n];
   for (int j = 0; j < n; ++j) {
-    std::memcpy(A + j * ld, P + j * n, sizeof(double) * n);
+    // In chunks of 8: GCC made the one copy of 37 doubles a `rep movsq` in the AVX2 variant,
+    // 30 % of its time there.
+    for (int r = 0; r + 8 <= n; r += 8)
+      std::memcpy(A + j * ld + r, P + j * n + r, 8 * sizeof(double));
+    for (int r = n / 8 * 8; r < n; ++r)
+      A[j * ld + r] = P[j * n + r];
     for (int r = n; r < ld; ++r)
       A[j * ld + r] = 0.0;
   }
