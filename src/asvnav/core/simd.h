@@ -53,8 +53,24 @@ using V4d = double __attribute__((vector_size(32)));
 using V8d = double __attribute__((vector_size(64)));
 
 /// out(j..j+3, i..i+3) = in(i..i+3, j..j+3)^T for the 4 x 4 tiles at in and out (leading
-/// dimension n), in registers with two shuffle stages.
-template <int n> ASVNAV_ALWAYS_INLINE void transpose_tile(const double* in, double* out) {
+/// dimension n), in registers: with V = V4d in two shuffle stages, with V = V2d (for the
+/// baseline, whose SSE2 registers hold 2 doubles: GCC lowered the 4-double shuffles through
+/// memory there) as four 2 x 2 tiles.
+template <int n, class V = V4d>
+ASVNAV_ALWAYS_INLINE void transpose_tile(const double* in, double* out) {
+  if constexpr (sizeof(V) == sizeof(V2d)) {
+    for (int b = 0; b < 4; b += 2)
+      for (int a = 0; a < 4; a += 2) {
+        V2d c0, c1; // rows a, a+1 of columns b and b+1
+        std::memcpy(&c0, in + a + b * n, sizeof(V2d));
+        std::memcpy(&c1, in + a + (b + 1) * n, sizeof(V2d));
+        const V2d r0 = __builtin_shufflevector(c0, c1, 0, 2);
+        const V2d r1 = __builtin_shufflevector(c0, c1, 1, 3);
+        std::memcpy(out + b + a * n, &r0, sizeof(V2d));
+        std::memcpy(out + b + (a + 1) * n, &r1, sizeof(V2d));
+      }
+    return;
+  }
   V4d c0, c1, c2, c3;
   std::memcpy(&c0, in, sizeof(V4d));
   std::memcpy(&c1, in + n, sizeof(V4d));
@@ -74,20 +90,25 @@ template <int n> ASVNAV_ALWAYS_INLINE void transpose_tile(const double* in, doub
   std::memcpy(out + 3 * n, &r3, sizeof(V4d));
 }
 #else
-template <int n> inline void transpose_tile(const double* in, double* out) {
+template <int n, class V = void> inline void transpose_tile(const double* in, double* out) {
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i)
       out[j + i * n] = in[i + j * n];
 }
 #endif
 
-/// Y = X^T for n x n X and Y with leading dimensions ld (Y must not be X).
-template <int n, int ld = n>
+/// Y = X^T for n x n X and Y with leading dimensions ld (Y must not be X); V as for
+/// transpose_tile.
+#if defined(__GNUC__)
+template <int n, int ld = n, class V = V4d>
+#else
+template <int n, int ld = n, class V = void>
+#endif
 ASVNAV_ALWAYS_INLINE void transpose(const double* X, double* __restrict Y) {
   constexpr int nb = n / 4 * 4;
   for (int j = 0; j < nb; j += 4)
     for (int i = 0; i < nb; i += 4)
-      transpose_tile<ld>(X + i + j * ld, Y + j + i * ld);
+      transpose_tile<ld, V>(X + i + j * ld, Y + j + i * ld);
   for (int j = 0; j < n; ++j)
     for (int i = nb; i < n; ++i) {
       Y[j + i * ld] = X[i + j * ld];
@@ -95,15 +116,21 @@ ASVNAV_ALWAYS_INLINE void transpose(const double* X, double* __restrict Y) {
     }
 }
 
-/// The upper triangle of Y from its lower triangle: Y is exactly symmetric afterwards.
-template <int n> ASVNAV_ALWAYS_INLINE void mirror_lower(double* Y) {
+/// The upper triangle of Y from its lower triangle: Y is exactly symmetric afterwards. V as for
+/// transpose_tile.
+#if defined(__GNUC__)
+template <int n, class V = V4d>
+#else
+template <int n, class V = void>
+#endif
+ASVNAV_ALWAYS_INLINE void mirror_lower(double* Y) {
   constexpr int nb = n / 4 * 4;
   for (int j = 0; j < nb; j += 4) {
     for (int a = 0; a < 4; ++a) // the diagonal tile
       for (int b = a + 1; b < 4; ++b)
         Y[(j + a) + (j + b) * n] = Y[(j + b) + (j + a) * n];
     for (int i = j + 4; i < nb; i += 4)
-      transpose_tile<n>(Y + i + j * n, Y + j + i * n);
+      transpose_tile<n, V>(Y + i + j * n, Y + j + i * n);
   }
   for (int i = nb; i < n; ++i)
     for (int j = 0; j < i; ++j)

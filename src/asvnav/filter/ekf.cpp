@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <type_traits>
 
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/simd.h"
@@ -495,7 +496,9 @@ ASVNAV_ALWAYS_INLINE void joseph_blocks(double* P_out, const double* P, const do
   joseph_column<M>(P_out + static_cast<std::ptrdiff_t>(n - 1) * n,
                    P + static_cast<std::ptrdiff_t>(n - 1) * n, K, W, U + (n - 1), K + (n - 1),
                    n - 1);
-  core::mirror_lower<n>(P_out);
+  // The mirror's tiles: 2 x 2 in the baseline variant, 4 x 4 in the others.
+  core::mirror_lower<n, std::conditional_t<sizeof(V) == sizeof(core::V2d), core::V2d, core::V4d>>(
+      P_out);
 }
 #endif
 

@@ -206,6 +206,8 @@ ASVNAV_ALWAYS_INLINE void times_Ft(const SparseRows& F, const double* X, double*
 // zero). The second product's column i starts at row i / 8 * 8, and its last block runs 3 rows
 // into P_out's next column (columns of 37): those rows are either computed again by that column
 // or above its diagonal, and the mirror overwrites them (docs/filter.md, Performance).
+// Tile: the vector type of the transposes' tiles (core::transpose_tile).
+template <class Tile>
 ASVNAV_ALWAYS_INLINE void F_P_Ft_body(const SparseRows& F, const double* P, double* P_out) {
   constexpr int n = kStateDim;
   constexpr int ld = (n + 7) / 8 * 8;
@@ -221,7 +223,7 @@ ASVNAV_ALWAYS_INLINE void F_P_Ft_body(const SparseRows& F, const double* P, doub
       A[j * ld + r] = 0.0;
   }
   times_Ft<ld, ld, ld>(F, A, B, 0, n);
-  core::transpose<n, ld>(B, A);
+  core::transpose<n, ld, Tile>(B, A);
   static_assert(ld == 40 && n > 32);
   for (int i = 0; i + 1 < n; ++i) {
     const int r0 = i / 8 * 8;
@@ -250,15 +252,15 @@ ASVNAV_ALWAYS_INLINE void F_P_Ft_body(const SparseRows& F, const double* P, doub
   (void)core::combine_columns<n - 32, kMaxRowTerms, ld>(
       F.n[n - 1], P_out + static_cast<std::ptrdiff_t>(n - 1) * n + 32, F.col[n - 1].data(),
       F.val[n - 1].data(), A + 32);
-  core::mirror_lower<n>(P_out);
+  core::mirror_lower<n, Tile>(P_out);
 }
 
 #if defined(ASVNAV_SIMD_VARIANTS)
 ASVNAV_TARGET_V4 void F_P_Ft_v4(const SparseRows& F, const double* P, double* P_out) {
-  F_P_Ft_body(F, P, P_out);
+  F_P_Ft_body<core::V4d>(F, P, P_out);
 }
 ASVNAV_TARGET_V3 void F_P_Ft_v3(const SparseRows& F, const double* P, double* P_out) {
-  F_P_Ft_body(F, P, P_out);
+  F_P_Ft_body<core::V4d>(F, P, P_out);
 }
 #endif
 
@@ -273,7 +275,11 @@ void F_P_Ft(const SparseRows& F, const double* P, double* P_out) {
     break;
   }
 #endif
-  F_P_Ft_body(F, P, P_out);
+#if defined(__GNUC__)
+  F_P_Ft_body<core::V2d>(F, P, P_out); // 2 x 2 tiles: the baseline's SSE2 registers
+#else
+  F_P_Ft_body<void>(F, P, P_out);
+#endif
 }
 
 } // namespace
