@@ -122,9 +122,9 @@ namespace {
 //   [ 0 Fda  Fdv Fdw 0  0 ]   rows nu_dot, and (14,2) (15,3) (16,4): the restoring
 // Fdv and Fdw are diagonal without the Coriolis terms; Fda (the current's nu_c = R^T v_c through
 // the attitude) is zero without a current.
-// Each row lists the columns that may be nonzero; check_structure() verifies that F_m is zero
-// everywhere else.
-constexpr int kMaxRowTerms = 14; // row 14: 10 of F_m, model error, equilibrium, current
+// Each row lists the columns that may be nonzero (entries that are zero at every state are left
+// out, as noted at their rows); check_structure() verifies that F_m is zero everywhere else.
+constexpr int kMaxRowTerms = 13; // row 14: 9 of F_m, model error, equilibrium, current
 struct PatternRow {
   int n;
   std::array<int, kMaxRowTerms> col;
@@ -132,57 +132,89 @@ struct PatternRow {
 constexpr std::array<PatternRow, kModelStates> kPattern = {{
     {10, {0, 3, 4, 5, 6, 7, 8, 12, 13, 14}},
     {10, {1, 3, 4, 5, 6, 7, 8, 12, 13, 14}},
-    {10, {2, 3, 4, 5, 6, 7, 8, 12, 13, 14}},
-    {9, {3, 4, 5, 9, 10, 11, 15, 16, 17}},
-    {9, {3, 4, 5, 9, 10, 11, 15, 16, 17}},
-    {9, {3, 4, 5, 9, 10, 11, 15, 16, 17}},
+    {9, {2, 3, 4, 6, 7, 8, 12, 13, 14}}, // down: R_nb's third row has no psi
+    {8, {3, 4, 9, 10, 11, 15, 16, 17}},  // the Euler rates have no psi,
+    {7, {3, 4, 9, 10, 11, 16, 17}},      // and theta_dot, psi_dot no p
+    {8, {3, 4, 5, 9, 10, 11, 16, 17}},   // (nor its midpoint term p_dot)
     {2, {6, 12}},
     {2, {7, 13}},
     {2, {8, 14}},
     {2, {9, 15}},
     {2, {10, 16}},
     {2, {11, 17}},
-    {9, {3, 4, 5, 6, 7, 8, 9, 10, 11}},
-    {9, {3, 4, 5, 6, 7, 8, 9, 10, 11}},
-    {10, {2, 3, 4, 5, 6, 7, 8, 9, 10, 11}},
-    {9, {3, 4, 5, 6, 7, 8, 9, 10, 11}},
-    {9, {3, 4, 5, 6, 7, 8, 9, 10, 11}},
-    {9, {3, 4, 5, 6, 7, 8, 9, 10, 11}},
+    // nu_dot: C(nu) nu (rigid body and added mass, on the water-relative velocity) and the
+    // current's -omega x R^T v_c have no p in u_dot, q in v_dot, r in w_dot, u in p_dot, v in
+    // q_dot, w in r_dot.
+    {8, {3, 4, 5, 6, 7, 8, 10, 11}},
+    {8, {3, 4, 5, 6, 7, 8, 9, 11}},
+    {9, {2, 3, 4, 5, 6, 7, 8, 9, 10}},
+    {8, {3, 4, 5, 7, 8, 9, 10, 11}},
+    {8, {3, 4, 5, 6, 8, 9, 10, 11}},
+    {8, {3, 4, 5, 6, 7, 9, 10, 11}},
 }};
 
 // The rows of the full transition F (37x37) as (column, value) lists: the vessel rows through
 // F_m's pattern, the model-error, heave-equilibrium and current columns of the nu_dot rows, the
 // diagonal transition of the auxiliary states, and the shift of the colored states into their
-// lag states. Exact zeros are left out.
-struct SparseRows {
+// lag states (whose own transition is zero). The columns are fixed (kRowColumns); each step
+// writes only the values, at fixed places, and a value that happens to be zero is multiplied like
+// any other (with kPattern's entries that are zero at every state left out, 2 of 151 at a typical
+// state). Building the lists anew each step with the zeros left out took 150 ns a step on this
+// machine, against 23 ns.
+struct RowColumns {
   std::array<int, kStateDim> n{};
-  std::array<std::array<int, kMaxRowTerms>, kStateDim> col;
+  std::array<std::array<int, kMaxRowTerms>, kStateDim> col{};
+};
+constexpr RowColumns row_columns() {
+  RowColumns F;
+  auto add = [&F](int i, int c) {
+    const auto r = static_cast<std::size_t>(i);
+    F.col[r][static_cast<std::size_t>(F.n[r]++)] = c;
+  };
+  for (int i = 0; i < kModelStates; ++i)
+    for (int t = 0; t < kPattern[static_cast<std::size_t>(i)].n; ++t)
+      add(i, kPattern[static_cast<std::size_t>(i)].col[static_cast<std::size_t>(t)]);
+  for (int i = 0; i < 6; ++i)
+    add(S::kAcc + i, S::kModelError + i);
+  add(S::kAcc + 2, S::kHeaveRef);
+  for (int i = 0; i < 6; ++i)
+    for (int c = 0; c < kCurrentStates; ++c)
+      add(S::kAcc + i, S::kCurrent + c);
+  for (int i = kModelStates; i < kStateDim; ++i)
+    add(i, i >= S::kInclRollPrev && i < S::kInclRollPrev + kColoredLagStates
+               ? S::kInclRoll + (i - S::kInclRollPrev)
+               : i);
+  return F;
+}
+constexpr RowColumns kRowColumns = row_columns();
+
+struct SparseRows {
   std::array<std::array<double, kMaxRowTerms>, kStateDim> val;
-  void add(int i, int c, double v) {
-    if (v == 0.0)
-      return;
-    col[i][n[i]] = c;
-    val[i][n[i]] = v;
-    ++n[i];
-  }
 };
 
 SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
                        const Eigen::Matrix<double, kAuxStates, 1>& aux, const CurrentJacobian& Fc) {
   SparseRows F;
-  for (int i = 0; i < kModelStates; ++i)
-    for (int t = 0; t < kPattern[i].n; ++t)
-      F.add(i, kPattern[i].col[t], Fm(i, kPattern[i].col[t]));
-  for (int i = 0; i < 6; ++i)
-    F.add(S::kAcc + i, S::kModelError + i, 1.0);
-  F.add(S::kAcc + 2, S::kHeaveRef, -Fm(S::kAcc + 2, 2));
-  for (int i = 0; i < 6; ++i)
-    for (int c = 0; c < kCurrentStates; ++c)
-      F.add(S::kAcc + i, S::kCurrent + c, Fc(i, c));
+#pragma GCC unroll 18
+  for (int i = 0; i < kModelStates; ++i) {
+    const PatternRow& p = kPattern[static_cast<std::size_t>(i)];
+    auto& v = F.val[static_cast<std::size_t>(i)];
+#pragma GCC unroll 10
+    for (int t = 0; t < p.n; ++t)
+      v[static_cast<std::size_t>(t)] = Fm(i, p.col[static_cast<std::size_t>(t)]);
+    if (i >= S::kAcc) { // in row_columns()' order: model error, heave equilibrium, current
+      auto k = static_cast<std::size_t>(p.n);
+      v[k++] = 1.0;
+      if (i == S::kAcc + 2)
+        v[k++] = -Fm(S::kAcc + 2, 2);
+      for (int c = 0; c < kCurrentStates; ++c)
+        v[k++] = Fc(i - S::kAcc, c);
+    }
+  }
   for (int i = kModelStates; i < kStateDim; ++i)
-    F.add(i, i, aux(i - kModelStates));
-  for (int i = 0; i < kColoredLagStates; ++i)
-    F.add(S::kInclRollPrev + i, S::kInclRoll + i, 1.0);
+    F.val[static_cast<std::size_t>(i)][0] =
+        i >= S::kInclRollPrev && i < S::kInclRollPrev + kColoredLagStates ? 1.0
+                                                                          : aux(i - kModelStates);
   return F;
 }
 
@@ -195,7 +227,8 @@ ASVNAV_ALWAYS_INLINE void times_Ft(const SparseRows& F, const double* X, double*
                                    int i0, int i1) {
   for (int i = i0; i < i1; ++i)
     (void)core::combine_columns<rows, kMaxRowTerms, ldx>(
-        F.n[i], Y + static_cast<std::ptrdiff_t>(i) * ldy, F.col[i].data(), F.val[i].data(), X);
+        kRowColumns.n[i], Y + static_cast<std::ptrdiff_t>(i) * ldy, kRowColumns.col[i].data(),
+        F.val[i].data(), X);
 }
 
 // P_out = F P F^T for symmetric P (P_out may be P): B = P F^T and A = B^T = F P by column
@@ -228,8 +261,8 @@ ASVNAV_ALWAYS_INLINE void F_P_Ft_body(const SparseRows& F, const double* P, doub
   for (int i = 0; i + 1 < n; ++i) {
     const int r0 = i / 8 * 8;
     double* y = P_out + static_cast<std::ptrdiff_t>(i) * n + r0;
-    const int nt = F.n[i];
-    const int* col = F.col[i].data();
+    const int nt = kRowColumns.n[i];
+    const int* col = kRowColumns.col[i].data();
     const double* val = F.val[i].data();
     switch (r0) {
     case 0:
@@ -250,8 +283,8 @@ ASVNAV_ALWAYS_INLINE void F_P_Ft_body(const SparseRows& F, const double* P, doub
     }
   }
   (void)core::combine_columns<n - 32, kMaxRowTerms, ld>(
-      F.n[n - 1], P_out + static_cast<std::ptrdiff_t>(n - 1) * n + 32, F.col[n - 1].data(),
-      F.val[n - 1].data(), A + 32);
+      kRowColumns.n[n - 1], P_out + static_cast<std::ptrdiff_t>(n - 1) * n + 32,
+      kRowColumns.col[n - 1].data(), F.val[n - 1].data(), A + 32);
   core::mirror_lower<n, Tile>(P_out);
 }
 
@@ -292,7 +325,9 @@ bool ProcessModel::check_structure() const {
     x(i) = 0.1 + 0.03 * i;
   vessel::ModelVector xn;
   vessel::ModelJacobian F;
-  model_.step_with_jacobian(x, vessel::ThrusterInput{30.0, 0.3}, xn, F);
+  vessel::DiscreteModel::CurrentJacobian G;
+  // With a current: its terms reach the nu_dot rows through the attitude.
+  model_.step_with_jacobian(x, vessel::ThrusterInput{30.0, 0.3}, Vector2d(0.3, -0.2), xn, F, &G);
   vessel::ModelJacobian E = F;
   for (int i = 0; i < kModelStates; ++i)
     for (int t = 0; t < kPattern[i].n; ++t)
