@@ -239,25 +239,41 @@ template <int M> void P_times_Ht(const double* P, const SparseH<M>& h, double* U
   P_times_Ht_body<M>(P, h, U);
 }
 
-// y -= a x and y *= a over the n entries of one column (inlined into the kernels' variants).
-ASVNAV_ALWAYS_INLINE void sub_scaled(double* __restrict y, double a, const double* __restrict x) {
-  for (int i = 0; i < kLd; ++i)
-    y[i] -= a * x[i];
-}
-ASVNAV_ALWAYS_INLINE void scale(double* y, double a) {
-  for (int i = 0; i < kLd; ++i)
-    y[i] *= a;
+// S^-1 = L^-T L^-1 from the Cholesky factor S = L L^T (M x M, L column-major and lower):
+// Si[a][b], symmetric. Once per update, in scalars; the gain's rows are then M independent dot
+// products with U's row, where two substitutions through L made each of the row's M entries wait
+// for the one before (the 6-row gain kernel timed alone: 222-228 -> 192-194 ns on this machine).
+template <int M>
+ASVNAV_ALWAYS_INLINE void inverse_from_cholesky(const double* L, double (&Si)[M][M]) {
+  double Li[M][M] = {}; // L^-1, lower: Li[i][j] for i >= j
+  for (int j = 0; j < M; ++j)
+    Li[j][j] = 1.0 / L[j * M + j];
+  for (int j = 0; j < M; ++j)
+    for (int i = j + 1; i < M; ++i) {
+      double t = 0.0;
+      for (int k = j; k < i; ++k)
+        t += L[k * M + i] * Li[k][j];
+      Li[i][j] = -t * Li[i][i];
+    }
+  for (int a = 0; a < M; ++a)
+    for (int b = a; b < M; ++b) {
+      double t = 0.0;
+      for (int k = b; k < M; ++k)
+        t += Li[k][a] * Li[k][b];
+      Si[a][b] = Si[b][a] = t;
+    }
 }
 
-// From U = P H^T, S = L L^T and the innovation y: the gain K = U S^-1 (column substitutions
-// Z L^T = U, then K L = Z; thesis eq. 4.15), W = U - K S, dx = K y (eq. 4.16), and the check
-// that the new diagonal P_ii - K(i,:) U(i,:)^T - W(i,:) K(i,:)^T stays positive and finite
-// wherever P_ii is not zero (a state frozen with zero covariance stays so). All n x M
-// column-major; L and S are M x M column-major. Returns false when the check fails.
+// From U = P H^T, S = L L^T and the innovation y: the gain K = U S^-1 (thesis eq. 4.15; S^-1
+// from L, inverse_from_cholesky), W = U - K S with that K (so that the Joseph update is exact for
+// the gain it uses), dx = K y (eq. 4.16), and the check that the new diagonal
+// P_ii - K(i,:) U(i,:)^T - W(i,:) K(i,:)^T stays positive and finite wherever P_ii is not zero (a
+// state frozen with zero covariance stays so). All n x M column-major; L and S are M x M
+// column-major. Returns false when the check fails.
 #if defined(__GNUC__)
 // Row i of K, W and dx depends on row i of U only: blocks of as many rows as the vector type V
-// holds, each done in registers (the same operations, in the same order, as the column
-// operations of the portable version below).
+// holds, each done in registers (the same operations, in the same order, as the portable version
+// below).
 template <int M, class V>
 ASVNAV_ALWAYS_INLINE bool gain_blocks(const double* __restrict P, const double* __restrict U,
                                       const double* L, const double* Sm, const double* y,
@@ -266,9 +282,8 @@ ASVNAV_ALWAYS_INLINE bool gain_blocks(const double* __restrict P, const double* 
   constexpr int n = kStateDim;
   constexpr int w = static_cast<int>(sizeof(V) / sizeof(double));
   static_assert(kLd % w == 0);
-  double inv[M];
-  for (int j = 0; j < M; ++j)
-    inv[j] = 1.0 / L[j * M + j];
+  double Si[M][M];
+  inverse_from_cholesky<M>(L, Si);
   alignas(64) double dxb[kLd], db[kLd];
   for (int i = 0; i < kLd; ++i)
     db[i] = i < n ? P[i * (n + 1)] : 1.0;
@@ -276,16 +291,10 @@ ASVNAV_ALWAYS_INLINE bool gain_blocks(const double* __restrict P, const double* 
     V u[M], k[M];
     for (int j = 0; j < M; ++j)
       std::memcpy(&u[j], U + j * kLd + r, sizeof(V));
-    for (int j = 0; j < M; ++j) { // Z L^T = U (Z in k)
-      k[j] = u[j];
-      for (int q = 0; q < j; ++q)
-        k[j] -= L[q * M + j] * k[q];
-      k[j] *= inv[j];
-    }
-    for (int j = M - 1; j >= 0; --j) { // K L = Z
-      for (int q = j + 1; q < M; ++q)
-        k[j] -= L[j * M + q] * k[q];
-      k[j] *= inv[j];
+    for (int j = 0; j < M; ++j) { // K = U S^-1
+      k[j] = Si[0][j] * u[0];
+      for (int q = 1; q < M; ++q)
+        k[j] += Si[q][j] * u[q];
     }
     V dxv = {}, dv;
     std::memcpy(&dv, db + r, sizeof(V));
@@ -345,21 +354,22 @@ bool gain(const double* __restrict P, const double* __restrict U, const double* 
   return gain_blocks<M, core::V2d>(P, U, L, Sm, y, K, W, dx);
 #else
   constexpr int n = kStateDim;
-  std::memcpy(K, U, sizeof(double) * kLd * M);
-  for (int j = 0; j < M; ++j) { // Z L^T = U, column by column (Z in K)
-    for (int k = 0; k < j; ++k)
-      sub_scaled(K + j * kLd, L[k * M + j], K + k * kLd);
-    scale(K + j * kLd, 1.0 / L[j * M + j]);
-  }
-  for (int j = M - 1; j >= 0; --j) { // K L = Z
-    for (int k = j + 1; k < M; ++k)
-      sub_scaled(K + j * kLd, L[j * M + k], K + k * kLd);
-    scale(K + j * kLd, 1.0 / L[j * M + j]);
-  }
-  std::memcpy(W, U, sizeof(double) * kLd * M);
+  double Si[M][M];
+  inverse_from_cholesky<M>(L, Si);
+  for (int j = 0; j < M; ++j) // K = U S^-1
+    for (int i = 0; i < kLd; ++i) {
+      double t = Si[0][j] * U[i];
+      for (int q = 1; q < M; ++q)
+        t += Si[q][j] * U[q * kLd + i];
+      K[j * kLd + i] = t;
+    }
   for (int j = 0; j < M; ++j) // W = U - K S
-    for (int k = 0; k < M; ++k)
-      sub_scaled(W + j * kLd, Sm[j * M + k], K + k * kLd);
+    for (int i = 0; i < kLd; ++i) {
+      double t = U[j * kLd + i];
+      for (int q = 0; q < M; ++q)
+        t -= Sm[j * M + q] * K[q * kLd + i];
+      W[j * kLd + i] = t;
+    }
   double d[n];
   for (int i = 0; i < n; ++i) {
     dx[i] = 0.0;
