@@ -139,7 +139,9 @@ Vector2d h_inclinometer(const StateVector& x, const InclinometerModel& model, Me
       Eigen::Matrix<double, 2, 3> D;
       D << 0.0, fz / hyz2, -fy / hyz2, //
           hyz / n2, -fx * fy / (hyz * n2), -fx * fz / (hyz * n2);
-      H->noalias() = D * Hf;
+      // f depends on the attitude, nu and nu_dot only (columns 3-17 of Hf; the rest is zero).
+      constexpr int c0 = S::kAtt, nc = S::kAngAcc + 3 - S::kAtt;
+      H->middleCols<nc>(c0).noalias() = D * Hf.middleCols<nc>(c0);
     }
   } else {
     z << x(S::kRoll), x(S::kPitch);
@@ -189,10 +191,13 @@ Eigen::Matrix<double, 6, 1> h_imu(const StateVector& x, const Vector3d& imu_leve
                                   double g_m_s2, MeasJacobian<6>* H) {
   Eigen::Matrix<double, 6, 1> z;
   if (H) {
-    MeasJacobian<3> Hg, Ha;
-    z.head<3>() = h_gyro(x, &Hg);
+    // h_gyro's and h_accel's rows, the gyro's written in place (two identity blocks).
+    MeasJacobian<3> Ha;
+    z.head<3>() = h_gyro(x, nullptr);
     z.tail<3>() = h_accel(x, imu_lever_b_m, g_m_s2, &Ha);
-    H->topRows<3>() = Hg;
+    H->topRows<3>().setZero();
+    H->block<3, 3>(0, S::kRate).setIdentity();
+    H->block<3, 3>(0, S::kGyroBias).setIdentity();
     H->bottomRows<3>() = Ha;
   } else {
     z.head<3>() = h_gyro(x, nullptr);
