@@ -177,7 +177,8 @@ int run(const Options& o) {
   if (!o.vessel.empty())
     po.vessel = io::load_vessel_file(o.vessel);
 
-  io::RecordingReader rec(o.recording);
+  // The index's full check runs on the output thread (below), not here before decoding starts.
+  io::RecordingReader rec(o.recording, io::RecordingReader::IndexCheck::kDeferred);
   std::vector<int> map(rec.manifest().devices.size(), -1);
   for (std::size_t i = 0; i < map.size(); ++i) {
     const io::RecordingDevice& d = rec.manifest().devices[i];
@@ -254,7 +255,13 @@ int run(const Options& o) {
   double out_cpu_s = 0.0;
   std::thread out_thread([&] {
     try {
-      // The first rows first: the decoding thread and the estimators are then under way, before
+      // The recording's index first, while the decoding thread starts: a corrupt record stops
+      // the run before any file is written (and the decoding thread checks each block of
+      // records again before it reads a chunk through one). Checked on open, the 3.8 MB index
+      // of a 120 s recording held up the start of decoding: the reader took 2.4-3.2 ms to open,
+      // now 0.7-0.9 ms.
+      rec.check_index();
+      // Then the first rows: the decoding thread and the estimators are then under way, before
       // this thread takes a core for reading the truth (the estimators wait for nothing: the
       // queue holds 8192 epochs). Started at once, it held up the start of decoding by up to
       // 5 ms, a time slice of the scheduler's, in about half the runs.

@@ -153,6 +153,38 @@ TEST(FilterCli, CorruptTruthIsAClearErrorBeforeAnyOutput) {
   EXPECT_FALSE(fs::exists(d + "/o/estimates.csv"));
 }
 
+TEST(FilterCli, CorruptIndexIsAClearErrorBeforeAnyOutput) {
+  // A copy of the simulated recording with one STIM300 index record (half-way through) whose
+  // receive time goes back to 0: the index is checked on the output thread while decoding runs
+  // (io::RecordingReader::IndexCheck::kDeferred); the run must still stop with exit 1, the
+  // record in the message, and no file written.
+  namespace fs = std::filesystem;
+  const std::string d = tmp("badindex");
+  fs::remove_all(d);
+  fs::create_directories(d);
+  fs::copy(disturbed_recording() + "/recording", d + "/recording", fs::copy_options::recursive);
+  const std::string idx = d + "/recording/stim300.bin.idx";
+  const std::size_t records = (fs::file_size(idx) - 8) / 16, bad = records / 2;
+  {
+    std::fstream f(idx, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(8 + 16 * bad + 8));
+    const char zero[8] = {};
+    f.write(zero, 8);
+  }
+  const std::string cmd =
+      kBin + " filter --recording " + d + "/recording --out " + d + "/o 2>" + d + "/err.txt";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 1);
+  std::ifstream ef(d + "/err.txt");
+  const std::string err((std::istreambuf_iterator<char>(ef)), std::istreambuf_iterator<char>());
+  EXPECT_NE(err.find("corrupt index"), std::string::npos) << err;
+  EXPECT_NE(err.find("at record " + std::to_string(bad)), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(d + "/o/estimates.csv"));
+  EXPECT_FALSE(fs::exists(d + "/o/summary.json"));
+  EXPECT_FALSE(fs::exists(d + "/o/config.used.yaml"));
+}
+
 TEST(FilterCli, BadInputExits) {
   const std::string out = tmp("bad");
   EXPECT_EQ(run("filter --recording /nonexistent/recording --out " + out), 1);

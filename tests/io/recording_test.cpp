@@ -144,6 +144,77 @@ TEST(Recording, ClearErrors) {
   fs::remove_all(dir);
 }
 
+// Overwrites the receive time of index record i of a device's index file.
+void set_record_time(const std::string& idx, std::size_t i, std::uint64_t t) {
+  std::fstream f(idx, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(static_cast<std::streamoff>(8 + 16 * i + 8));
+  unsigned char b[8];
+  for (int k = 0; k < 8; ++k)
+    b[k] = static_cast<unsigned char>(t >> (8 * k));
+  f.write(reinterpret_cast<const char*>(b), 8);
+}
+
+TEST(Recording, DeferredIndexCheckFindsWhatTheCheckOnOpenFinds) {
+  // 12000 chunks: the stim300 index has about 8400 records, three blocks of reading; the
+  // corrupt record (its time before its predecessor's) is in the third block.
+  const std::string dir = tmpdir("deferred");
+  const Written w = write_random(dir, 11, 12000);
+  const std::size_t bad = 8300;
+  ASSERT_GT(w.times[0].size(), bad + 1);
+  set_record_time(dir + "/stim300.bin.idx", bad, 0);
+  const std::string needle = "receive time goes backwards at record " + std::to_string(bad);
+  const auto expect = [&](auto&& f) {
+    try {
+      f();
+      ADD_FAILURE() << "no error, expected " << needle;
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("corrupt index"), std::string::npos) << e.what();
+    }
+  };
+  expect([&] { RecordingReader r(dir); });
+  RecordingReader r(dir, RecordingReader::IndexCheck::kDeferred); // opens
+  expect([&] { r.check_index(); });
+  expect([&] { r.check_index(); }); // again: it keeps no state
+  // Reading the chunks stops at the block that holds the corrupt record, with the same error,
+  // before any chunk is read through it: every chunk returned is the one written.
+  RecordingChunk c;
+  std::size_t read = 0;
+  expect([&] {
+    while (r.next(0, c)) {
+      ASSERT_LT(read, bad);
+      EXPECT_EQ(c.bytes, w.chunks[0][read]);
+      ++read;
+    }
+  });
+  EXPECT_LE(read, bad);
+  // Offsets: a record beyond the data in the deferred mode, found by both.
+  const std::string dir2 = tmpdir("deferred2");
+  write_random(dir2, 12, 600);
+  fs::resize_file(dir2 + "/stim300.bin", 10);
+  RecordingReader r2(dir2, RecordingReader::IndexCheck::kDeferred);
+  EXPECT_THROW(r2.check_index(), FileError);
+  RecordingChunk c2;
+  EXPECT_THROW(
+      {
+        while (r2.next(c2)) {
+        }
+      },
+      FileError);
+  // An intact recording passes the deferred check and reads in full.
+  const std::string dir3 = tmpdir("deferred3");
+  const Written w3 = write_random(dir3, 13, 12000);
+  RecordingReader r3(dir3, RecordingReader::IndexCheck::kDeferred);
+  EXPECT_NO_THROW(r3.check_index());
+  std::size_t n3 = 0;
+  while (r3.next(c2))
+    ++n3;
+  EXPECT_EQ(n3, w3.chunks[0].size() + w3.chunks[1].size());
+  fs::remove_all(dir);
+  fs::remove_all(dir2);
+  fs::remove_all(dir3);
+}
+
 TEST(Recording, WriterRejectsBackwardsTimeAndDuplicates) {
   const std::string dir = tmpdir("writer");
   RecordingWriter w(dir, two_devices());

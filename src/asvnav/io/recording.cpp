@@ -28,6 +28,28 @@ std::uint64_t get_u64(const unsigned char* p) {
   return v;
 }
 
+// Checks m index records (16 bytes each from p) numbered from `first`, of a device whose data
+// has `size` bytes, the first against the record before it (prev_off, prev_t; not used for
+// record 0); throws corrupt(why).
+template <class Corrupt>
+void check_block(const unsigned char* p, std::size_t first, std::size_t m, std::uint64_t size,
+                 std::uint64_t& prev_off, TimeNs& prev_t, const Corrupt& corrupt) {
+  for (std::size_t i = first, e = first + m; i < e; ++i, p += 16) {
+    const std::uint64_t off = get_u64(p);
+    const auto t = static_cast<TimeNs>(get_u64(p + 8));
+    if (i == 0 && off != 0)
+      throw corrupt("first chunk does not start at offset 0");
+    if (i > 0 && off <= prev_off)
+      throw corrupt("offsets not increasing at record " + std::to_string(i));
+    if (off >= size)
+      throw corrupt("offset beyond the data at record " + std::to_string(i));
+    if (i > 0 && t < prev_t)
+      throw corrupt("receive time goes backwards at record " + std::to_string(i));
+    prev_off = off;
+    prev_t = t;
+  }
+}
+
 bool safe_file_name(const std::string& f) {
   return !f.empty() && f.find('/') == std::string::npos && f != "." && f != ".." &&
          f != "manifest.json";
@@ -127,7 +149,7 @@ void RecordingWriter::close() {
   write_json(dir_ + "/manifest.json", j);
 }
 
-RecordingReader::RecordingReader(const std::string& dir) : dir_(dir) {
+RecordingReader::RecordingReader(const std::string& dir, IndexCheck check) : dir_(dir) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(dir_))
     throw FileError("recording: no folder '" + dir_ + "'");
@@ -169,11 +191,8 @@ RecordingReader::RecordingReader(const std::string& dir) : dir_(dir) {
       throw FileError("recording: device '" + d.name + "': missing index file " + ipath);
     In& in = in_.emplace_back();
     in.size = fs::file_size(dpath);
-    const auto bad = [&](const std::string& why) {
-      return FileError("recording: device '" + d.name + "': corrupt index " + ipath + ": " + why);
-    };
-    // The whole index is checked here, block by block, and not kept (record() reads it again
-    // as the chunks are read).
+    const std::size_t dev = in_.size() - 1;
+    const auto bad = [&](const std::string& why) { return corrupt_index(dev, why); };
     const std::uint64_t isize = fs::file_size(ipath);
     in.idx.reset(open_or_throw(ipath, "rb"));
     std::FILE* f = in.idx.get();
@@ -183,36 +202,48 @@ RecordingReader::RecordingReader(const std::string& dir) : dir_(dir) {
     if ((isize - 8) % 16 != 0)
       throw bad("truncated record");
     const std::size_t n = (isize - 8) / 16;
-    std::vector<unsigned char> buf(kIndexBlock * 16);
-    std::uint64_t prev_off = 0;
-    TimeNs prev_t = 0;
-    for (std::size_t i = 0; i < n;) {
-      const std::size_t m = std::min(kIndexBlock, n - i);
-      if (std::fread(buf.data(), 16, m, f) != m)
-        throw FileError("recording: cannot read " + ipath);
-      const unsigned char* p = buf.data();
-      for (std::size_t e = i + m; i < e; ++i, p += 16) {
-        const std::uint64_t off = get_u64(p);
-        const auto t = static_cast<TimeNs>(get_u64(p + 8));
-        if (i == 0 && off != 0)
-          throw bad("first chunk does not start at offset 0");
-        if (i > 0 && off <= prev_off)
-          throw bad("offsets not increasing at record " + std::to_string(i));
-        if (off >= in.size)
-          throw bad("offset beyond the data at record " + std::to_string(i));
-        if (i > 0 && t < prev_t)
-          throw bad("receive time goes backwards at record " + std::to_string(i));
-        prev_off = off;
-        prev_t = t;
-      }
-    }
+    in.n = n;
+    // The records are not kept: record() reads them again in blocks as the chunks are read.
+    if (check == IndexCheck::kOnOpen)
+      check_records(dev, f);
     if (n == 0 && in.size != 0)
       throw bad("no records for non-empty data");
-    in.n = n;
     in.data.reset(open_or_throw(dpath, "rb"));
     // Chunks are read in order, most of them a few tens of bytes: a large stream buffer makes
     // that a few hundred read calls per device instead of one per 4 KiB.
     std::setvbuf(in.data.get(), nullptr, _IOFBF, std::size_t{1} << 18);
+  }
+}
+
+FileError RecordingReader::corrupt_index(std::size_t dev, const std::string& why) const {
+  const RecordingDevice& d = manifest_.devices[dev];
+  return FileError("recording: device '" + d.name + "': corrupt index " + dir_ + "/" + d.file +
+                   ".idx: " + why);
+}
+
+void RecordingReader::check_records(std::size_t dev, std::FILE* f) const {
+  const std::size_t n = in_[dev].n;
+  std::vector<unsigned char> buf(kIndexBlock * 16);
+  std::uint64_t prev_off = 0;
+  TimeNs prev_t = 0;
+  for (std::size_t i = 0; i < n;) {
+    const std::size_t m = std::min(kIndexBlock, n - i);
+    if (std::fread(buf.data(), 16, m, f) != m)
+      throw FileError("recording: cannot read " + dir_ + "/" + manifest_.devices[dev].file +
+                      ".idx");
+    check_block(buf.data(), i, m, in_[dev].size, prev_off, prev_t,
+                [&](const std::string& why) { return corrupt_index(dev, why); });
+    i += m;
+  }
+}
+
+void RecordingReader::check_index() const {
+  for (std::size_t dev = 0; dev < in_.size(); ++dev) {
+    const std::string ipath = dir_ + "/" + manifest_.devices[dev].file + ".idx";
+    FilePtr f(open_or_throw(ipath, "rb"));
+    if (std::fseek(f.get(), 8, SEEK_SET) != 0) // the magic: checked on open
+      throw FileError("recording: cannot read " + ipath);
+    check_records(dev, f.get());
   }
 }
 
@@ -230,14 +261,21 @@ std::size_t RecordingReader::chunks(std::size_t device) const {
 void RecordingReader::load_records(std::size_t dev, std::size_t i) {
   In& in = in_[dev];
   const std::size_t m = std::min(kIndexBlock, in.n - i);
-  std::vector<unsigned char> raw(m * 16);
+  // From the record before i, against which record i is checked.
+  const std::size_t from = i > 0 ? i - 1 : 0, k = m + (i - from);
+  std::vector<unsigned char> raw(k * 16);
   const std::string ipath = dir_ + "/" + manifest_.devices[dev].file + ".idx";
-  if (std::fseek(in.idx.get(), static_cast<long>(8 + 16 * i), SEEK_SET) != 0 ||
-      std::fread(raw.data(), 16, m, in.idx.get()) != m)
+  if (std::fseek(in.idx.get(), static_cast<long>(8 + 16 * from), SEEK_SET) != 0 ||
+      std::fread(raw.data(), 16, k, in.idx.get()) != k)
     throw FileError("recording: cannot read " + ipath);
+  const unsigned char* first = raw.data() + 16 * (i - from);
+  std::uint64_t prev_off = i > 0 ? get_u64(raw.data()) : 0;
+  TimeNs prev_t = i > 0 ? static_cast<TimeNs>(get_u64(raw.data() + 8)) : 0;
+  check_block(first, i, m, in.size, prev_off, prev_t,
+              [&](const std::string& why) { return corrupt_index(dev, why); });
   in.buf.resize(m);
-  for (std::size_t k = 0; k < m; ++k)
-    in.buf[k] = {get_u64(&raw[16 * k]), static_cast<TimeNs>(get_u64(&raw[16 * k + 8]))};
+  for (std::size_t r = 0; r < m; ++r)
+    in.buf[r] = {get_u64(first + 16 * r), static_cast<TimeNs>(get_u64(first + 16 * r + 8))};
   in.buf_first = i;
 }
 

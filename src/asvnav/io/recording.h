@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "asvnav/core/error.h"
 #include "asvnav/core/time.h"
 #include "asvnav/io/output.h"
 
@@ -97,7 +98,12 @@ struct RecordingChunk {
 /// beyond the data, times going backwards).
 class RecordingReader {
 public:
-  explicit RecordingReader(const std::string& dir);
+  /// When the index records are checked (in order, offsets increasing from 0 and within the
+  /// data, receive times not going backwards): all of them on open (the default), or later by
+  /// check_index(). Either way each block of records is checked again as it is read, so that no
+  /// chunk is ever read through an unchecked record.
+  enum class IndexCheck { kOnOpen, kDeferred };
+  explicit RecordingReader(const std::string& dir, IndexCheck check = IndexCheck::kOnOpen);
   RecordingReader(const RecordingReader&) = delete;
   RecordingReader& operator=(const RecordingReader&) = delete;
 
@@ -117,6 +123,13 @@ public:
 
   /// Number of chunks of a device (its index records).
   std::size_t chunks(std::size_t device) const;
+
+  /// The full check of every device's index records (see IndexCheck), with the FileError the
+  /// constructor would throw. Reads the index files through its own streams and touches no
+  /// cursor: it may run on another thread while next() reads the chunks (`asvnav filter` runs
+  /// it on its output thread, before it writes anything, so that the 3.8 MB index of a 120 s
+  /// recording is not read twice before decoding starts).
+  void check_index() const;
 
 private:
   /// One device. The index is validated in full on open but not kept: it is read again in
@@ -144,6 +157,9 @@ private:
     return in.buf[i - in.buf_first];
   }
   void load_records(std::size_t dev, std::size_t i);
+  /// Checks the n records of device dev's index that f holds from its current position.
+  void check_records(std::size_t dev, std::FILE* f) const;
+  FileError corrupt_index(std::size_t dev, const std::string& why) const;
   bool read_chunk(std::size_t device, RecordingChunk& out);
 
   std::string dir_;
