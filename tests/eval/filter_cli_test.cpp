@@ -53,6 +53,17 @@ const std::string& disturbed_recording() {
   return dir;
 }
 
+// `asvnav filter` on d/recording into d/o: its exit status (-1 if it did not exit), and its
+// standard error in err.
+int filter_with_stderr(const std::string& d, std::string& err) {
+  const std::string cmd =
+      kBin + " filter --recording " + d + "/recording --out " + d + "/o 2>" + d + "/err.txt";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream ef(d + "/err.txt");
+  err.assign(std::istreambuf_iterator<char>(ef), std::istreambuf_iterator<char>());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
 } // namespace
 
 TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
@@ -142,13 +153,8 @@ TEST(FilterCli, CorruptTruthIsAClearErrorBeforeAnyOutput) {
       outf << (i == 3 ? "0.01,abc" + line.substr(line.find(',', line.find(',') + 1)) : line)
            << "\n";
   }
-  const std::string cmd =
-      kBin + " filter --recording " + d + "/recording --out " + d + "/o 2>" + d + "/err.txt";
-  const int rc = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(rc));
-  EXPECT_EQ(WEXITSTATUS(rc), 1);
-  std::ifstream ef(d + "/err.txt");
-  const std::string err((std::istreambuf_iterator<char>(ef)), std::istreambuf_iterator<char>());
+  std::string err;
+  EXPECT_EQ(filter_with_stderr(d, err), 1);
   EXPECT_NE(err.find("truth.csv:3"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(d + "/o/estimates.csv"));
 }
@@ -171,13 +177,8 @@ TEST(FilterCli, CorruptIndexIsAClearErrorBeforeAnyOutput) {
     const char zero[8] = {};
     f.write(zero, 8);
   }
-  const std::string cmd =
-      kBin + " filter --recording " + d + "/recording --out " + d + "/o 2>" + d + "/err.txt";
-  const int rc = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(rc));
-  EXPECT_EQ(WEXITSTATUS(rc), 1);
-  std::ifstream ef(d + "/err.txt");
-  const std::string err((std::istreambuf_iterator<char>(ef)), std::istreambuf_iterator<char>());
+  std::string err;
+  EXPECT_EQ(filter_with_stderr(d, err), 1);
   EXPECT_NE(err.find("corrupt index"), std::string::npos) << err;
   EXPECT_NE(err.find("at record " + std::to_string(bad)), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(d + "/o/estimates.csv"));

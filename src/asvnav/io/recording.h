@@ -127,14 +127,15 @@ public:
   /// The full check of every device's index records (see IndexCheck), with the FileError the
   /// constructor would throw. Reads the index files through its own streams and touches no
   /// cursor: it may run on another thread while next() reads the chunks (`asvnav filter` runs
-  /// it on its output thread, before it writes anything, so that the 3.8 MB index of a 120 s
-  /// recording is not read twice before decoding starts).
+  /// it on its output thread, before it writes anything, so that decoding need not wait for
+  /// the 3.8 MB index of a 120 s recording).
   void check_index() const;
 
 private:
-  /// One device. The index is validated in full on open but not kept: it is read again in
-  /// blocks as the chunks are read (the index of a 2 kHz device has 16 bytes per datagram, and
-  /// holding it cost `asvnav filter` a tenth of its run, mostly in page faults).
+  /// One device. The index is validated in full on open (or by check_index()) but not kept: it
+  /// is read again, and checked again, in blocks as the chunks are read (the index of a 2 kHz
+  /// device has 16 bytes per datagram, and holding it cost `asvnav filter` a tenth of its run,
+  /// mostly in page faults).
   struct In {
     FilePtr data, idx;
     std::uint64_t size = 0;
