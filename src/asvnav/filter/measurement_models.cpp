@@ -73,6 +73,13 @@ Vector3d specific_force_with_gravity(const StateVector& x, const Vector3d& r, do
   return a + w.cross(v) + wd.cross(r) + w.cross(w.cross(r)) + fg;
 }
 
+// The gyro's three rows of H (omega_b + gyro bias), written into H (3 x n, or a block of rows).
+template <class Rows> void gyro_jacobian(Rows&& H) {
+  H.setZero();
+  H.template block<3, 3>(0, S::kRate).setIdentity();
+  H.template block<3, 3>(0, S::kGyroBias).setIdentity();
+}
+
 } // namespace
 
 Vector3d h_gnss_position(const StateVector& x, const Vector3d& lever_b_m, MeasJacobian<3>* H) {
@@ -165,11 +172,8 @@ Vector2d h_inclinometer(const StateVector& x, const InclinometerModel& model, Me
 }
 
 Vector3d h_gyro(const StateVector& x, MeasJacobian<3>* H) {
-  if (H) {
-    H->setZero();
-    H->block<3, 3>(0, S::kRate).setIdentity();
-    H->block<3, 3>(0, S::kGyroBias).setIdentity();
-  }
+  if (H)
+    gyro_jacobian(*H);
   return x.segment<3>(S::kRate) + x.segment<3>(S::kGyroBias);
 }
 
@@ -191,13 +195,11 @@ Eigen::Matrix<double, 6, 1> h_imu(const StateVector& x, const Vector3d& imu_leve
                                   double g_m_s2, MeasJacobian<6>* H) {
   Eigen::Matrix<double, 6, 1> z;
   if (H) {
-    // h_gyro's and h_accel's rows, the gyro's written in place (two identity blocks).
+    // h_gyro's and h_accel's rows, the gyro's written in place.
     MeasJacobian<3> Ha;
     z.head<3>() = h_gyro(x, nullptr);
     z.tail<3>() = h_accel(x, imu_lever_b_m, g_m_s2, &Ha);
-    H->topRows<3>().setZero();
-    H->block<3, 3>(0, S::kRate).setIdentity();
-    H->block<3, 3>(0, S::kGyroBias).setIdentity();
+    gyro_jacobian(H->topRows<3>());
     H->bottomRows<3>() = Ha;
   } else {
     z.head<3>() = h_gyro(x, nullptr);

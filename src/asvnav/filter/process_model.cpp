@@ -161,6 +161,11 @@ constexpr std::array<PatternRow, kModelStates> kPattern = {{
 // any other (with kPattern's entries that are zero at every state left out, 2 of 151 at a typical
 // state). Building the lists anew each step with the zeros left out took 150 ns a step on this
 // machine, against 23 ns.
+// A lag state's row of F copies its colored state (its own transition is zero).
+constexpr bool is_lag_row(int i) {
+  return i >= S::kInclRollPrev && i < S::kInclRollPrev + kColoredLagStates;
+}
+
 struct RowColumns {
   std::array<int, kStateDim> n{};
   std::array<std::array<int, kMaxRowTerms>, kStateDim> col{};
@@ -181,9 +186,7 @@ constexpr RowColumns row_columns() {
     for (int c = 0; c < kCurrentStates; ++c)
       add(S::kAcc + i, S::kCurrent + c);
   for (int i = kModelStates; i < kStateDim; ++i)
-    add(i, i >= S::kInclRollPrev && i < S::kInclRollPrev + kColoredLagStates
-               ? S::kInclRoll + (i - S::kInclRollPrev)
-               : i);
+    add(i, is_lag_row(i) ? S::kInclRoll + (i - S::kInclRollPrev) : i);
   return F;
 }
 constexpr RowColumns kRowColumns = row_columns();
@@ -212,9 +215,7 @@ SparseRows sparse_rows(const vessel::ModelJacobian& Fm,
     }
   }
   for (int i = kModelStates; i < kStateDim; ++i)
-    F.val[static_cast<std::size_t>(i)][0] =
-        i >= S::kInclRollPrev && i < S::kInclRollPrev + kColoredLagStates ? 1.0
-                                                                          : aux(i - kModelStates);
+    F.val[static_cast<std::size_t>(i)][0] = is_lag_row(i) ? 1.0 : aux(i - kModelStates);
   return F;
 }
 
