@@ -1,9 +1,9 @@
-// EKF step costs (issue 4, item 9): one predict + IMU update (the 200 Hz step), one GNSS
-// update (position + heading + velocity), and the prediction alone. Target: <= 5 us per step.
+// EKF step costs: one predict + IMU update, the 200 Hz step (with the inclinometer update), one
+// GNSS update (position + heading + velocity), and the prediction alone. Target: the 200 Hz step
+// under 10 us (docs/performance.md).
 #include <benchmark/benchmark.h>
 
 #include "asvnav/core/random.h"
-#include "asvnav/core/simd.h"
 #include "asvnav/filter/ekf.h"
 #include "asvnav/filter/measurement_models.h"
 
@@ -73,21 +73,6 @@ void BM_Step200Hz(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_Step200Hz);
-
-// The same step with the kernels' variant of each SIMD level (core/simd.h; 1 baseline SSE2,
-// 3 AVX2, 4 AVX-512): what a CPU without AVX-512 runs. Levels above this CPU's are skipped.
-void BM_Step200HzAtSimdLevel(benchmark::State& st) {
-  const auto want = static_cast<core::SimdLevel>(st.range(0));
-  const core::SimdLevel was = core::simd_level();
-  if (core::set_simd_level(want) != want) {
-    core::set_simd_level(was);
-    st.SkipWithError("level not supported by this CPU");
-    return;
-  }
-  BM_Step200Hz(st);
-  core::set_simd_level(was);
-}
-BENCHMARK(BM_Step200HzAtSimdLevel)->Arg(1)->Arg(3)->Arg(4);
 
 void BM_Predict(benchmark::State& st) {
   Ekf f = make_filter();

@@ -18,7 +18,6 @@
 
 #include "asvnav/core/bounded_queue.h"
 #include "asvnav/core/error.h"
-#include "asvnav/core/huge_pages.h"
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/time.h"
 #include "asvnav/core/units.h"
@@ -143,12 +142,10 @@ struct RowBlock {
 // Layout of one estimates.csv row (and of the rows handed to the output thread).
 constexpr std::size_t kColT = 0, kColEta = 1, kColCf = 32, kRow = 35;
 
-// The errors against the truth, epoch after epoch, kCols values each. One block of memory
-// (1.3 MB for 120 s) in huge pages (core/huge_pages.h): seven separate columns were about 330
-// page faults on the output thread.
+// The errors against the truth, epoch after epoch, kCols values each.
 struct Errors {
   enum Col : std::size_t { kRoll, kPitch, kHead, kHor, kCfRoll, kCfPitch, kCfHead, kCols };
-  core::HugePageVector<double> rows;
+  std::vector<double> rows;
   std::size_t size() const { return rows.size() / kCols; }
   std::vector<double> column(Col k) const {
     std::vector<double> v(size());
@@ -234,13 +231,11 @@ int run(const Options& o) {
   // (with 8 blocks, up to 2.5 ms).
   constexpr std::size_t kQueueBlocks = 32, kBlockRows = 256, kBlockValues = kBlockRows * kRow;
   core::BoundedQueue<RowBlock> queue(kQueueBlocks, 4);
-  // The blocks' memory: one pool in huge pages (core/huge_pages.h; 2.4 MB, in 4 KiB pages about
-  // 280 page faults on the estimators' thread, 2.7 ms of its time). At most the 32 queued, one
-  // at the output thread and the one being filled are in circulation. Blocks the output thread
-  // is done with come back through `spent` and are reused before a fresh one is taken, so that
-  // without huge pages no more of the pool is touched than before.
+  // The blocks' memory: one pool. At most the 32 queued, one at the output thread and the one
+  // being filled are in circulation. Blocks the output thread is done with come back through
+  // `spent` and are reused before a fresh one is taken.
   constexpr std::size_t kPoolBlocks = kQueueBlocks + 2;
-  core::HugePageArray<double> pool(kPoolBlocks * kBlockValues);
+  std::vector<double> pool(kPoolBlocks * kBlockValues);
   std::size_t fresh_blocks = 0;
   auto fresh_block = [&] {
     if (fresh_blocks == kPoolBlocks) // cannot happen while the queue holds at most 32

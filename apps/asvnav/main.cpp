@@ -5,7 +5,6 @@
 #include <map>
 
 #include "asvnav/core/error.h"
-#include "asvnav/core/simd.h"
 #include "command.h"
 
 namespace asvnav::app {
@@ -33,8 +32,6 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    // ASVNAV_SIMD_LEVEL, if set, is checked before any command runs (core/simd.h).
-    (void)core::simd_level();
     for (auto& [sub, action] : actions)
       if (sub->parsed())
         return action();

@@ -101,19 +101,3 @@ TEST(VerifyModelCli, WritesCsvSummaryAndSurvivesMissingFigureScript) {
                         "max_dev_roll_pitch_acceleration_rad_per_s2", "max_dev_position_m"})
     EXPECT_GE(j[k].get<double>(), 0.0) << k;
 }
-
-// ASVNAV_SIMD_LEVEL (core/simd.h) outside 1, 3, 4 is a configuration error before the command
-// runs: exit 2, the message names the variable, nothing is written. A valid level runs.
-TEST(SimdLevelCli, BadLevelIsAConfigurationErrorBeforeAnyOutput) {
-  const std::string d = tmp("simd_level");
-  const std::string sc = short_disturbed(d, 2.0);
-  const std::string err = d + "/err.txt";
-  EXPECT_EQ(run("simulate --scenario " + sc + " --out " + d + "/bad", err, "ASVNAV_SIMD_LEVEL=2"),
-            2);
-  EXPECT_NE(read_text(err).find("ASVNAV_SIMD_LEVEL must be 1, 3 or 4, not '2'"), std::string::npos)
-      << read_text(err);
-  EXPECT_FALSE(fs::exists(d + "/bad"));
-  EXPECT_EQ(run("simulate --scenario " + sc + " --out " + d + "/ok", err, "ASVNAV_SIMD_LEVEL=1"),
-            0);
-  EXPECT_TRUE(fs::exists(d + "/ok/truth.csv"));
-}

@@ -16,7 +16,7 @@ namespace {
 Vector3d random_euler(RandomStream& rng, double max_pitch = 1.5) {
   return {rng.uniform(-kPi, kPi), rng.uniform(-max_pitch, max_pitch), rng.uniform(-kPi, kPi)};
 }
-}  // namespace
+} // namespace
 
 TEST(Rotation, ElementaryMatchesClosedForm) {
   RandomStream rng(1);
@@ -71,14 +71,16 @@ TEST(Rotation, TnbMatchesNumericalEulerDerivative) {
     auto expm = [](const Vector3d& w) {
       const double a = w.norm();
       const Matrix3d S = skew(w);
-      if (a < 1e-12) return Matrix3d(Matrix3d::Identity() + S);
+      if (a < 1e-12)
+        return Matrix3d(Matrix3d::Identity() + S);
       return Matrix3d(Matrix3d::Identity() + std::sin(a) / a * S +
                       (1 - std::cos(a)) / (a * a) * S * S);
     };
     const Vector3d ep = euler_from_R(R * expm(omega_b * h));
     const Vector3d em = euler_from_R(R * expm(-omega_b * h));
     Vector3d num;
-    for (int j = 0; j < 3; ++j) num(j) = wrap_angle(ep(j) - em(j)) / (2 * h);
+    for (int j = 0; j < 3; ++j)
+      num(j) = wrap_angle(ep(j) - em(j)) / (2 * h);
     const Vector3d ana = T_nb(e(0), e(1)) * omega_b;
     EXPECT_LT((num - ana).norm(), 1e-6) << "k=" << k;
     R = R * expm(omega_b * 0.1);
@@ -140,4 +142,29 @@ TEST(Rotation, WrapAngleShortcutIsTheFullWrapBitForBit) {
       EXPECT_TRUE(same(a)) << a;
   EXPECT_TRUE(same(std::nan("")));
   EXPECT_TRUE(std::isnan(wrap_angle(INFINITY)));
+}
+
+// The analytic derivatives of R_nb and T_nb against central differences at random attitudes.
+// Tolerance: the central difference's truncation error is h^2/6 |f'''| <= h^2/6 (every entry is
+// a product of sines and cosines; for T, |theta| <= 1.2 rad keeps sec^k theta below 40), plus
+// its rounding error eps/h; with h = 1e-5 both stay below 1e-9 for R and 4e-8 for T.
+TEST(Rotation, DerivativesMatchCentralDifferences) {
+  RandomStream rng(7);
+  const double h = 1e-5;
+  for (int i = 0; i < 200; ++i) {
+    const Vector3d e = random_euler(rng, 1.2);
+    Matrix3d dR[3];
+    R_nb_derivatives(e(0), e(1), e(2), dR[0], dR[1], dR[2]);
+    for (int k = 0; k < 3; ++k) {
+      const Vector3d d = h * Vector3d::Unit(k);
+      const Matrix3d num = (R_nb(e + d) - R_nb(e - d)) / (2 * h);
+      EXPECT_LT((num - dR[k]).cwiseAbs().maxCoeff(), 1e-9) << "angle " << k;
+    }
+    Matrix3d dT[2];
+    T_nb_derivatives(e(0), e(1), dT[0], dT[1]);
+    const Matrix3d numf = (T_nb(e(0) + h, e(1)) - T_nb(e(0) - h, e(1))) / (2 * h);
+    const Matrix3d numt = (T_nb(e(0), e(1) + h) - T_nb(e(0), e(1) - h)) / (2 * h);
+    EXPECT_LT((numf - dT[0]).cwiseAbs().maxCoeff(), 4e-8);
+    EXPECT_LT((numt - dT[1]).cwiseAbs().maxCoeff(), 4e-8);
+  }
 }

@@ -7,7 +7,6 @@
 #include "asvnav/core/error.h"
 #include "asvnav/filter/ekf.h"
 #include "model_sim.h"
-#include "simd_levels.h"
 
 namespace asvnav::filter {
 namespace {
@@ -341,114 +340,109 @@ StateCov correlated_covariance(const Ekf& f, core::RandomStream& rs) {
 // inclinometer (M = 2) and a GNSS position fix (M = 3). The tolerance is rounding: each entry
 // is a sum of 35 products, S's condition is below 1e3 here, so the two evaluations agree to
 // about 35 * 2.2e-16 * 1e3 < 1e-11 relative to the largest entry of P.
-// At every SIMD level this machine has (each has its own variant of the update kernels).
 TEST(Ekf, UpdateEqualsTheTextbookFormula) {
-  test::for_each_simd_level([] {
-    const EkfOptions o = test::matched_options();
-    Ekf f(vessel::falcon360t_defaults(), o);
-    core::RandomStream rs(21, 1);
-    StateVector x0 = StateVector::Zero();
-    x0.head<12>() << 3.0, -2.0, 0.1, 0.05, -0.03, 2.9, 1.2, 0.1, 0.02, 0.01, -0.02, 0.05;
-    x0(S::kHeaveRef) = 0.08;
-    const StateCov P0 = correlated_covariance(f, rs);
-    // The filter's state after one update from (x0, P0), and the NIS it reported, against the
-    // textbook update with the innovation y, Jacobian H and noise R.
-    auto expect_textbook = [&](const auto& y, const auto& H, const auto& R, double nis) {
-      const auto S_ = (H * P0 * H.transpose() + R).eval();
-      const double nis_ref = y.dot(S_.inverse() * y);
-      EXPECT_LT(std::abs(nis - nis_ref), 1e-11 * nis_ref) << nis << " " << nis_ref;
-      const auto K = (P0 * H.transpose() * S_.inverse()).eval();
-      const StateVector xr = x0 + K * y;
-      StateCov Pr = (StateCov::Identity() - K * H) * P0;
-      Pr = (0.5 * (Pr + Pr.transpose())).eval();
-      const StateVector& x = f.x();
-      const StateCov& P = f.P();
-      const double tol = 1e-11 * Pr.cwiseAbs().maxCoeff();
-      EXPECT_LT((P - Pr).cwiseAbs().maxCoeff(), tol);
-      EXPECT_LT((x - xr).cwiseAbs().maxCoeff(), 1e-11 * x.cwiseAbs().maxCoeff());
-      EXPECT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0); // exactly symmetric
-    };
-    const TimeNs t0 = s_to_ns(10.0);
-    {
-      f.initialise(t0, x0, P0);
-      MeasJacobian<2> H;
-      const Vector2d h = h_inclinometer(x0, f.inclinometer_model(), &H);
-      InclinometerMeasurement m;
-      m.t_ns = t0;
-      m.roll_rad = h(0) + 0.002;
-      m.pitch_rad = h(1) - 0.001;
-      ASSERT_EQ(f.process(m), Status::kApplied);
-      const double s2 = o.inclinometer_noise_rad * o.inclinometer_noise_rad;
-      expect_textbook(Vector2d(0.002, -0.001), H,
-                      Eigen::Matrix2d(Vector2d::Constant(s2).asDiagonal()),
-                      f.estimate().nis_inclinometer);
-    }
-    {
-      f.initialise(t0, x0, P0);
-      MeasJacobian<3> H;
-      const Vector3d h = h_gnss_position(x0, o.gnss_lever_arm_b_m, &H);
-      GnssMeasurement m;
-      m.t_ns = t0;
-      m.quality = FixQuality::kRtkFixed;
-      m.has_position = true;
-      const Vector3d dy(0.03, -0.02, 0.05);
-      m.p_n_m = h + dy;
-      m.sigma_north_m = m.sigma_east_m = 0.05;
-      m.sigma_down_m = 0.08;
-      ASSERT_EQ(f.process(m), Status::kApplied);
-      const Eigen::Matrix3d R = Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.08 * 0.08).asDiagonal();
-      expect_textbook(dy, H, R, f.estimate().nis_gnss_position);
-    }
-  });
+  const EkfOptions o = test::matched_options();
+  Ekf f(vessel::falcon360t_defaults(), o);
+  core::RandomStream rs(21, 1);
+  StateVector x0 = StateVector::Zero();
+  x0.head<12>() << 3.0, -2.0, 0.1, 0.05, -0.03, 2.9, 1.2, 0.1, 0.02, 0.01, -0.02, 0.05;
+  x0(S::kHeaveRef) = 0.08;
+  const StateCov P0 = correlated_covariance(f, rs);
+  // The filter's state after one update from (x0, P0), and the NIS it reported, against the
+  // textbook update with the innovation y, Jacobian H and noise R.
+  auto expect_textbook = [&](const auto& y, const auto& H, const auto& R, double nis) {
+    const auto S_ = (H * P0 * H.transpose() + R).eval();
+    const double nis_ref = y.dot(S_.inverse() * y);
+    EXPECT_LT(std::abs(nis - nis_ref), 1e-11 * nis_ref) << nis << " " << nis_ref;
+    const auto K = (P0 * H.transpose() * S_.inverse()).eval();
+    const StateVector xr = x0 + K * y;
+    StateCov Pr = (StateCov::Identity() - K * H) * P0;
+    Pr = (0.5 * (Pr + Pr.transpose())).eval();
+    const StateVector& x = f.x();
+    const StateCov& P = f.P();
+    const double tol = 1e-11 * Pr.cwiseAbs().maxCoeff();
+    EXPECT_LT((P - Pr).cwiseAbs().maxCoeff(), tol);
+    EXPECT_LT((x - xr).cwiseAbs().maxCoeff(), 1e-11 * x.cwiseAbs().maxCoeff());
+    EXPECT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0); // exactly symmetric
+  };
+  const TimeNs t0 = s_to_ns(10.0);
+  {
+    f.initialise(t0, x0, P0);
+    MeasJacobian<2> H;
+    const Vector2d h = h_inclinometer(x0, f.inclinometer_model(), &H);
+    InclinometerMeasurement m;
+    m.t_ns = t0;
+    m.roll_rad = h(0) + 0.002;
+    m.pitch_rad = h(1) - 0.001;
+    ASSERT_EQ(f.process(m), Status::kApplied);
+    const double s2 = o.inclinometer_noise_rad * o.inclinometer_noise_rad;
+    expect_textbook(Vector2d(0.002, -0.001), H,
+                    Eigen::Matrix2d(Vector2d::Constant(s2).asDiagonal()),
+                    f.estimate().nis_inclinometer);
+  }
+  {
+    f.initialise(t0, x0, P0);
+    MeasJacobian<3> H;
+    const Vector3d h = h_gnss_position(x0, o.gnss_lever_arm_b_m, &H);
+    GnssMeasurement m;
+    m.t_ns = t0;
+    m.quality = FixQuality::kRtkFixed;
+    m.has_position = true;
+    const Vector3d dy(0.03, -0.02, 0.05);
+    m.p_n_m = h + dy;
+    m.sigma_north_m = m.sigma_east_m = 0.05;
+    m.sigma_down_m = 0.08;
+    ASSERT_EQ(f.process(m), Status::kApplied);
+    const Eigen::Matrix3d R = Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.08 * 0.08).asDiagonal();
+    expect_textbook(dy, H, R, f.estimate().nis_gnss_position);
+  }
 }
 
 // The 200 Hz step (prediction, then the 6-row IMU update, the kernels' hottest instantiation)
-// against F P F^T + Q and the textbook update, at every SIMD level this machine has.
-TEST(Ekf, ImuStepEqualsTheTextbookFormulaAtEverySimdLevel) {
-  test::for_each_simd_level([] {
-    EkfOptions o = test::matched_options();
-    o.adaptive_wave_noise = false; // Q stays the model's
-    Ekf f(vessel::falcon360t_defaults(), o);
-    core::RandomStream rs(22, 1);
-    StateVector x0 = StateVector::Zero();
-    x0.head<18>() << 3.0, -2.0, 0.1, 0.05, -0.03, 2.9, 1.2, 0.1, 0.02, 0.01, -0.02, 0.05, 0.1,
-        -0.05, 0.02, 0.01, 0.02, -0.01;
-    const StateCov P0 = correlated_covariance(f, rs);
-    const TimeNs t0 = s_to_ns(10.0);
-    f.initialise(t0, x0, P0);
-    // The prior: one step of the model with the filter's input (none received: zero).
-    StateVector xp;
-    StateCov F;
-    f.process_model().step(x0, vessel::ThrusterInput{}, xp, &F);
-    xp(S::kYaw) = core::wrap_angle(xp(S::kYaw));
-    const StateCov Pp = F * P0 * F.transpose() + StateCov(f.process_model().Q_diag().asDiagonal());
-    MeasJacobian<6> H;
-    const Eigen::Matrix<double, 6, 1> h = h_imu(xp, o.imu_lever_arm_b_m, o.gravity_m_s2, &H);
-    Eigen::Matrix<double, 6, 1> y;
-    y << 2e-4, -3e-4, 1e-4, 0.01, -0.005, 0.008;
-    ImuMeasurement m;
-    m.t_ns = t0 + s_to_ns(o.Ts_s);
-    m.gyro_rad_s = h.head<3>() + y.head<3>();
-    m.accel_m_s2 = h.tail<3>() + y.tail<3>();
-    ASSERT_EQ(f.process(m), Status::kApplied);
-    Eigen::Matrix<double, 6, 1> r;
-    r.head<3>().setConstant(o.gyro_noise_rad_s * o.gyro_noise_rad_s);
-    r.tail<3>().setConstant(o.accel_noise_m_s2 * o.accel_noise_m_s2);
-    const Eigen::Matrix<double, 6, 6> S_ =
-        H * Pp * H.transpose() + Eigen::Matrix<double, 6, 6>(r.asDiagonal());
-    const double nis_ref = y.dot(S_.inverse() * y);
-    EXPECT_LT(std::abs(f.estimate().nis_imu - nis_ref), 1e-10 * nis_ref);
-    const Eigen::Matrix<double, kStateDim, 6> K = Pp * H.transpose() * S_.inverse();
-    const StateVector xr = xp + K * y;
-    StateCov Pr = (StateCov::Identity() - K * H) * Pp;
-    Pr = (0.5 * (Pr + Pr.transpose())).eval();
-    // Relative 1e-10: the dense reference's own rounding, through S^-1 of condition ~1e4.
-    EXPECT_LT((f.P() - Pr).cwiseAbs().maxCoeff(), 1e-10 * Pr.cwiseAbs().maxCoeff());
-    StateVector dxe = f.x() - xr;
-    dxe(S::kYaw) = core::wrap_angle(dxe(S::kYaw));
-    EXPECT_LT(dxe.cwiseAbs().maxCoeff(), 1e-10 * xr.cwiseAbs().maxCoeff());
-    EXPECT_EQ((f.P() - f.P().transpose()).cwiseAbs().maxCoeff(), 0.0);
-  });
+// against F P F^T + Q and the textbook update .
+TEST(Ekf, ImuStepEqualsTheTextbookFormula) {
+  EkfOptions o = test::matched_options();
+  o.adaptive_wave_noise = false; // Q stays the model's
+  Ekf f(vessel::falcon360t_defaults(), o);
+  core::RandomStream rs(22, 1);
+  StateVector x0 = StateVector::Zero();
+  x0.head<18>() << 3.0, -2.0, 0.1, 0.05, -0.03, 2.9, 1.2, 0.1, 0.02, 0.01, -0.02, 0.05, 0.1, -0.05,
+      0.02, 0.01, 0.02, -0.01;
+  const StateCov P0 = correlated_covariance(f, rs);
+  const TimeNs t0 = s_to_ns(10.0);
+  f.initialise(t0, x0, P0);
+  // The prior: one step of the model with the filter's input (none received: zero).
+  StateVector xp;
+  StateCov F;
+  f.process_model().step(x0, vessel::ThrusterInput{}, xp, &F);
+  xp(S::kYaw) = core::wrap_angle(xp(S::kYaw));
+  const StateCov Pp = F * P0 * F.transpose() + StateCov(f.process_model().Q_diag().asDiagonal());
+  MeasJacobian<6> H;
+  const Eigen::Matrix<double, 6, 1> h = h_imu(xp, o.imu_lever_arm_b_m, o.gravity_m_s2, &H);
+  Eigen::Matrix<double, 6, 1> y;
+  y << 2e-4, -3e-4, 1e-4, 0.01, -0.005, 0.008;
+  ImuMeasurement m;
+  m.t_ns = t0 + s_to_ns(o.Ts_s);
+  m.gyro_rad_s = h.head<3>() + y.head<3>();
+  m.accel_m_s2 = h.tail<3>() + y.tail<3>();
+  ASSERT_EQ(f.process(m), Status::kApplied);
+  Eigen::Matrix<double, 6, 1> r;
+  r.head<3>().setConstant(o.gyro_noise_rad_s * o.gyro_noise_rad_s);
+  r.tail<3>().setConstant(o.accel_noise_m_s2 * o.accel_noise_m_s2);
+  const Eigen::Matrix<double, 6, 6> S_ =
+      H * Pp * H.transpose() + Eigen::Matrix<double, 6, 6>(r.asDiagonal());
+  const double nis_ref = y.dot(S_.inverse() * y);
+  EXPECT_LT(std::abs(f.estimate().nis_imu - nis_ref), 1e-10 * nis_ref);
+  const Eigen::Matrix<double, kStateDim, 6> K = Pp * H.transpose() * S_.inverse();
+  const StateVector xr = xp + K * y;
+  StateCov Pr = (StateCov::Identity() - K * H) * Pp;
+  Pr = (0.5 * (Pr + Pr.transpose())).eval();
+  // Relative 1e-10: the dense reference's own rounding, through S^-1 of condition ~1e4.
+  EXPECT_LT((f.P() - Pr).cwiseAbs().maxCoeff(), 1e-10 * Pr.cwiseAbs().maxCoeff());
+  StateVector dxe = f.x() - xr;
+  dxe(S::kYaw) = core::wrap_angle(dxe(S::kYaw));
+  EXPECT_LT(dxe.cwiseAbs().maxCoeff(), 1e-10 * xr.cwiseAbs().maxCoeff());
+  EXPECT_EQ((f.P() - f.P().transpose()).cwiseAbs().maxCoeff(), 0.0);
 }
 
 // Options built in code are checked as the loader's are: the Ekf constructor throws a
@@ -560,12 +554,10 @@ TEST(Ekf, LateReplayFromTheCheckpointBeforeTheFixMatchesOnTimeExactly) {
   EXPECT_EQ(late.counters().replays, 0u);
 }
 
-// In real time every fix comes late, at the same interval. The filter keeps the prior of the
-// epoch where it expects the next fix (the last fix's time plus the last interval), so that
-// fix replays from its own epoch instead of from the checkpoint before it: fixes every 41
-// epochs (most not on a checkpoint), each delivered 7 epochs late, replay 8 epochs each once
-// two fixes have set the interval. The result is the on-time run's, exactly.
-TEST(Ekf, LateFixAtTheExpectedEpochReplaysFromThatEpoch) {
+// In real time every fix comes late. The filter keeps every buffered epoch's prior, so a late fix
+// replays from its own epoch: fixes every 41 epochs, each delivered 7 epochs late, replay 8
+// epochs each. The result is the on-time run's, exactly.
+TEST(Ekf, LateFixReplaysFromItsOwnEpoch) {
   const EkfOptions o = test::matched_options();
   test::SimConfig c;
   c.duration_s = 3.0;
@@ -583,8 +575,7 @@ TEST(Ekf, LateFixAtTheExpectedEpochReplaysFromThatEpoch) {
     if (k > kDelay && sim[k - kDelay].has_gnss) {
       const std::size_t kf = k - kDelay;
       ++n_fix;
-      // Until two fixes have set the interval, from the checkpoint kf % 4 epochs earlier.
-      expected_replayed += kDelay + 1 + (n_fix <= 2 ? kf % 4 : 0);
+      expected_replayed += kDelay + 1;
       EXPECT_EQ(late.process(sim[kf].gnss), Status::kAppliedLate) << kf;
     }
     late.process(sim[k].thruster);
@@ -592,17 +583,14 @@ TEST(Ekf, LateFixAtTheExpectedEpochReplaysFromThatEpoch) {
   ASSERT_EQ(n_fix, 14u);
   EXPECT_EQ(late.counters().replays, 14u);
   EXPECT_EQ(late.counters().replayed_epochs, expected_replayed);
-  EXPECT_EQ(expected_replayed, 14u * (kDelay + 1) + 41 % 4 + 82 % 4);
+  EXPECT_EQ(expected_replayed, 14u * (kDelay + 1));
   EXPECT_LT((on_time.x() - late.x()).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
 }
 
-// The kept priors of expected-fix epochs are few and reused in turn: a late inclinometer sample
-// at such an epoch after its slot went to a newer one replays from the checkpoint instead. Fixes
-// at 20 Hz (every 10 epochs, on time) set expected epochs 30, 50, 70, 90, 110, ...; the samples
-// from epoch 30 on are held back and delivered at epoch 130, when slot 30's prior has been
-// replaced by epoch 110's: the first replay starts 2 epochs before 30.
-TEST(Ekf, LateSampleAtAnExpectedFixEpochWhosePriorWasReplacedReplaysFromItsCheckpoint) {
+// Inclinometer samples held back for 100 epochs (while fixes arrive on time at 20 Hz) and then
+// delivered in order: each replays from its own epoch, and the result is the on-time run's.
+TEST(Ekf, LateSamplesReplayFromTheirOwnEpochs) {
   const EkfOptions o = test::matched_options();
   test::SimConfig c;
   c.duration_s = 1.0;
@@ -619,7 +607,7 @@ TEST(Ekf, LateSampleAtAnExpectedFixEpochWhosePriorWasReplacedReplaysFromItsCheck
       late.process(sim[k].incl);
     if (k == kAt) {
       EXPECT_EQ(late.process(sim[kLate].incl), Status::kAppliedLate);
-      EXPECT_EQ(late.counters().replayed_epochs, kAt - kLate + 1 + kLate % 4);
+      EXPECT_EQ(late.counters().replayed_epochs, kAt - kLate + 1);
       for (std::size_t j = kLate + 1; j <= kAt; ++j)
         EXPECT_NE(late.process(sim[j].incl), Status::kRejectedTooLate) << j;
     }

@@ -7,7 +7,6 @@
 
 #include "asvnav/filter/measurement_models.h"
 #include "asvnav/filter/process_model.h"
-#include "simd_levels.h"
 #include "test_support.h"
 
 namespace asvnav::filter {
@@ -24,23 +23,6 @@ void expect_close(const Eigen::Matrix<double, M, kStateDim>& A,
       const double tol = 1e-6 * std::max(1.0, std::abs(N(r, c)));
       ASSERT_NEAR(A(r, c), N(r, c), tol)
           << what << " trial " << trial << " row " << r << " col " << c;
-    }
-  }
-}
-
-TEST(MeasurementJacobians, RotationDerivatives) {
-  core::RandomStream rs(11);
-  for (int i = 0; i < kTrials; ++i) {
-    const StateVector x = test::random_state(rs, i);
-    Matrix3d d[3];
-    R_nb_derivatives(x(S::kRoll), x(S::kPitch), x(S::kYaw), d[0], d[1], d[2]);
-    for (int a = 0; a < 3; ++a) {
-      StateVector xp = x, xm = x;
-      xp(S::kAtt + a) += 1e-6;
-      xm(S::kAtt + a) -= 1e-6;
-      const Matrix3d N =
-          (core::R_nb(xp.segment<3>(S::kAtt)) - core::R_nb(xm.segment<3>(S::kAtt))) / 2e-6;
-      EXPECT_LT((N - d[a]).cwiseAbs().maxCoeff(), 1e-8) << "angle " << a;
     }
   }
 }
@@ -214,33 +196,32 @@ TEST_P(ProcessJacobian, MatchesCentralDifferences) {
   }
 }
 
-// At every SIMD level this machine has (each has its own variant of F_P_Ft).
-TEST_P(ProcessJacobian, StructuredPredictEqualsDenseProduct) {
-  test::for_each_simd_level([this] {
-    EkfOptions o;
-    o.inclinometer_colored = GetParam();
-    const ProcessModel pm(vessel::falcon360t_defaults(), o);
-    EXPECT_TRUE(pm.structured()); // else the fast path is not what is being tested
-    core::RandomStream rs(18);
-    for (int i = 0; i < 10; ++i) {
-      StateVector x = test::random_state(rs, i);
-      const vessel::ThrusterInput u{30.0, kPi / 5};
-      Eigen::Matrix<double, kStateDim, kStateDim> A;
-      for (int r = 0; r < kStateDim; ++r)
-        for (int c = 0; c < kStateDim; ++c)
-          A(r, c) = rs.normal();
-      StateCov P = A * A.transpose() + StateCov::Identity();
-      StateVector xn;
-      StateCov F;
-      pm.step(x, u, xn, &F);
-      const StateCov expected = F * P * F.transpose() + StateCov(pm.Q_diag().asDiagonal());
-      pm.predict(x, P, u);
-      EXPECT_LT((P - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.cwiseAbs().maxCoeff());
-      EXPECT_TRUE(P == P.transpose()) << "the predicted covariance is not exactly symmetric";
-      EXPECT_NEAR(core::wrap_angle(x(S::kYaw) - xn(S::kYaw)), 0.0, 1e-12);
-      EXPECT_LT((x - xn).tail<kStateDim - 6>().cwiseAbs().maxCoeff(), 1e-12);
-    }
-  });
+// predict()'s block products against the dense F P F^T + Q with the full F of step() (which
+// ProcessJacobian.MatchesNumerical checks against central differences). Tolerance: rounding of
+// sums of up to 37 products of entries below 1e2, relative 1e-9.
+TEST_P(ProcessJacobian, BlockPredictEqualsDenseProduct) {
+  EkfOptions o;
+  o.inclinometer_colored = GetParam();
+  const ProcessModel pm(vessel::falcon360t_defaults(), o);
+  core::RandomStream rs(18);
+  for (int i = 0; i < 10; ++i) {
+    StateVector x = test::random_state(rs, i);
+    const vessel::ThrusterInput u{30.0, kPi / 5};
+    Eigen::Matrix<double, kStateDim, kStateDim> A;
+    for (int r = 0; r < kStateDim; ++r)
+      for (int c = 0; c < kStateDim; ++c)
+        A(r, c) = rs.normal();
+    StateCov P = A * A.transpose() + StateCov::Identity();
+    StateVector xn;
+    StateCov F;
+    pm.step(x, u, xn, &F);
+    const StateCov expected = F * P * F.transpose() + StateCov(pm.Q_diag().asDiagonal());
+    pm.predict(x, P, u);
+    EXPECT_LT((P - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.cwiseAbs().maxCoeff());
+    EXPECT_TRUE(P == P.transpose()) << "the predicted covariance is not exactly symmetric";
+    EXPECT_NEAR(core::wrap_angle(x(S::kYaw) - xn(S::kYaw)), 0.0, 1e-12);
+    EXPECT_LT((x - xn).tail<kStateDim - 6>().cwiseAbs().maxCoeff(), 1e-12);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Colored, ProcessJacobian, ::testing::Bool());

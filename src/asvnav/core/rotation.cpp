@@ -36,13 +36,15 @@ Matrix3d R_nb(double phi, double theta, double psi) {
   const double ct = std::cos(theta), st = std::sin(theta);
   const double cp = std::cos(psi), sp = std::sin(psi);
   Matrix3d R;
-  R << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,  //
-      ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,   //
+  R << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp, //
+      ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,  //
       -st, sf * ct, cf * ct;
   return R;
 }
 
-Matrix3d R_nb(const Vector3d& euler) { return R_nb(euler(0), euler(1), euler(2)); }
+Matrix3d R_nb(const Vector3d& euler) {
+  return R_nb(euler(0), euler(1), euler(2));
+}
 
 Matrix3d T_nb(double phi, double theta) {
   if (!(std::abs(theta) < kMaxPitchForT)) {
@@ -54,6 +56,31 @@ Matrix3d T_nb(double phi, double theta) {
   Matrix3d T;
   T << 1, sf * tt, cf * tt, 0, cf, -sf, 0, sf / ct, cf / ct;
   return T;
+}
+
+void R_nb_derivatives(double phi, double theta, double psi, Matrix3d& dR_dphi, Matrix3d& dR_dtheta,
+                      Matrix3d& dR_dpsi) {
+  const double cf = std::cos(phi), sf = std::sin(phi);
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const double cp = std::cos(psi), sp = std::sin(psi);
+  dR_dphi << 0, cf * st * cp + sf * sp, -sf * st * cp + cf * sp, //
+      0, cf * st * sp - sf * cp, -sf * st * sp - cf * cp,        //
+      0, cf * ct, -sf * ct;
+  dR_dtheta << -st * cp, sf * ct * cp, cf * ct * cp, //
+      -st * sp, sf * ct * sp, cf * ct * sp,          //
+      -ct, -sf * st, -cf * st;
+  dR_dpsi << -ct * sp, -sf * st * sp - cf * cp, -cf * st * sp + sf * cp, //
+      ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,           //
+      0, 0, 0;
+}
+
+void T_nb_derivatives(double phi, double theta, Matrix3d& dT_dphi, Matrix3d& dT_dtheta) {
+  const double cf = std::cos(phi), sf = std::sin(phi);
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const double tt = st / ct, sec = 1.0 / ct;
+  dT_dphi << 0, cf * tt, -sf * tt, 0, -sf, -cf, 0, cf * sec, -sf * sec;
+  dT_dtheta << 0, sf * sec * sec, cf * sec * sec, 0, 0, 0, 0, sf * st * sec * sec,
+      cf * st * sec * sec;
 }
 
 Matrix6d J(const Vector6d& eta) {
@@ -77,9 +104,10 @@ Matrix3d skew(const Vector3d& a) {
 }
 
 double wrap_angle_outside(double a) {
-  double w = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
-  if (w <= -kPi) w += 2.0 * kPi;
+  double w = std::remainder(a, 2.0 * kPi); // in [-pi, pi]
+  if (w <= -kPi)
+    w += 2.0 * kPi;
   return w;
 }
 
-}  // namespace asvnav::core
+} // namespace asvnav::core

@@ -19,11 +19,20 @@ Matrix3d R_nb(const Vector3d& euler);
 
 /// Pitch magnitude [rad] beyond which T_nb is refused: cos(theta) < 1e-6 would amplify
 /// errors by 1e6.
-inline constexpr double kMaxPitchForT = 1.5707953267948966;  // pi/2 - 1e-6
+inline constexpr double kMaxPitchForT = 1.5707953267948966; // pi/2 - 1e-6
 
 /// Angular-velocity transform T_nb, Euler rates = T_nb * omega_b (thesis eq. 2.9).
 /// Throws asvnav::DomainError when |theta| is within 1e-6 rad of 90 deg (gimbal lock).
 Matrix3d T_nb(double phi, double theta);
+
+/// The partial derivatives of R_nb(phi, theta, psi) by each angle, element by element (from
+/// the closed form of thesis eq. 2.6).
+void R_nb_derivatives(double phi, double theta, double psi, Matrix3d& dR_dphi, Matrix3d& dR_dtheta,
+                      Matrix3d& dR_dpsi);
+
+/// The partial derivatives of T_nb(phi, theta) by phi and theta (thesis eq. 2.9). No check of
+/// the singularity: call T_nb first where the pitch may reach 90 deg.
+void T_nb_derivatives(double phi, double theta, Matrix3d& dT_dphi, Matrix3d& dT_dtheta);
 
 /// 6-DOF kinematic transform J(eta) = diag(R_nb, T_nb), eta_dot = J nu (thesis eq. 2.10).
 Matrix6d J(const Vector6d& eta);
@@ -39,6 +48,8 @@ Matrix3d skew(const Vector3d& a);
 double wrap_angle_outside(double a);
 /// Wraps an angle [rad] into (-pi, pi]. Angles already there, nearly all, return as they are,
 /// which is what wrap_angle_outside gives them, without its call to std::remainder.
-inline double wrap_angle(double a) { return a > -kPi && a <= kPi ? a : wrap_angle_outside(a); }
+inline double wrap_angle(double a) {
+  return a > -kPi && a <= kPi ? a : wrap_angle_outside(a);
+}
 
-}  // namespace asvnav::core
+} // namespace asvnav::core

@@ -1,14 +1,14 @@
 #pragma once
 // The extended Kalman filter of thesis ch. 4-5: the vessel's discrete model as process model,
 // IMU update every 200 Hz step, GNSS (position, heading, horizontal velocity) and inclinometer
-// updates at their own times, with gating, re-acquisition, dead reckoning and a short
-// state/measurement buffer for late measurements. docs/filter.md describes it in full.
+// updates at their own times, with gating, re-acquisition, dead reckoning and a buffer of the
+// last epochs' priors and measurements: a late measurement is applied at its own epoch and the
+// epochs after it are run again (exact replay). docs/filter.md describes it in full.
 #include <array>
 #include <cstdint>
 #include <string_view>
 #include <vector>
 
-#include "asvnav/core/huge_pages.h"
 #include "asvnav/filter/estimator.h"
 #include "asvnav/filter/measurement_models.h"
 #include "asvnav/filter/options.h"
@@ -67,47 +67,39 @@ private:
   struct ChannelState {
     int consecutive_rejections = 0;
   };
-  struct GnssSlot {
-    GnssMeasurement m;
-    bool counted = false;
-  };
-  // One filter epoch in the buffer: the prior state at that epoch and everything applied
-  // there. The prior covariance is kept for every kCheckpointEvery-th epoch (P_slots_) and for
-  // the epoch a GNSS fix is expected at (P_fix_); a replay starts from the late measurement's
-  // epoch when its prior is kept, else from the newest checkpoint before it.
+  // One filter epoch in the buffer: its prior (x_{k|k-1}, P_{k|k-1}) and everything applied
+  // there, so that a late measurement can be applied at its own epoch and the newer epochs run
+  // again from it.
   struct Epoch {
     TimeNs t = 0;
-    std::uint64_t seq = 0; // epochs since initialisation
-    int fix_slot = -1;     // its slot in P_fix_ (valid while P_fix_seq_ there is seq)
     StateVector x_prior;
-    vessel::ThrusterInput u; // input of the prediction that led to this epoch
-    int nsteps = 0;
+    StateCov P_prior;
+    vessel::ThrusterInput u;  // input of the prediction that led to this epoch
+    int nsteps = 0;           // prediction steps of Ts that led to it
+    double wave_moment = 0.0; // the wave-noise estimate that set this epoch's prediction
     bool has_imu = false;
     ImuMeasurement imu;
     bool has_incl = false;
     InclinometerMeasurement incl;
     int n_gnss = 0;
     std::array<GnssMeasurement, 2> gnss;
-    double wave_moment = 0.0; // the wave-noise estimate that set this epoch's prediction
   };
   enum class UpdateResult { kAccepted, kGated, kNumerical };
 
-  // One update from the covariance P (P_ itself, or the epoch's prior in the buffer) into P_
-  // and x_; when it is not accepted, P_ and x_ are untouched.
+  // One Kalman update of x_ and P_ (thesis eq. 4.13-4.17); when it is not accepted, x_ and P_
+  // are untouched.
   template <int M>
-  UpdateResult try_update(const StateCov& P, const Eigen::Matrix<double, M, 1>& y,
-                          const MeasJacobian<M>& H, const Eigen::Matrix<double, M, M>& R,
-                          double gate, bool force, double& nis);
-  // Gate, count and, after too many rejections, re-acquire. P_src as in try_update; P_ holds
-  // the result either way.
+  UpdateResult try_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobian<M>& H,
+                          const Eigen::Matrix<double, M, M>& R, double gate, bool force,
+                          double& nis);
+  // Gate, count and, after too many rejections, re-acquire.
   template <int M, class Inflate>
-  Status gated_update(const StateCov& P_src, const Eigen::Matrix<double, M, 1>& y,
-                      const MeasJacobian<M>& H, const Eigen::Matrix<double, M, M>& R, double gate,
-                      ChannelCounters& cnt, ChannelState& ch, bool first, double& nis_out,
-                      Inflate inflate);
+  Status gated_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobian<M>& H,
+                      const Eigen::Matrix<double, M, M>& R, double gate, ChannelCounters& cnt,
+                      ChannelState& ch, bool first, double& nis_out,
+                      Eigen::Matrix<double, M, 1>& innovation_out, Inflate inflate);
 
-  // The IMU update from the epoch's prior P_src (which P_ need not hold yet).
-  Status apply_imu(const ImuMeasurement& m, bool first, const StateCov& P_src);
+  Status apply_imu(const ImuMeasurement& m, bool first);
   Status apply_incl(const InclinometerMeasurement& m, bool first);
   Status apply_gnss(const GnssMeasurement& m, bool first);
   Status route_incl(const InclinometerMeasurement& m);
@@ -115,18 +107,9 @@ private:
   void apply_due_pending();
   // Index (0 = oldest) of the buffered epoch nearest to t, or -1 if older than the buffer.
   int find_epoch(TimeNs t) const;
-  Epoch& epoch(int i) { return ring_[(head_ + i) % ring_.size()]; }
+  Epoch& epoch(int i) { return ring_[(head_ + static_cast<std::size_t>(i)) % ring_.size()]; }
   Epoch& push_epoch();
-  // Where the prior covariance of e goes: its checkpoint slot, its expected-fix slot while it
-  // still holds it, or the scratch matrix that only carries it to the epoch's IMU update.
-  StateCov& prior_of(const Epoch& e) {
-    if (e.seq % kCheckpointEvery == 0)
-      return P_slots_[(e.seq / kCheckpointEvery) % P_slots_.size()];
-    return holds_fix_prior(e) ? P_fix_[static_cast<std::size_t>(e.fix_slot)] : P_scratch_;
-  }
-  bool holds_fix_prior(const Epoch& e) const {
-    return e.fix_slot >= 0 && P_fix_seq_[static_cast<std::size_t>(e.fix_slot)] == e.seq;
-  }
+  // Runs the buffer again from epoch i, whose newest measurement is the late one.
   void replay_from(int i);
   bool try_initialise(const GnssMeasurement& m);
   bool gnss_fix_usable(const GnssMeasurement& m) const;
@@ -134,7 +117,7 @@ private:
   // One step of the sea-state estimate from the current (posterior) state over dt_s, and the
   // process noise it sets for the next prediction (EkfOptions::adaptive_wave_noise).
   void adapt_wave_noise(double dt_s);
-  void predict_step(const vessel::ThrusterInput& u);
+  void clear_epoch_outputs();
 
   Options opt_;
   ProcessModel model_;
@@ -155,29 +138,13 @@ private:
   Counters counters_;
   ChannelState ch_imu_, ch_incl_, ch_pos_, ch_head_, ch_vel_;
   double gate_imu_, gate_incl_, gate_pos_, gate_head_, gate_vel_;
-  Estimate nis_;                // NIS fields of the current epoch
+  Estimate out_;                // NIS and innovations of the current epoch
   bool late_ = false;           // first application of a late measurement in progress
   bool late_kind_incl_ = false; // the late measurement is an inclinometer sample
   Status last_late_status_ = Status::kRejectedInvalid;
-  // Ring buffer of epochs: the newest accept_ are open to late measurements, the
-  // kCheckpointEvery - 1 before them hold the checkpoint a replay may need.
-  static constexpr std::uint64_t kCheckpointEvery = 4;
+  // Ring buffer of the last epochs (EkfOptions::buffer_s).
   std::vector<Epoch> ring_;
-  std::size_t head_ = 0, size_ = 0, accept_ = 0;
-  std::uint64_t seq_ = 0; // seq of the next epoch
-  // 0.6 MB for a 1 s buffer, written at every 4th epoch: in huge pages, its first pass costs
-  // one page fault instead of about 140 (core/huge_pages.h).
-  std::vector<StateCov, core::HugePageAllocator<StateCov>> P_slots_;
-  StateCov P_scratch_;
-  // Priors of the epochs where a GNSS fix is expected (the last fix's time plus the interval
-  // between the last two): a fix that comes late, as fixes do in real time, replays from its
-  // own epoch and not from the checkpoint up to 3 epochs before it. The slots are reused in
-  // turn; an epoch whose slot was taken falls back to its checkpoint.
-  static constexpr std::size_t kFixSlots = 4;
-  std::array<StateCov, kFixSlots> P_fix_;
-  std::array<std::uint64_t, kFixSlots> P_fix_seq_{};
-  std::size_t next_fix_slot_ = 0;
-  TimeNs expected_fix_t_ = -1; // -1: not known (fewer than two fixes seen)
+  std::size_t head_ = 0, size_ = 0;
   // Measurements ahead of the filter time.
   std::vector<InclinometerMeasurement> pending_incl_;
   std::vector<GnssMeasurement> pending_gnss_;

@@ -8,29 +8,12 @@ namespace asvnav::filter {
 
 using S = StateID;
 
-void R_nb_derivatives(double phi, double theta, double psi, Matrix3d& dphi, Matrix3d& dtheta,
-                      Matrix3d& dpsi) {
-  const double cf = std::cos(phi), sf = std::sin(phi);
-  const double ct = std::cos(theta), st = std::sin(theta);
-  const double cp = std::cos(psi), sp = std::sin(psi);
-  // Element-wise derivatives of the closed form of R_z R_y R_x (thesis eq. 2.6).
-  dphi << 0, cf * st * cp + sf * sp, -sf * st * cp + cf * sp, //
-      0, cf * st * sp - sf * cp, -sf * st * sp - cf * cp,     //
-      0, cf * ct, -sf * ct;
-  dtheta << -st * cp, sf * ct * cp, cf * ct * cp, //
-      -st * sp, sf * ct * sp, cf * ct * sp,       //
-      -ct, -sf * st, -cf * st;
-  dpsi << -ct * sp, -sf * st * sp - cf * cp, -cf * st * sp + sf * cp, //
-      ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,        //
-      0, 0, 0;
-}
-
 namespace {
 
 // Columns d(R a)/d(phi, theta, psi) for a fixed vector a.
 Matrix3d dR_times(double phi, double theta, double psi, const Vector3d& a) {
   Matrix3d dphi, dtheta, dpsi;
-  R_nb_derivatives(phi, theta, psi, dphi, dtheta, dpsi);
+  core::R_nb_derivatives(phi, theta, psi, dphi, dtheta, dpsi);
   Matrix3d out;
   out.col(0) = dphi * a;
   out.col(1) = dtheta * a;

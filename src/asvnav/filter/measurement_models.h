@@ -7,10 +7,6 @@
 
 namespace asvnav::filter {
 
-/// dR_nb/dphi, dR_nb/dtheta, dR_nb/dpsi at the attitude (phi, theta, psi).
-void R_nb_derivatives(double phi, double theta, double psi, Matrix3d& dphi, Matrix3d& dtheta,
-                      Matrix3d& dpsi);
-
 /// GNSS antenna position in {n} [m]: p_n + R_nb l_b (thesis eq. 5.13 row 1, with the lever
 /// arm l_b of the antenna from the CG in {b}).
 Vector3d h_gnss_position(const StateVector& x, const Vector3d& lever_b_m, MeasJacobian<3>* H);

@@ -11,6 +11,18 @@
 
 namespace asvnav::filter {
 
+// The state starts with the vessel model's blocks, at the same offsets.
+constexpr bool same_offset(int state_id, int model_id) {
+  return state_id == model_id;
+}
+static_assert(same_offset(StateID::kPos, vessel::ModelID::kPos) &&
+              same_offset(StateID::kAtt, vessel::ModelID::kAtt) &&
+              same_offset(StateID::kVel, vessel::ModelID::kVel) &&
+              same_offset(StateID::kRate, vessel::ModelID::kRate) &&
+              same_offset(StateID::kAcc, vessel::ModelID::kAcc) &&
+              same_offset(StateID::kAngAcc, vessel::ModelID::kAngAcc) &&
+              kModelStates == vessel::kModelDim);
+
 /// d nu_dot / d v_c: the vessel model's acceleration rows by the current states.
 using CurrentJacobian = Eigen::Matrix<double, 6, kCurrentStates>;
 
@@ -24,16 +36,10 @@ public:
   void step(const StateVector& x, const vessel::ThrusterInput& u, StateVector& x_next,
             StateCov* F) const;
 
-  /// One prediction step in place: x <- f(x,u), P <- F P F^T + Q (thesis eq. 4.11-4.12),
-  /// exploiting the sparsity of F (eq. 5.6, diagonal damping and restoring, diagonal
-  /// transition of the other states); P must be symmetric.
-  void predict(StateVector& x, StateCov& P, const vessel::ThrusterInput& u) const {
-    predict(x, P, u, P);
-  }
-  /// The same step with the predicted covariance written to P_out (which may be P): the
-  /// filter predicts straight into its epoch buffer instead of copying the prior there.
-  void predict(StateVector& x, const StateCov& P, const vessel::ThrusterInput& u,
-               StateCov& P_out) const;
+  /// One prediction step in place: x <- f(x, u), P <- F P F^T + Q (thesis eq. 4.11-4.12), with
+  /// F P F^T formed block by block over F's structure (docs/filter.md, "Prediction"); P must
+  /// be symmetric and stays exactly so.
+  void predict(StateVector& x, StateCov& P, const vessel::ThrusterInput& u) const;
 
   /// Scales the variances of the wave-driven process noise: position, velocity, and the roll,
   /// pitch and heave model error (EkfOptions::adaptive_wave_noise); 1 = as configured.
@@ -49,17 +55,21 @@ public:
   const Eigen::Matrix<double, kAuxStates, 1>& aux_transition() const { return aux_; }
   const vessel::DiscreteModel& vessel_model() const { return model_; }
 
-  /// True when the vessel Jacobian is zero outside the sparsity pattern predict() exploits.
-  bool structured() const { return structured_; }
-
 private:
   /// x_next = f(x, u) (x_next must not be x); with Fm and Fc, also the vessel block's
   /// Jacobian (with the current's attitude terms) and its current columns.
   void propagate(const StateVector& x, const vessel::ThrusterInput& u, StateVector& x_next,
                  vessel::ModelJacobian* Fm, CurrentJacobian* Fc) const;
-  bool check_structure() const;
+  // The nu_dot rows of F by the auxiliary states at (Fm, Fc): the model error (identity), the
+  // heave equilibrium and the current.
+  Eigen::Matrix<double, 6, kAuxStates> G_aux(const vessel::ModelJacobian& Fm,
+                                             const CurrentJacobian& Fc) const;
+  // D X for the auxiliary states' transition D: diagonal, except the lag rows, which copy the
+  // colored states.
+  template <int Cols>
+  Eigen::Matrix<double, kAuxStates, Cols>
+  transition_aux(const Eigen::Matrix<double, kAuxStates, Cols>& X) const;
   vessel::DiscreteModel model_;
-  bool structured_ = false;
   StateVector q_, q_base_; ///< Q as used, and as configured
   double wave_scale_ = 1.0;
   double decay_;

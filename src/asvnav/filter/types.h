@@ -112,6 +112,15 @@ struct Estimate {
   /// NIS of the last update of each channel at this epoch; NaN if none at this epoch.
   double nis_imu = kNaN, nis_inclinometer = kNaN, nis_gnss_position = kNaN, nis_gnss_heading = kNaN,
          nis_gnss_velocity = kNaN;
+  /// Innovation z - h(x) of each channel's update at this epoch, from the state the update
+  /// started from (thesis eq. 4.13: for the IMU the prediction x_{k|k-1}), in the
+  /// measurement's SI units (gyro then accelerometer; roll, pitch; north, east, down; heading;
+  /// north, east velocity); NaN if the channel had no update at this epoch.
+  Eigen::Matrix<double, 6, 1> innovation_imu = Eigen::Matrix<double, 6, 1>::Constant(kNaN);
+  Vector2d innovation_inclinometer = Vector2d::Constant(kNaN);
+  Vector3d innovation_gnss_position = Vector3d::Constant(kNaN);
+  Eigen::Matrix<double, 1, 1> innovation_gnss_heading = Eigen::Matrix<double, 1, 1>::Constant(kNaN);
+  Vector2d innovation_gnss_velocity = Vector2d::Constant(kNaN);
 };
 
 } // namespace asvnav::filter

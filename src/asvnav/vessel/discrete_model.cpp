@@ -6,19 +6,7 @@
 
 namespace asvnav::vessel {
 
-namespace {
-
-// T(phi, theta) (eta_dot_att = T omega) and its partial derivatives, from the cosines and sines
-// of phi and theta.
-void T_and_derivatives(double cf, double sf, double ct, double st, Matrix3d& T, Matrix3d& dTf,
-                       Matrix3d& dTt) {
-  const double tt = st / ct, sec = 1.0 / ct;
-  T << 1, sf * tt, cf * tt, 0, cf, -sf, 0, sf * sec, cf * sec;
-  dTf << 0, cf * tt, -sf * tt, 0, -sf, -cf, 0, cf * sec, -sf * sec;
-  dTt << 0, sf * sec * sec, cf * sec * sec, 0, 0, 0, 0, sf * st * sec * sec, cf * st * sec * sec;
-}
-
-} // namespace
+using M = ModelID;
 
 DiscreteModel::Coeffs DiscreteModel::coeffs(const VesselParams& p, bool heave) {
   Coeffs c{};
@@ -45,15 +33,15 @@ DiscreteModel::DiscreteModel(const VesselParams& p, Options o)
 ModelVector DiscreteModel::b(double alpha_rad) const {
   // Eq. 5.5 with m_x, ..., I_z the total (rigid-body + added) inertia of each axis and the
   // moments of eq. 3.26 (including the -F_x l_y yaw term, zero for l_y = 0).
-  const Vector6d& M = inertia_;
+  const Vector6d& I = inertia_;
   const double ca = std::cos(alpha_rad), sa = std::sin(alpha_rad);
   ModelVector bv = ModelVector::Zero();
-  bv(12) = ca / M(0);
-  bv(13) = sa / M(1);
-  bv(14) = 0.0;
-  bv(15) = -p_.l_z_m * sa / M(3);
-  bv(16) = p_.l_z_m * ca / M(4);
-  bv(17) = (p_.l_x_m * sa - p_.l_y_m * ca) / M(5);
+  bv(M::kAcc + 0) = ca / I(0);
+  bv(M::kAcc + 1) = sa / I(1);
+  bv(M::kAcc + 2) = 0.0;
+  bv(M::kAngAcc + 0) = -p_.l_z_m * sa / I(3);
+  bv(M::kAngAcc + 1) = p_.l_z_m * ca / I(4);
+  bv(M::kAngAcc + 2) = (p_.l_x_m * sa - p_.l_y_m * ca) / I(5);
   return bv;
 }
 
@@ -67,29 +55,21 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
                                        ModelJacobian& F, CurrentJacobian* G) const {
   const double Ts = opt_.Ts_s;
   const Coeffs& c = c_;
-  const double phi = x(3), theta = x(4), psi = x(5);
+  const double phi = x(M::kRoll), theta = x(M::kPitch), psi = x(M::kYaw);
   const double h = opt_.midpoint_kinematics ? 0.5 * Ts : 0.0;
   // Velocities the kinematic rows integrate: nu (Euler) or nu + Ts/2 nu_dot (midpoint).
-  const Vector3d v = x.segment<3>(6) + h * x.segment<3>(12);
-  const Vector3d w = x.segment<3>(9) + h * x.segment<3>(15);
-  const Vector3d v0 = x.segment<3>(6), w0 = x.segment<3>(9);
+  const Vector3d v0 = x.segment<3>(M::kVel), w0 = x.segment<3>(M::kRate);
+  const Vector3d v = v0 + h * x.segment<3>(M::kAcc);
+  const Vector3d w = w0 + h * x.segment<3>(M::kAngAcc);
 
-  const double cf = std::cos(phi), sf = std::sin(phi);
-  const double ct = std::cos(theta), st = std::sin(theta);
-  const double cp = std::cos(psi), sp = std::sin(psi);
-  if (!(std::abs(theta) < core::kMaxPitchForT))
-    core::T_nb(phi, theta); // throws DomainError
-
-  Matrix3d R;
-  R << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp, //
-      ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,  //
-      -st, sf * ct, cf * ct;
+  const Matrix3d T = core::T_nb(phi, theta); // throws DomainError at |theta| = 90 deg
+  const Matrix3d R = core::R_nb(phi, theta, psi);
   const double cn = current_n(0), ce = current_n(1);
   const bool current = cn != 0.0 || ce != 0.0;
   const Vector3d nu_c = cn * R.row(0).transpose() + ce * R.row(1).transpose(); // R^T v_c
   const Vector3d vr = v0 - nu_c; // the velocity through the water
-  Matrix3d T, dTf, dTt;
-  T_and_derivatives(cf, sf, ct, st, T, dTf, dTt);
+  Matrix3d dTf, dTt;
+  core::T_nb_derivatives(phi, theta, dTf, dTt);
   // Attitude: with the midpoint rule, T is also taken at the step's midpoint attitude
   // (phi, theta) + Ts/2 (T omega)_(phi, theta). T's change over the step is second order like
   // nu_dot's, and in waves it does not average out: roll and pitch rates that are correlated
@@ -99,73 +79,65 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
   Eigen::Matrix2d dmid = Eigen::Matrix2d::Identity(); // d(phi_m, theta_m)/d(phi, theta)
   if (h > 0.0) {
     const Vector3d e0 = T * w0;
-    if (!(std::abs(theta + h * e0(1)) < core::kMaxPitchForT))
-      core::T_nb(phi, theta + h * e0(1)); // throws DomainError
     const double phm = phi + h * e0(0), thm = theta + h * e0(1);
-    T_and_derivatives(std::cos(phm), std::sin(phm), std::cos(thm), std::sin(thm), Tm, dTfm, dTtm);
+    Tm = core::T_nb(phm, thm); // throws DomainError
+    core::T_nb_derivatives(phm, thm, dTfm, dTtm);
     dmid.col(0) += h * (dTf * w0).head<2>();
     dmid.col(1) += h * (dTt * w0).head<2>();
   }
 
   // Eq. 5.6 row 1: eta_k = eta + Ts J(eta) nu.
-  x_next.segment<3>(0) = x.segment<3>(0) + Ts * (R * v);
-  x_next.segment<3>(3) = x.segment<3>(3) + Ts * (Tm * w);
+  x_next.segment<3>(M::kPos) = x.segment<3>(M::kPos) + Ts * (R * v);
+  x_next.segment<3>(M::kAtt) = x.segment<3>(M::kAtt) + Ts * (Tm * w);
   // Row 2: nu_k = nu + Ts nu_dot.
-  x_next.segment<6>(6) = x.segment<6>(6) + Ts * x.segment<6>(12);
+  x_next.segment<6>(M::kVel) = x.segment<6>(M::kVel) + Ts * x.segment<6>(M::kAcc);
   // Row 3: nu_dot_k = G eta + D(nu) nu + b(alpha) f (eq. 5.8, 5.11), restoring -B*angle and
   // nonlinear surge drag opposing motion (docs/deviations.md); the damping acts on the velocity
   // through the water.
   const double uabs = std::abs(vr(0));
-  x_next(12) = -(c.dx + c.dxnl * uabs) * vr(0);
-  x_next(13) = -c.dy * vr(1);
-  x_next(14) = -c.Bz * x(2) - c.dz * vr(2);
-  x_next(15) = -c.Bphi * phi - c.dphi * w0(0);
-  x_next(16) = -c.Btheta * theta - c.dtheta * w0(1);
-  x_next(17) = -c.dpsi * w0(2);
-  x_next.segment<6>(12) += b(u.alpha_rad).segment<6>(12) * u.f_N;
+  const double z = x(M::kPos + 2);
+  x_next(M::kAcc + 0) = -(c.dx + c.dxnl * uabs) * vr(0);
+  x_next(M::kAcc + 1) = -c.dy * vr(1);
+  x_next(M::kAcc + 2) = -c.Bz * z - c.dz * vr(2);
+  x_next(M::kAngAcc + 0) = -c.Bphi * phi - c.dphi * w0(0);
+  x_next(M::kAngAcc + 1) = -c.Btheta * theta - c.dtheta * w0(1);
+  x_next(M::kAngAcc + 2) = -c.dpsi * w0(2);
+  x_next.segment<6>(M::kAcc) += b(u.alpha_rad).segment<6>(M::kAcc) * u.f_N;
   // The current turns with the body: d/dt nu_c = -omega x nu_c.
-  x_next.segment<3>(12) -= w0.cross(nu_c);
+  x_next.segment<3>(M::kAcc) -= w0.cross(nu_c);
   // Coriolis and centripetal terms, M^-1 C(nu_r) nu_r: -(omega x M_v v_r) / M_v for the linear
   // rows, -(omega x I omega + v_r x A v_r) / I for the angular ones (the Munk moment is the
   // added-mass part of the second).
   const Vector3d Mvr = m_lin_.cwiseProduct(vr), Iw = i_rot_.cwiseProduct(w0),
                  Avr = a_lin_.cwiseProduct(vr);
   if (opt_.coriolis) {
-    x_next.segment<3>(12) -= w0.cross(Mvr).cwiseQuotient(m_lin_);
-    x_next.segment<3>(15) -= (w0.cross(Iw) + vr.cross(Avr)).cwiseQuotient(i_rot_);
+    x_next.segment<3>(M::kAcc) -= w0.cross(Mvr).cwiseQuotient(m_lin_);
+    x_next.segment<3>(M::kAngAcc) -= (w0.cross(Iw) + vr.cross(Avr)).cwiseQuotient(i_rot_);
   }
   if (opt_.wrap_heading)
-    x_next(5) = core::wrap_angle(x_next(5));
+    x_next(M::kYaw) = core::wrap_angle(x_next(M::kYaw));
 
   // Jacobian df/dx.
   F.setZero();
-  F.block<3, 3>(0, 0).setIdentity();
+  F.block<3, 3>(M::kPos, M::kPos).setIdentity();
   // d(R v)/d(phi, theta, psi).
   Matrix3d dRf, dRt, dRp;
-  dRf << 0, cf * st * cp + sf * sp, -sf * st * cp + cf * sp, //
-      0, cf * st * sp - sf * cp, -sf * st * sp - cf * cp,    //
-      0, cf * ct, -sf * ct;
-  dRt << -st * cp, sf * ct * cp, cf * ct * cp, //
-      -st * sp, sf * ct * sp, cf * ct * sp,    //
-      -ct, -sf * st, -cf * st;
-  dRp << -ct * sp, -sf * st * sp - cf * cp, -cf * st * sp + sf * cp, //
-      ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,       //
-      0, 0, 0;
-  F.block<3, 1>(0, 3) = Ts * (dRf * v);
-  F.block<3, 1>(0, 4) = Ts * (dRt * v);
-  F.block<3, 1>(0, 5) = Ts * (dRp * v);
-  F.block<3, 3>(0, 6) = Ts * R;
-  F.block<3, 3>(0, 12) = (Ts * h) * R;
+  core::R_nb_derivatives(phi, theta, psi, dRf, dRt, dRp);
+  F.block<3, 1>(M::kPos, M::kRoll) = Ts * (dRf * v);
+  F.block<3, 1>(M::kPos, M::kPitch) = Ts * (dRt * v);
+  F.block<3, 1>(M::kPos, M::kYaw) = Ts * (dRp * v);
+  F.block<3, 3>(M::kPos, M::kVel) = Ts * R;
+  F.block<3, 3>(M::kPos, M::kAcc) = (Ts * h) * R;
   // d(Tm w)/d(phi, theta), through the midpoint attitude; d/d omega also through it.
   Eigen::Matrix<double, 3, 2> dTw;
   dTw.col(0) = Ts * (dTfm * w);
   dTw.col(1) = Ts * (dTtm * w);
-  F.block<3, 3>(3, 3).setIdentity();
-  F.block<3, 2>(3, 3) += dTw * dmid;
-  F.block<3, 3>(3, 9) = Ts * Tm + h * dTw * T.topRows<2>();
-  F.block<3, 3>(3, 15) = (Ts * h) * Tm;
-  F.block<6, 6>(6, 6).setIdentity();
-  F.block<6, 6>(6, 12) = Ts * Matrix6d::Identity();
+  F.block<3, 3>(M::kAtt, M::kAtt).setIdentity();
+  F.block<3, 2>(M::kAtt, M::kRoll) += dTw * dmid;
+  F.block<3, 3>(M::kAtt, M::kRate) = Ts * Tm + h * dTw * T.topRows<2>();
+  F.block<3, 3>(M::kAtt, M::kAngAcc) = (Ts * h) * Tm;
+  F.block<6, 6>(M::kVel, M::kVel).setIdentity();
+  F.block<6, 6>(M::kVel, M::kAcc) = Ts * Matrix6d::Identity();
   // The nu_dot rows' derivatives by v_r (= by v, = minus by nu_c) and by omega.
   Matrix3d Dlv = Vector3d(-(c.dx + 2.0 * c.dxnl * uabs), -c.dy, -c.dz).asDiagonal();
   Matrix3d Dlw = core::skew(nu_c), Dav = Matrix3d::Zero();
@@ -178,13 +150,13 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
     Daw -= ii.asDiagonal() * (core::skew(w0) * i_rot_.asDiagonal() - core::skew(Iw));
     Dav -= ii.asDiagonal() * (core::skew(vr) * a_lin_.asDiagonal() - core::skew(Avr));
   }
-  F.block<3, 3>(12, 6) = Dlv;
-  F.block<3, 3>(12, 9) = Dlw;
-  F.block<3, 3>(15, 6) = Dav;
-  F.block<3, 3>(15, 9) = Daw;
-  F(14, 2) = -c.Bz;
-  F(15, 3) = -c.Bphi;
-  F(16, 4) = -c.Btheta;
+  F.block<3, 3>(M::kAcc, M::kVel) = Dlv;
+  F.block<3, 3>(M::kAcc, M::kRate) = Dlw;
+  F.block<3, 3>(M::kAngAcc, M::kVel) = Dav;
+  F.block<3, 3>(M::kAngAcc, M::kRate) = Daw;
+  F(M::kAcc + 2, M::kPos + 2) = -c.Bz;
+  F(M::kAngAcc + 0, M::kRoll) = -c.Bphi;
+  F(M::kAngAcc + 1, M::kPitch) = -c.Btheta;
   // Through nu_c = R^T v_c: d nu_dot / d nu_c = -(d nu_dot / d v_r) - [omega]x in the linear rows.
   const Matrix3d Gl = -Dlv - core::skew(w0), Ga = -Dav;
   if (current) {
@@ -192,14 +164,14 @@ void DiscreteModel::step_with_jacobian(const ModelVector& x, const ThrusterInput
     dnu.col(0) = cn * dRf.row(0).transpose() + ce * dRf.row(1).transpose();
     dnu.col(1) = cn * dRt.row(0).transpose() + ce * dRt.row(1).transpose();
     dnu.col(2) = cn * dRp.row(0).transpose() + ce * dRp.row(1).transpose();
-    F.block<3, 3>(12, 3) += Gl * dnu;
-    F.block<3, 3>(15, 3) += Ga * dnu;
+    F.block<3, 3>(M::kAcc, M::kAtt) += Gl * dnu;
+    F.block<3, 3>(M::kAngAcc, M::kAtt) += Ga * dnu;
   }
   if (G) {
     const Eigen::Matrix<double, 3, 2> dc = R.topRows<2>().transpose(); // d nu_c / d v_c
     G->setZero();
-    G->block<3, 2>(12, 0) = Gl * dc;
-    G->block<3, 2>(15, 0) = Ga * dc;
+    G->block<3, 2>(M::kAcc, 0) = Gl * dc;
+    G->block<3, 2>(M::kAngAcc, 0) = Ga * dc;
   }
 }
 

@@ -10,6 +10,21 @@
 namespace asvnav::vessel {
 
 inline constexpr int kModelDim = 18;
+/// Named offsets into the model state (blocks of three are one vector; frame and unit in the
+/// comment). filter::StateID starts with the same blocks.
+struct ModelID {
+  enum : int {
+    kPos = 0,     ///< eta(0..2): position of the CG in {n} [m]
+    kAtt = 3,     ///< eta(3..5): roll, pitch, yaw (ZYX Euler) [rad]
+    kRoll = 3,    ///< phi [rad]
+    kPitch = 4,   ///< theta [rad]
+    kYaw = 5,     ///< psi [rad]
+    kVel = 6,     ///< nu(0..2): linear velocity in {b} [m/s]
+    kRate = 9,    ///< nu(3..5): angular velocity in {b} [rad/s]
+    kAcc = 12,    ///< nu_dot(0..2) [m/s^2]
+    kAngAcc = 15, ///< nu_dot(3..5) [rad/s^2]
+  };
+};
 using ModelVector = Eigen::Matrix<double, kModelDim, 1>;
 using ModelJacobian = Eigen::Matrix<double, kModelDim, kModelDim>;
 
