@@ -375,3 +375,32 @@ TEST(MonteCarloPipeline, FusionDelayOutOfRangeIsAConfigError) {
     EXPECT_THROW(Pipeline{po}, ConfigError) << d;
   }
 }
+
+// The EKF predicts one filter period per 200 Hz IMU sample and stamps the result with the
+// sample's time, so every output must follow its predecessor by one period (the STIM300 block
+// means of thesis 4.2). The stream ends with the scenario's last 2 kHz sample: a block the end
+// of the stream cut short is not a 200 Hz sample, and an output made from it is a period of
+// prediction stamped a fraction of a period later (in waves: the attitude error of the last
+// evaluation epoch four times its neighbours').
+TEST(MonteCarloPipeline, EveryEkfOutputFollowsItsPredecessorByOnePeriod) {
+  MonteCarloSetup S = setup_30s();
+  S.scenario.duration_s = 3.0; // ends with one 2 kHz sample after the last complete block
+  std::vector<TimeNs> t;
+  const RunRecord rec =
+      montecarlo_run(S, 0, false, [&](const PipelineEpoch& e) { t.push_back(e.ekf.t_ns); });
+  ASSERT_GT(t.size(), 100u);
+  const TimeNs Ts = s_to_ns(S.ekf.Ts_s);
+  std::size_t off_grid = 0;
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (std::llabs(t[i] - t[i - 1] - Ts) > Ts / 100) {
+      ++off_grid;
+      ADD_FAILURE() << "output " << i << " at " << ns_to_s(t[i]) << " s, "
+                    << ns_to_s(t[i] - t[i - 1]) * 1e3 << " ms after the previous one";
+    }
+  EXPECT_EQ(off_grid, 0u);
+  // The last evaluation epoch (t = duration) still has the EKF's error: the last output is
+  // within one period before it.
+  EXPECT_GE(t.back(), s_to_ns(S.scenario.duration_s) - Ts);
+  ASSERT_EQ(rec.epochs, montecarlo_epochs(S));
+  EXPECT_TRUE(std::isfinite(rec.ekf_err[(rec.epochs - 1) * kEkfChannels]));
+}

@@ -156,12 +156,14 @@ TEST(SimulateRaw, RecordingDecodesCleanlyAndMatchesTruth) {
   EXPECT_EQ(enc_lines, 401u);
   EXPECT_EQ(enc_bad, 0u);
 
-  // IMU: 4000 full blocks + the lone last sample; gyro z against the truth's yaw rate.
-  ASSERT_EQ(imu_out.size(), 4001u);
+  // IMU: 4000 full blocks (the lone last sample is a block the end cut short, dropped); gyro z
+  // against the truth's yaw rate.
+  ASSERT_EQ(imu_out.size(), 4000u);
+  EXPECT_EQ(imu.averager_stats().truncated_blocks, 1u);
   const auto& mo = stim.emulator.model;
   const double sig_avg = mo.gyro_arw_rad_per_sqrt_s * std::sqrt(mo.sample_rate_hz / 10.0);
   std::vector<double> res;
-  for (std::size_t i = 0; i + 1 < imu_out.size(); ++i) {
+  for (std::size_t i = 0; i < imu_out.size(); ++i) {
     EXPECT_EQ(imu_out[i].n_valid, 10);
     res.push_back(imu_out[i].gyro_b.z() - truth.at(ns_to_s(imu_out[i].t_ns), 12));
   }

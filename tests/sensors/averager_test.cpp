@@ -32,9 +32,8 @@ std::vector<ImuAverage> run(ImuAverager& a, const std::vector<ImuRawSample>& in,
     for (int i = 0; i < n; ++i)
       out.push_back(buf[i]);
   }
-  ImuAverage last;
-  if (flush && a.flush(last))
-    out.push_back(last);
+  if (flush)
+    a.flush();
   return out;
 }
 
@@ -90,10 +89,27 @@ TEST(ImuAverager, LastSampleOfBlockLostClosesOnNextBlock) {
     if (k != 19)
       in.push_back(raw(k));
   const auto out = run(a, in, true);
-  ASSERT_EQ(out.size(), 3u);
+  ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[1].n_valid, 9);
   EXPECT_EQ(out[1].block_index, 1);
-  EXPECT_EQ(out[2].n_valid, 5); // flushed partial block
+  EXPECT_EQ(a.stats().truncated_blocks, 1u); // 20..24: the end of the stream cut it short
+}
+
+// A block open at the end of the stream is no 200 Hz sample (its mean spans part of a period,
+// its time is off the block grid): flush drops it and counts it, and emits nothing else.
+TEST(ImuAverager, FlushDropsTheBlockTheEndCutShort) {
+  for (const std::int64_t end : {30, 31, 39}) { // nothing open; one sample open; nine open
+    ImuAverager a;
+    std::vector<ImuRawSample> in;
+    for (std::int64_t k = 0; k < end; ++k)
+      in.push_back(raw(k));
+    const auto out = run(a, in, true);
+    ASSERT_EQ(out.size(), 3u) << end;
+    for (const auto& b : out)
+      EXPECT_EQ(b.n_valid, 10) << end;
+    EXPECT_EQ(a.stats().truncated_blocks, end == 30 ? 0u : 1u) << end;
+    EXPECT_EQ(a.stats().blocks_out, 3u) << end;
+  }
 }
 
 TEST(ImuAverager, CounterWrapKeepsAlignment) {

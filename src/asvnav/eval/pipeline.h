@@ -97,7 +97,8 @@ public:
   /// Chunks must be fed in receive order across devices.
   void feed(PipelineDevice device, std::span<const std::uint8_t> bytes, TimeNs t_ns,
             std::vector<PipelineEvent>& out);
-  /// End of all streams: flushes the drivers' partial blocks and epochs.
+  /// End of all streams: flushes the drivers (the GNSS driver's pending epoch; the STIM300
+  /// driver drops the 200 Hz block the end cut short, ImuAverager::flush).
   void finish(std::vector<PipelineEvent>& out);
 
   const sensors::Stim300Driver& stim300_driver() const { return stim_; }
@@ -174,7 +175,8 @@ public:
   /// Feeds one chunk of `device` received at host time t_ns. Chunks must be fed in receive
   /// order across devices (as io::RecordingReader::next delivers them).
   void feed(PipelineDevice device, std::span<const std::uint8_t> bytes, TimeNs t_ns);
-  /// End of all streams: flushes the drivers' partial blocks and epochs.
+  /// End of all streams: flushes the drivers (the GNSS driver's pending epoch; the STIM300
+  /// driver drops the 200 Hz block the end cut short, ImuAverager::flush).
   void finish();
 
   /// The decoder stage, for run_threaded(); feed() and finish() use it on the caller's thread.

@@ -130,10 +130,10 @@ int ImuAverager::push(const ImuRawSample& s, ImuAverage* out) {
   return n_out;
 }
 
-bool ImuAverager::flush(ImuAverage& out) {
-  if (!pending_)
-    return false;
-  return close_block(out);
+void ImuAverager::flush() {
+  if (pending_)
+    ++stats_.truncated_blocks;
+  pending_ = false;
 }
 
 } // namespace asvnav::sensors

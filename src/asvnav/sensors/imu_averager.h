@@ -44,6 +44,7 @@ struct ImuAveragerStats {
   std::uint64_t resyncs = 0;
   std::uint64_t blocks_out = 0;
   std::uint64_t empty_blocks = 0;
+  std::uint64_t truncated_blocks = 0; ///< open at the end of the stream (dropped by flush)
 };
 
 class ImuAverager {
@@ -54,8 +55,10 @@ public:
   /// 2; `out` must have room for 2). A block is completed by its last sample or by the
   /// first sample of a later block.
   int push(const ImuRawSample& s, ImuAverage* out);
-  /// Closes the pending partial block, if any (end of stream). Returns true if written.
-  bool flush(ImuAverage& out);
+  /// End of stream: drops the open block, if any, and counts it in truncated_blocks. Its
+  /// remaining samples were never sent, so it is no 200 Hz sample: its mean spans less than a
+  /// block period and its time is off the block grid the filter steps on.
+  void flush();
   /// Forgets the alignment (e.g. after a sensor restart).
   void reset();
 

@@ -39,7 +39,8 @@ public:
   /// Feeds one chunk received at host time t_ns; calls sink(const ImuSample&,
   /// const InclinometerSample&) for every completed block.
   template <class Sink> void feed(std::span<const std::uint8_t> chunk, TimeNs t_ns, Sink&& sink);
-  /// End of stream: flushes the framer and the pending partial block.
+  /// End of stream: flushes the framer; the averager drops the block the end cut short
+  /// (ImuAverager::flush).
   template <class Sink> void flush(Sink&& sink);
 
   const protocol::Stim300FramerStats& framer_stats() const { return framer_.stats(); }
@@ -73,13 +74,7 @@ void Stim300Driver::feed(std::span<const std::uint8_t> chunk, TimeNs t_ns, Sink&
 
 template <class Sink> void Stim300Driver::flush(Sink&& sink) {
   framer_.flush([&](const protocol::Stim300Sample& s) { on_sample(s, sink); });
-  ImuAverage last;
-  if (averager_.flush(last)) {
-    ImuSample imu;
-    InclinometerSample incl;
-    compensator_.apply(last, imu, incl);
-    sink(static_cast<const ImuSample&>(imu), static_cast<const InclinometerSample&>(incl));
-  }
+  averager_.flush();
 }
 
 } // namespace asvnav::sensors
