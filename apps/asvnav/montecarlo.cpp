@@ -37,6 +37,7 @@ struct Options {
   std::optional<std::uint64_t> seed;
   bool no_figures = false;
   bool quiet = false;
+  std::size_t progress_every = 0;
 };
 
 std::vector<io::WhitenessRow> whiteness_rows(const std::vector<eval::ResidualSeries>& res) {
@@ -126,6 +127,7 @@ int run(const Options& o) {
   ro.runs = o.runs;
   ro.threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
   ro.progress = !o.quiet && eval::stderr_is_terminal();
+  ro.progress_every = o.progress_every;
   ro.label = "montecarlo " + setup.scenario.name;
   eval::StudyAccumulator acc(setup.study, epochs, o.runs);
   const auto t_runs = std::chrono::steady_clock::now();
@@ -187,7 +189,10 @@ app::Registrar reg(
                      "estimator options YAML (as for asvnav filter --config; default: built-in)");
       sub.add_option("--out", o->out, "output folder")->required();
       sub.add_flag("--no-figures", o->no_figures, "skip the matplotlib figures");
-      sub.add_flag("--quiet", o->quiet, "no tables on stdout, no progress");
+      sub.add_flag("--quiet", o->quiet, "no tables on stdout, no progress unless --progress-every");
+      sub.add_option("--progress-every", o->progress_every,
+                     "a progress line on stderr every N runs, terminal or not (default: a "
+                     "refreshed line when stderr is a terminal)");
       return [o] { return run(*o); };
     });
 

@@ -8,14 +8,16 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace {
 
 const std::string kBin = ASVNAV_BIN;
 const std::string kScenario = std::string(ASVNAV_TEST_DATA_DIR) + "/montecarlo-30s.yaml";
 
-int run(const std::string& args, const std::string& stdout_file = "/dev/null") {
-  const std::string cmd = kBin + " montecarlo " + args + " >" + stdout_file + " 2>/dev/null";
+int run(const std::string& args, const std::string& stdout_file = "/dev/null",
+        const std::string& stderr_file = "/dev/null") {
+  const std::string cmd = kBin + " montecarlo " + args + " >" + stdout_file + " 2>" + stderr_file;
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -145,6 +147,34 @@ TEST_P(MonteCarloConsistency, NeesAndNisInsideChiSquareBoundsOnTheReferenceScena
 
 INSTANTIATE_TEST_SUITE_P(ReferenceScenarios, MonteCarloConsistency,
                          ::testing::Values("calm", "disturbed"));
+
+// Progress on stderr: not a terminal here, so silent by default; with --progress-every N one
+// line after every N-th run and the last, also with --quiet (as `make run` calls it).
+TEST(MonteCarloCli, ProgressLinesEveryNRunsWhenStderrIsNoTerminal) {
+  const std::string out = tmp("progress");
+  const auto lines_of = [](const std::string& path) {
+    std::ifstream f(path);
+    std::vector<std::string> v;
+    for (std::string l; std::getline(f, l);)
+      if (l.find(" runs, ") != std::string::npos)
+        v.push_back(l);
+    return v;
+  };
+  const std::string args = "--scenario " + kScenario + " --runs 5 --threads 2 --no-figures ";
+  ASSERT_EQ(run(args + "--quiet --progress-every 2 --out " + out, "/dev/null", out + ".err"), 0);
+  const auto v = lines_of(out + ".err");
+  ASSERT_EQ(v.size(), 3u); // after runs 2, 4 and the last, 5
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string done = std::to_string(i < 2 ? 2 * (i + 1) : 5) + "/5 runs, ";
+    EXPECT_EQ(v[i].rfind("montecarlo reference-calm-30s: " + done, 0), 0u) << v[i];
+    EXPECT_NE(v[i].find(" s elapsed, ~"), std::string::npos) << v[i];
+    EXPECT_EQ(v[i].find('\r'), std::string::npos) << v[i];
+  }
+  ASSERT_EQ(run(args + "--out " + out, "/dev/null", out + ".err"), 0);
+  EXPECT_TRUE(lines_of(out + ".err").empty());
+  std::filesystem::remove_all(out);
+  std::filesystem::remove(out + ".err");
+}
 
 TEST(MonteCarloCli, BadArgumentsExitWithTwo) {
   const std::string out = tmp("bad");

@@ -26,10 +26,12 @@ inline core::RandomStream run_stream(std::uint64_t seed, std::size_t index) {
 /// True when stderr is a terminal (progress is shown only then, DESIGN.md).
 bool stderr_is_terminal();
 
-/// "label: i/N runs, elapsed, remaining" on one refreshed stderr line; silent when disabled.
+/// "label: i/N runs, elapsed, remaining" on stderr: with `every` > 0 as one full line after
+/// every `every`-th run and the last (for logs and pipes), else, if `terminal`, as one line
+/// refreshed at most five times a second; silent otherwise.
 class Progress {
 public:
-  Progress(std::string label, std::size_t total, bool enabled);
+  Progress(std::string label, std::size_t total, bool terminal, std::size_t every = 0);
   void update(std::size_t done);
   /// Ends the line (if anything was printed).
   void finish();
@@ -37,15 +39,17 @@ public:
 private:
   std::string label_;
   std::size_t total_;
-  bool enabled_;
+  bool terminal_;
+  std::size_t every_;
   bool printed_ = false;
   std::chrono::steady_clock::time_point start_, last_;
 };
 
 struct RunnerOptions {
   std::size_t runs = 1;
-  unsigned threads = 1;  ///< worker threads (0: std::thread::hardware_concurrency())
-  bool progress = false; ///< show progress on stderr (use stderr_is_terminal())
+  unsigned threads = 1;           ///< worker threads (0: std::thread::hardware_concurrency())
+  bool progress = false;          ///< refreshed progress line on stderr (use stderr_is_terminal())
+  std::size_t progress_every = 0; ///< instead, a full stderr line every this many runs (0: off)
   std::string label = "monte carlo";
 };
 
@@ -60,7 +64,7 @@ void run_ordered(const RunnerOptions& opt, Work&& work, Reduce&& reduce) {
   if (T > n)
     T = static_cast<unsigned>(std::max<std::size_t>(n, 1));
   const std::size_t window = 2 * static_cast<std::size_t>(T);
-  Progress progress(opt.label, n, opt.progress);
+  Progress progress(opt.label, n, opt.progress, opt.progress_every);
 
   if (T <= 1) { // no threads needed; same order, same results
     for (std::size_t i = 0; i < n; ++i) {
