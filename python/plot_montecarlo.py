@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """Figures of `asvnav montecarlo` (thesis fig. 5.4-5.9, THU over time, NEES, NIS, residual ACF).
 
-Usage: /usr/bin/python3 python/plot_montecarlo.py OUT_DIR
+Usage: /usr/bin/python3 python/plot_montecarlo.py OUT_DIR [--check-layout]
 Reads OUT_DIR/figures.json and the CSV files it names; writes OUT_DIR/figures/<name>.png.
+With --check-layout it also checks every figure for overlapping text and for legends or labels
+inside a plotting area (figure_layout.py), lists what it finds and exits 1 if anything.
 """
 import json
 import pathlib
@@ -13,6 +15,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from figure_layout import layout_problems  # noqa: E402
+
+CHECK_LAYOUT = False
+PROBLEMS = []  # (figure, problem) found with --check-layout
 
 UNIT_LABEL = {"m": "m", "deg": "deg", "m/s": "m/s", "deg/s": "deg/s", "m/s^2": "m/s$^2$",
               "deg/s^2": "deg/s$^2$", "deg/h": "deg/h", "mg": "mg"}
@@ -37,9 +45,22 @@ def envelope(ax, t, mean, std, pred, label_unit, name):
     ax.grid(True, alpha=0.3)
 
 
+def legend_above(ax, ncol):
+    """The legend in a row above the axes, outside the data, from its left end."""
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.02), ncol=ncol, fontsize=8, borderaxespad=0)
+
+
+def save(fig, out):
+    fig.savefig(out, dpi=120)
+    if CHECK_LAYOUT:
+        PROBLEMS.extend((out.name, p) for p in layout_problems(fig))
+    plt.close(fig)
+
+
 def fig_envelope(out, f, d):
     chans = f["channels"]
-    fig, axes = plt.subplots(len(chans), 1, figsize=(8, 2.4 * len(chans)), sharex=True)
+    fig, axes = plt.subplots(len(chans), 1, figsize=(8, 0.6 + 2.4 * len(chans)), sharex=True,
+                             layout="constrained")
     t = d["t_s"]
     for ax, c in zip(np.atleast_1d(axes), chans):
         p, s = c["prefix"], c["suffix"]
@@ -54,16 +75,14 @@ def fig_envelope(out, f, d):
         if np.isfinite(lim) and lim > 0:
             ax.set_ylim(-1.3 * lim, 1.3 * lim)
     axes = np.atleast_1d(axes)
-    axes[0].legend(loc="upper right", fontsize=8, ncol=2)
+    legend_above(axes[0], ncol=4)
     axes[-1].set_xlabel("time [s]")
     fig.suptitle(f["title"])
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
-    plt.close(fig)
+    save(fig, out)
 
 
 def fig_comparison(out, f, d):
-    fig, axes = plt.subplots(3, 1, figsize=(8, 7.2), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7.8), sharex=True, layout="constrained")
     t = d["t_s"]
     colors = {"ekf": "tab:blue", "complementary": "tab:green", "raw": "tab:gray"}
     for ax, n in zip(axes, ["roll", "pitch", "yaw"]):
@@ -73,16 +92,14 @@ def fig_comparison(out, f, d):
                             label=f"{est}: mean $\\pm 1\\sigma$")
         ax.set_ylabel(f"{n} error [deg]")
         ax.grid(True, alpha=0.3)
-    axes[0].legend(loc="upper right", fontsize=8)
+    legend_above(axes[0], ncol=3)
     axes[-1].set_xlabel("time [s]")
     fig.suptitle(f["title"])
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
-    plt.close(fig)
+    save(fig, out)
 
 
 def fig_thu(out, f, d):
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    fig, ax = plt.subplots(figsize=(8, 5.2), layout="constrained")
     t = d["t_s"]
     ax.semilogy(t, d["raw_thu95_m"], color="tab:gray", label="raw sensors (empirical p95)")
     ax.semilogy(t, d["complementary_thu95_m"], color="tab:green",
@@ -94,44 +111,41 @@ def fig_thu(out, f, d):
     ax.set_xlabel("time [s]")
     ax.set_ylabel("THU95 [m]")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(f["title"])
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
-    plt.close(fig)
+    legend_above(ax, ncol=2)
+    fig.suptitle(f["title"])
+    save(fig, out)
 
 
 def fig_consistency(out, f, d):
     series = f["series"]
-    fig, axes = plt.subplots(len(series), 1, figsize=(8, 2.2 * len(series)), sharex=True)
+    fig, axes = plt.subplots(len(series), 1, figsize=(8, 0.6 + 2.4 * len(series)), sharex=True,
+                             layout="constrained")
     t = d["t_s"]
     for ax, s in zip(np.atleast_1d(axes), series):
         n = s["name"]
         m = d[f"{n}_mean"]
         ok = np.isfinite(m)
-        ax.plot(t[ok], m[ok], lw=0.8, color="tab:blue", label=f"average {n}")
+        ax.plot(t[ok], m[ok], lw=0.8, color="tab:blue", label="average over runs")
         ax.plot(t[ok], d[f"{n}_lo"][ok], color="tab:red", lw=0.8, ls="--", label="95 % bounds")
         ax.plot(t[ok], d[f"{n}_hi"][ok], color="tab:red", lw=0.8, ls="--")
-        ax.axhline(s["dim"], color="k", lw=0.6, ls=":")
-        ax.set_ylabel(f"{n} [-] (dim {s['dim']})")
+        ax.axhline(s["dim"], color="k", lw=0.6, ls=":", label="dimension (expected value)")
+        ax.set_ylabel(f"{n.replace('_', ' ')} [-]\n(dim {s['dim']})")
         ax.set_yscale("log")
         ax.grid(True, alpha=0.3)
         frac = s.get("fraction_inside")
         if frac is not None:
-            ax.text(0.01, 0.9, f"inside: {100 * frac:.1f} % of epochs", transform=ax.transAxes,
-                    fontsize=8)
+            ax.set_title(f"inside the bounds at {100 * frac:.1f} % of epochs", fontsize=8,
+                         loc="right")
     axes = np.atleast_1d(axes)
-    axes[0].legend(loc="upper right", fontsize=8)
+    legend_above(axes[0], ncol=3)
     axes[-1].set_xlabel("time [s]")
     fig.suptitle(f["title"])
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
-    plt.close(fig)
+    save(fig, out)
 
 
 def fig_acf(out, f, d):
     names = [n for n in d.dtype.names if n.endswith("_acf")]
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    fig, ax = plt.subplots(figsize=(10, 4.5), layout="constrained")
     lag = d["lag"]
     for n in names:
         ax.plot(lag[1:], d[n][1:], lw=0.8, label=n[:-4])
@@ -141,15 +155,18 @@ def fig_acf(out, f, d):
     ax.set_xlabel("lag [samples]")
     ax.set_ylabel("autocorrelation [-]")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     ax.set_title(f["title"])
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
-    plt.close(fig)
+    save(fig, out)
 
 
 def main():
-    root = pathlib.Path(sys.argv[1])
+    global CHECK_LAYOUT
+    args = [a for a in sys.argv[1:] if a != "--check-layout"]
+    CHECK_LAYOUT = len(args) < len(sys.argv) - 1
+    if len(args) != 1:
+        sys.exit("usage: plot_montecarlo.py OUT_DIR [--check-layout]")
+    root = pathlib.Path(args[0])
     manifest = json.loads((root / "figures.json").read_text())
     (root / "figures").mkdir(exist_ok=True)
     kinds = {"envelope": fig_envelope, "comparison": fig_comparison, "thu": fig_thu,
@@ -158,6 +175,12 @@ def main():
         d = load(root / f["csv"])
         kinds[f["kind"]](root / "figures" / (f["name"] + ".png"), f, d)
     print(f"{len(manifest)} figures in {root / 'figures'}")
+    if CHECK_LAYOUT:
+        for name, p in PROBLEMS:
+            print(f"layout: {name}: {p}")
+        if PROBLEMS:
+            sys.exit(1)
+        print(f"layout: {len(manifest)} figures checked, no overlapping text")
 
 
 if __name__ == "__main__":

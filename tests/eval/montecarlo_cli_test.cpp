@@ -278,6 +278,26 @@ TEST(MonteCarloCli, ProgressLinesEveryNRunsWhenStderrIsNoTerminal) {
   std::filesystem::remove(out + ".err");
 }
 
+// Every figure of plot_montecarlo.py: no text overlaps other text, and no legend or label lies
+// inside a plotting area where it hides data (python/figure_layout.py, --check-layout).
+TEST(MonteCarloCli, FiguresHaveNoOverlappingText) {
+  const std::string out = tmp("figures");
+  ASSERT_EQ(
+      run("--scenario " + kScenario + " --runs 3 --threads 2 --no-figures --quiet --out " + out),
+      0);
+  const std::string cmd = "/usr/bin/python3 " + std::string(ASVNAV_SOURCE_DIR) +
+                          "/python/plot_montecarlo.py " + out + " --check-layout >" + out +
+                          ".layout 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream f(out + ".layout");
+  const std::string text((std::istreambuf_iterator<char>(f)), {});
+  EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << text;
+  EXPECT_NE(text.find("figures checked, no overlapping text"), std::string::npos) << text;
+  EXPECT_TRUE(std::filesystem::exists(out + "/figures/nees.png"));
+  std::filesystem::remove_all(out);
+  std::filesystem::remove(out + ".layout");
+}
+
 TEST(MonteCarloCli, BadArgumentsExitWithTwo) {
   const std::string out = tmp("bad");
   EXPECT_EQ(run("--scenario " + kScenario + " --runs 0 --out " + out), 2);
