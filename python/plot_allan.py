@@ -27,7 +27,7 @@ def main():
         info = summary["channels"].get(ch, {})
         unit = info.get("unit", "")
         c = info.get("coefficients", {})
-        fig, ax = plt.subplots(figsize=(7, 5))
+        fig, ax = plt.subplots(figsize=(9.5, 5), layout="constrained")
         ax.fill_between(tau, lo, hi, color="C0", alpha=0.25, label="OADEV confidence interval")
         ax.loglog(tau, oadev, "C0.-", label="overlapping ADEV")
         ax.loglog(tau, adev, "C1x", ms=4, label="ADEV (non-overlapping)")
@@ -53,11 +53,11 @@ def main():
         ax.set_ylabel(f"Allan deviation [{unit}]")
         ax.set_title(f"Allan deviation: {ch}")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7)
+        # Beside the axes: the fitted lines cross every part of the plot.
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
         lo_y = min(v for v in lo + adev if v > 0)
         hi_y = max(hi + adev)
         ax.set_ylim(lo_y / 2, hi_y * 2)
-        fig.tight_layout()
         fig.savefig(os.path.join(figdir, f"allan_{ch}.png"), dpi=110)
         plt.close(fig)
 
