@@ -158,6 +158,44 @@ TEST(MeasurementJacobians, GyroAndAccelerometer) {
   }
 }
 
+// Each model's Jacobian is zero outside the state block the update multiplies by
+// (measurement_models.h): at random states, every lever arm nonzero, the inclinometer with its
+// specific-force row, delay and colored states (the widest configuration).
+template <int M> bool zero_outside(const MeasJacobian<M>& H, StateBlock b) {
+  MeasJacobian<M> E = H;
+  E.middleCols(b.first, b.size).setZero();
+  return E.isZero(0.0);
+}
+
+TEST(MeasurementJacobians, ZeroOutsideTheirStateBlocks) {
+  core::RandomStream rs(19);
+  const Vector3d lever(0.4, -0.6, -1.2), imu(0.1, 0.2, -0.3);
+  InclinometerModel im;
+  im.colored = true;
+  im.colored_gain_now = 0.7;
+  im.colored_gain_previous = 0.2;
+  im.r_b_m = imu;
+  im.delay_s = 0.02;
+  for (int i = 0; i < kTrials; ++i) {
+    const StateVector x = test::random_state(rs, i);
+    MeasJacobian<3> Hp;
+    h_gnss_position(x, lever, &Hp);
+    EXPECT_TRUE(zero_outside<3>(Hp, kGnssPositionBlock));
+    MeasJacobian<1> Hh;
+    h_gnss_heading(x, &Hh);
+    EXPECT_TRUE(zero_outside<1>(Hh, kGnssHeadingBlock));
+    MeasJacobian<2> Hv;
+    h_gnss_velocity(x, lever, &Hv);
+    EXPECT_TRUE(zero_outside<2>(Hv, kGnssVelocityBlock));
+    MeasJacobian<6> Hi;
+    h_imu(x, imu, 9.81, &Hi);
+    EXPECT_TRUE(zero_outside<6>(Hi, kImuBlock));
+    MeasJacobian<2> Hc;
+    h_inclinometer(x, im, &Hc);
+    EXPECT_TRUE(zero_outside<2>(Hc, kInclinometerBlock));
+  }
+}
+
 TEST(MeasurementModels, AccelerometerAtRestReadsMinusGravityInBody) {
   // Level and at rest the specific force is -g along z_b (z down). Rolled by phi > 0 the
   // starboard (y) axis tips down by phi, so the upward reaction -g has a component

@@ -147,14 +147,16 @@ int Ekf::find_epoch(TimeNs t) const {
   return -1;
 }
 
-template <int M>
+template <int M, StateBlock Block>
 Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobian<M>& H,
                                   const Eigen::Matrix<double, M, M>& R, double gate, bool force,
                                   double& nis) {
   using MatNM = Eigen::Matrix<double, kStateDim, M>;
   using MatMM = Eigen::Matrix<double, M, M>;
-  const MatNM PHt = P_ * H.transpose();
-  const MatMM S = H * PHt + R; // innovation covariance (thesis eq. 4.14)
+  // P H^T and H P H^T over the columns of H that can be nonzero.
+  const auto Hb = H.template middleCols<Block.size>(Block.first);
+  const MatNM PHt = P_.template middleCols<Block.size>(Block.first) * Hb.transpose();
+  const MatMM S = Hb * PHt.template middleRows<Block.size>(Block.first) + R; // eq. 4.14
   const Eigen::LLT<MatMM> llt(S);
   if (llt.info() != Eigen::Success || !S.allFinite())
     return UpdateResult::kNumerical;
@@ -169,29 +171,28 @@ Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const Me
   // P - K U^T - U K^T + K S K^T = P - (K V^T + V K^T) with V = U - K S / 2. Exact for any gain
   // and symmetric by construction.
   const MatNM V = PHt - 0.5 * K * S;
-  const StateCov KVt = K * V.transpose();
-  StateCov P_new = P_ - (KVt + KVt.transpose());
   // A state frozen with zero covariance stays so; every other variance must stay positive.
-  for (int i = 0; i < kStateDim; ++i) {
-    const double p = P_new(i, i);
-    if (!std::isfinite(dx(i)) || !std::isfinite(p) || (P_(i, i) != 0.0 && !(p > 0.0))) {
+  const StateVector d = P_.diagonal() - 2.0 * K.cwiseProduct(V).rowwise().sum();
+  for (int i = 0; i < kStateDim; ++i)
+    if (!std::isfinite(dx(i)) || !std::isfinite(d(i)) || (P_(i, i) != 0.0 && !(d(i) > 0.0))) {
       ++counters_.covariance_repairs;
       return UpdateResult::kNumerical;
     }
-  }
-  P_ = P_new;
+  StateCov KVt;
+  KVt.noalias() = K * V.transpose();
+  P_ -= KVt + KVt.transpose();
   x_ += dx;
   x_(S::kYaw) = core::wrap_angle(x_(S::kYaw));
   return UpdateResult::kAccepted;
 }
 
-template <int M, class Inflate>
+template <int M, StateBlock Block, class Inflate>
 Status Ekf::gated_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobian<M>& H,
                          const Eigen::Matrix<double, M, M>& R, double gate, ChannelCounters& cnt,
                          ChannelState& ch, bool first, double& nis_out,
                          Eigen::Matrix<double, M, 1>& innovation_out, Inflate inflate) {
   double nis = kNaN;
-  UpdateResult r = try_update<M>(y, H, R, gate, false, nis);
+  UpdateResult r = try_update<M, Block>(y, H, R, gate, false, nis);
   if (r == UpdateResult::kNumerical) {
     if (first)
       ++cnt.rejected_invalid;
@@ -213,7 +214,7 @@ Status Ekf::gated_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobia
     // the likelier culprit. Widen the observed states by the innovation and accept.
     const StateCov P_before = P_;
     inflate(y);
-    r = try_update<M>(y, H, R, gate, true, nis);
+    r = try_update<M, Block>(y, H, R, gate, true, nis);
     if (r != UpdateResult::kAccepted) {
       P_ = P_before;
       ++cnt.rejected_invalid;
@@ -240,13 +241,14 @@ Status Ekf::apply_imu(const ImuMeasurement& m, bool first) {
   r.head<3>().setConstant(opt_.gyro_noise_rad_s * opt_.gyro_noise_rad_s);
   r.tail<3>().setConstant(opt_.accel_noise_m_s2 * opt_.accel_noise_m_s2);
   const Eigen::Matrix<double, 6, 6> R = r.asDiagonal();
-  return gated_update<6>(y, H, R, gate_imu_, counters_.imu, ch_imu_, first, out_.nis_imu,
-                         out_.innovation_imu, [this](const Eigen::Matrix<double, 6, 1>& yy) {
-                           for (int i = 0; i < 3; ++i) {
-                             P_(S::kRate + i, S::kRate + i) += yy(i) * yy(i);
-                             P_(S::kAcc + i, S::kAcc + i) += yy(3 + i) * yy(3 + i);
-                           }
-                         });
+  return gated_update<6, kImuBlock>(y, H, R, gate_imu_, counters_.imu, ch_imu_, first, out_.nis_imu,
+                                    out_.innovation_imu,
+                                    [this](const Eigen::Matrix<double, 6, 1>& yy) {
+                                      for (int i = 0; i < 3; ++i) {
+                                        P_(S::kRate + i, S::kRate + i) += yy(i) * yy(i);
+                                        P_(S::kAcc + i, S::kAcc + i) += yy(3 + i) * yy(3 + i);
+                                      }
+                                    });
 }
 
 Status Ekf::apply_incl(const InclinometerMeasurement& m, bool first) {
@@ -255,12 +257,12 @@ Status Ekf::apply_incl(const InclinometerMeasurement& m, bool first) {
   Vector2d y(core::wrap_angle(m.roll_rad - h(0)), m.pitch_rad - h(1));
   const double s2 = opt_.inclinometer_noise_rad * opt_.inclinometer_noise_rad;
   const Eigen::Matrix2d R = Eigen::Vector2d::Constant(s2).asDiagonal();
-  return gated_update<2>(y, H, R, gate_incl_, counters_.inclinometer, ch_incl_, first,
-                         out_.nis_inclinometer, out_.innovation_inclinometer,
-                         [this](const Vector2d& yy) {
-                           P_(S::kRoll, S::kRoll) += yy(0) * yy(0);
-                           P_(S::kPitch, S::kPitch) += yy(1) * yy(1);
-                         });
+  return gated_update<2, kInclinometerBlock>(
+      y, H, R, gate_incl_, counters_.inclinometer, ch_incl_, first, out_.nis_inclinometer,
+      out_.innovation_inclinometer, [this](const Vector2d& yy) {
+        P_(S::kRoll, S::kRoll) += yy(0) * yy(0);
+        P_(S::kPitch, S::kPitch) += yy(1) * yy(1);
+      });
 }
 
 bool Ekf::gnss_fix_usable(const GnssMeasurement& m) const {
@@ -286,12 +288,12 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
     const Eigen::Matrix3d R = sig.array().square().matrix().asDiagonal();
     MeasJacobian<3> H;
     const Vector3d y = m.p_n_m - h_gnss_position(x_, opt_.gnss_lever_arm_b_m, &H);
-    const Status s = gated_update<3>(y, H, R, gate_pos_, counters_.gnss_position, ch_pos_, first,
-                                     out_.nis_gnss_position, out_.innovation_gnss_position,
-                                     [this](const Vector3d& yy) {
-                                       for (int i = 0; i < 3; ++i)
-                                         P_(S::kPos + i, S::kPos + i) += yy(i) * yy(i);
-                                     });
+    const Status s = gated_update<3, kGnssPositionBlock>(
+        y, H, R, gate_pos_, counters_.gnss_position, ch_pos_, first, out_.nis_gnss_position,
+        out_.innovation_gnss_position, [this](const Vector3d& yy) {
+          for (int i = 0; i < 3; ++i)
+            P_(S::kPos + i, S::kPos + i) += yy(i) * yy(i);
+        });
     if (s == Status::kApplied) {
       last_fix_t_ = std::max(last_fix_t_, m.t_ns);
       if (ns_to_s(t_ - last_fix_t_) <= opt_.dead_reckoning_after_s)
@@ -307,7 +309,7 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
     Eigen::Matrix<double, 1, 1> y, R;
     y(0) = core::wrap_angle(m.heading_rad - h_gnss_heading(x_, &H));
     R(0) = sh * sh;
-    merge(gated_update<1>(
+    merge(gated_update<1, kGnssHeadingBlock>(
         y, H, R, gate_head_, counters_.gnss_heading, ch_head_, first, out_.nis_gnss_heading,
         out_.innovation_gnss_heading,
         [this](const Eigen::Matrix<double, 1, 1>& yy) { P_(S::kYaw, S::kYaw) += yy(0) * yy(0); }));
@@ -319,13 +321,13 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
                           ? m.sigma_velocity_m_s
                           : opt_.gnss_velocity_noise_m_s;
     const Eigen::Matrix2d R = Eigen::Vector2d::Constant(sv * sv).asDiagonal();
-    merge(gated_update<2>(y, H, R, gate_vel_, counters_.gnss_velocity, ch_vel_, first,
-                          out_.nis_gnss_velocity, out_.innovation_gnss_velocity,
-                          [this](const Vector2d& yy) {
-                            const double v2 = yy.squaredNorm();
-                            for (int i = 0; i < 3; ++i)
-                              P_(S::kVel + i, S::kVel + i) += v2;
-                          }));
+    merge(gated_update<2, kGnssVelocityBlock>(
+        y, H, R, gate_vel_, counters_.gnss_velocity, ch_vel_, first, out_.nis_gnss_velocity,
+        out_.innovation_gnss_velocity, [this](const Vector2d& yy) {
+          const double v2 = yy.squaredNorm();
+          for (int i = 0; i < 3; ++i)
+            P_(S::kVel + i, S::kVel + i) += v2;
+        }));
   }
   return best;
 }

@@ -88,12 +88,13 @@ private:
 
   // One Kalman update of x_ and P_ (thesis eq. 4.13-4.17); when it is not accepted, x_ and P_
   // are untouched.
-  template <int M>
+  // H is zero outside the states of Block (measurement_models.h).
+  template <int M, StateBlock Block>
   UpdateResult try_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobian<M>& H,
                           const Eigen::Matrix<double, M, M>& R, double gate, bool force,
                           double& nis);
   // Gate, count and, after too many rejections, re-acquire.
-  template <int M, class Inflate>
+  template <int M, StateBlock Block, class Inflate>
   Status gated_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobian<M>& H,
                       const Eigen::Matrix<double, M, M>& R, double gate, ChannelCounters& cnt,
                       ChannelState& ch, bool first, double& nis_out,

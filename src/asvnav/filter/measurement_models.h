@@ -7,6 +7,20 @@
 
 namespace asvnav::filter {
 
+/// The contiguous block of states [first, first + size) outside which a model's Jacobian is zero
+/// at every state: the update multiplies P by these columns of H only (tests/filter/
+/// jacobian_test.cpp checks each model's block).
+struct StateBlock {
+  int first;
+  int size;
+};
+inline constexpr StateBlock kGnssPositionBlock{StateID::kPos, 6}; ///< position, attitude
+inline constexpr StateBlock kGnssHeadingBlock{StateID::kYaw, 1};  ///< yaw
+inline constexpr StateBlock kGnssVelocityBlock{StateID::kAtt, 9}; ///< attitude, nu
+inline constexpr StateBlock kImuBlock{StateID::kAtt, StateID::kAccelBias + 3 - StateID::kAtt};
+inline constexpr StateBlock kInclinometerBlock{StateID::kAtt,
+                                               StateID::kInclPitchPrev + 1 - StateID::kAtt};
+
 /// GNSS antenna position in {n} [m]: p_n + R_nb l_b (thesis eq. 5.13 row 1, with the lever
 /// arm l_b of the antenna from the CG in {b}).
 Vector3d h_gnss_position(const StateVector& x, const Vector3d& lever_b_m, MeasJacobian<3>* H);
