@@ -114,13 +114,15 @@ TEST(FilterConfig, RejectsUnknownKeysAndBadValues) {
   EXPECT_THROW(load("ekf:\n  water_current:\n    north_m_s: 0.3\n"), ConfigError);
   EXPECT_THROW(load("ekf:\n  process_noise:\n    pos_down_m_per_sqrt_s: -1\n"), ConfigError);
   EXPECT_THROW(load("ekf:\n  model_error:\n    heave_sigma_m_s2: .inf\n"), ConfigError);
-  // Inside the key's range but not a usable gate (its chi-square quantile is infinite): caught
-  // by filter::validate at load time, with the option's name.
+  // Not a usable gate (its chi-square quantile is infinite): outside the key's range, with the
+  // file, line and key.
   try {
     load("ekf:\n  gating:\n    probability_imu: 1.0\n");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("gate_probability_imu"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("f.yaml:3: key 'ekf.gating.probability_imu'"),
+              std::string::npos)
+        << e.what();
   }
   try {
     load("ekf:\n\n  timing:\n    buffer_s: 99\n");

@@ -1,7 +1,14 @@
 #pragma once
-// Options of the estimators, SI units, with in-class defaults. The YAML loader is
-// io/filter_config.h; noise values and their derivation are in docs/filter.md.
+// Options of the estimators, SI units, with in-class defaults, and one table per options
+// struct that describes every configuration key (OptionKey): its YAML path, the member it
+// sets, the conversion of the file's unit to SI, the allowed range and what it means. The
+// table drives validate() here and the YAML loader and writer of io/filter_config.h; the
+// defaults are the in-class ones. Noise values and their derivation are in docs/filter.md.
 #include <array>
+#include <limits>
+#include <span>
+#include <string>
+#include <variant>
 
 #include "asvnav/core/types.h"
 #include "asvnav/core/units.h"
@@ -156,10 +163,10 @@ struct EkfOptions {
   double init_sigma_heave_reference_m = 0.1;
 };
 
-/// Throws ConfigError naming the first option of `o` that is not finite or lies outside its
-/// physical range (negative noise, a gate probability not in (0, 1), a time constant that is not
-/// positive, ...). The Ekf constructor calls it, so options built in code are checked as the
-/// YAML loader's are.
+/// Throws ConfigError naming the YAML key (and the member) of the first option of `o` that is
+/// not finite or lies outside the range of its OptionKey (negative noise, a gate probability not
+/// in (0, 1), a time constant that is not positive, ...). The Ekf constructor calls it, so
+/// options built in code are checked as the YAML loader's are, with the same message.
 void validate(const EkfOptions& o);
 
 /// Complementary filter (thesis eq. 4.7-4.8): crossover time constants kp [s].
@@ -170,5 +177,47 @@ struct ComplementaryOptions {
   Vector3d gyro_bias_rad_s = Vector3d::Zero(); ///< subtracted from the gyro (calibration)
   Vector3d gnss_lever_arm_b_m = Vector3d::Zero();
 };
+
+// ---- Configuration keys -------------------------------------------------------------------
+
+/// The member a configuration key sets (a pointer into one options object).
+using OptionRef = std::variant<double*, bool*, int*, Vector3d*, FixQuality*>;
+
+/// Allowed values of a real or integer key, in the unit of the file's value; each end open or
+/// closed. A vector key applies it to every component; a FixQuality key to the enum's value.
+struct OptionRange {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+  /// False for NaN.
+  bool contains(double v) const;
+  /// "[0, 10]", "(0, 1)", "> 0", ...
+  std::string text() const;
+};
+
+/// Why `v` (in the file's unit) is not an allowed value of `range`; empty if it is.
+std::string option_value_error(double v, const OptionRange& range);
+
+/// One configuration key of the options struct `Options` (DESIGN.md, "Options"): one line of
+/// its table drives reading, writing, validation and the error messages.
+template <class Options> struct OptionKey {
+  const char* path;           ///< YAML path inside the struct's section, '.' between mappings
+  const char* member;         ///< the member it sets, for messages about options built in code
+  OptionRef (*ref)(Options&); ///< that member of an options object
+  double to_si;               ///< SI value = file value * to_si (bool keys: 1)
+  OptionRange range;          ///< allowed file values (bool keys: unused)
+  const char* doc;            ///< what the key means, with its unit and thesis equation
+};
+
+/// The names of FixQuality values in configuration files, indexed by the enum's value.
+inline constexpr std::array<const char*, 5> kFixQualityNames = {"none", "autonomous", "dgps",
+                                                                "rtk_float", "rtk_fixed"};
+
+/// The keys of EkfOptions (section `ekf`), grouped by their parent mapping.
+std::span<const OptionKey<EkfOptions>> ekf_option_keys();
+/// The keys of ComplementaryOptions (section `complementary`); its Ts_s and lever arm are the
+/// EKF's (set by the loader, no keys of their own).
+std::span<const OptionKey<ComplementaryOptions>> complementary_option_keys();
 
 } // namespace asvnav::filter
