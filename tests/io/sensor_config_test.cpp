@@ -97,3 +97,48 @@ TEST(SensorConfig, StrictErrorsNameFileLineAndKey) {
   expect_config_error("model:\n  rate_hz: 5\n  extra: 2\n", true, "test.yaml:3");
   EXPECT_THROW(load_gnss_config("/nonexistent.yaml"), FileError);
 }
+
+namespace {
+// Compares two YAML trees; numbers agree to the shipped files' print precision: they carry at
+// least 5 significant digits, so a value differs from the exact one by at most half a unit in
+// the 5th digit, 5e-5 relative.
+void expect_same_tree(const YAML::Node& a, const YAML::Node& b, const std::string& path,
+                      double tol = 5e-5) {
+  ASSERT_EQ(a.Type(), b.Type()) << path;
+  if (a.IsMap()) {
+    ASSERT_EQ(a.size(), b.size()) << path;
+    for (const auto& kv : a) {
+      const std::string k = kv.first.as<std::string>();
+      ASSERT_TRUE(b[k].IsDefined()) << path << "." << k;
+      expect_same_tree(kv.second, b[k], path + "." + k, tol);
+    }
+  } else if (a.IsSequence()) {
+    ASSERT_EQ(a.size(), b.size()) << path;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      expect_same_tree(a[i], b[i], path + "[" + std::to_string(i) + "]", tol);
+  } else if (a.IsScalar()) {
+    double x = 0.0, y = 0.0;
+    if (YAML::convert<double>::decode(a, x) && YAML::convert<double>::decode(b, y))
+      EXPECT_NEAR(x, y, tol * std::abs(y)) << path;
+    else
+      EXPECT_EQ(a.Scalar(), b.Scalar()) << path;
+  }
+}
+} // namespace
+
+// Defaults live in the option structs (and default_*_config for the STIM300's own figures):
+// the shipped files write them out, and a file without any key gives the same configuration.
+TEST(SensorConfig, ShippedFilesEqualTheBuiltInDefaults) {
+  expect_same_tree(stim300_config_to_yaml(load_stim300_config(kDir + "stim300.yaml")),
+                   stim300_config_to_yaml(default_stim300_config()), "stim300");
+  expect_same_tree(gnss_config_to_yaml(load_gnss_config(kDir + "mb-two.yaml")),
+                   gnss_config_to_yaml(default_gnss_config()), "mb-two");
+  // Empty sections keep every default, to the rounding of converting it to the file's unit and
+  // back (two roundings of half an ulp each).
+  YamlMap s = YamlMap::load_string("model: {}\ndriver: {}\n", "s.yaml");
+  expect_same_tree(stim300_config_to_yaml(stim300_config_from_yaml(s)),
+                   stim300_config_to_yaml(default_stim300_config()), "stim300", 2.3e-16);
+  YamlMap g = YamlMap::load_string("model: {}\nemulator: {}\ndriver: {}\n", "g.yaml");
+  expect_same_tree(gnss_config_to_yaml(gnss_config_from_yaml(g)),
+                   gnss_config_to_yaml(default_gnss_config()), "mb-two", 2.3e-16);
+}

@@ -10,8 +10,11 @@ namespace {
 
 constexpr double kBig = 1e12;
 
-Matrix3d get_matrix(YamlMap& m, const std::string& key) {
-  const auto v = m.get_doubles(key, 9, {1, 0, 0, 0, 1, 0, 0, 0, 1});
+Matrix3d get_matrix(YamlMap& m, const std::string& key, const Matrix3d& fallback) {
+  std::vector<double> f(9);
+  for (int i = 0; i < 9; ++i)
+    f[static_cast<std::size_t>(i)] = fallback(i / 3, i % 3);
+  const auto v = m.get_doubles(key, 9, f);
   Matrix3d M;
   for (int i = 0; i < 9; ++i)
     M(i / 3, i % 3) = v[i];
@@ -36,8 +39,13 @@ sensors::FixQuality get_fix(YamlMap& m, const std::string& key, sensors::FixQual
   return q;
 }
 
-protocol::Stim300AccRange acc_range(YamlMap& m, const std::string& key) {
-  const long long g = m.get_int(key, 10);
+protocol::Stim300AccRange acc_range(YamlMap& m, const std::string& key,
+                                    protocol::Stim300AccRange fallback) {
+  if (!m.has(key)) {
+    m.get_int(key, 0); // marks the key as read
+    return fallback;
+  }
+  const long long g = m.get_int(key);
   switch (g) {
   case 5:
     return protocol::Stim300AccRange::G5;
@@ -54,15 +62,17 @@ protocol::Stim300AccRange acc_range(YamlMap& m, const std::string& key) {
 
 } // namespace
 
+// The STIM300 figures that are not the option structs' generic defaults; every key absent from
+// a sensor file keeps the value of default_stim300_config() / default_gnss_config().
 Stim300Config default_stim300_config() {
   Stim300Config c;
   auto& mo = c.emulator.model;
-  mo.gyro_turn_on_bias_sigma_rad_per_s = deg_per_h_to_rad_per_s(10.0);
-  mo.accel_turn_on_bias_sigma_m_per_s2 = mg_to_m_per_s2(0.5);
-  mo.incl_roll_bias_rad = deg2rad(-0.4);
-  mo.incl_pitch_bias_rad = deg2rad(-0.2539);
-  c.driver.compensation.incl_roll_bias_rad = deg2rad(-0.4);
-  c.driver.compensation.incl_pitch_bias_rad = deg2rad(-0.2539);
+  mo.gyro_turn_on_bias_sigma_rad_per_s = deg_per_h_to_rad_per_s(10.0); // assumed (stim300.yaml)
+  mo.accel_turn_on_bias_sigma_m_per_s2 = mg_to_m_per_s2(0.5);          // assumed (stim300.yaml)
+  mo.incl_roll_bias_rad = deg2rad(-0.4);                               // thesis eq. F.1
+  mo.incl_pitch_bias_rad = deg2rad(-0.2539);                           // thesis eq. F.2
+  c.driver.compensation.incl_roll_bias_rad = mo.incl_roll_bias_rad;
+  c.driver.compensation.incl_pitch_bias_rad = mo.incl_pitch_bias_rad;
   return c;
 }
 
@@ -76,57 +86,74 @@ Stim300Config stim300_config_from_yaml(YamlMap& y) {
     YamlMap& m = *mm;
     auto& o = c.emulator.model;
     o.sample_rate_hz = m.get_double_in("sample_rate_hz", 1.0, 1e5, o.sample_rate_hz);
-    o.gyro_arw_rad_per_sqrt_s = deg_per_sqrt_h_to_rad_per_sqrt_s(
-        m.get_double_in("gyro_arw_deg_per_sqrt_h", 0.0, 100.0, 0.15));
+    const double arw = deg_per_sqrt_h_to_rad_per_sqrt_s(1.0);
+    o.gyro_arw_rad_per_sqrt_s = arw * m.get_double_in("gyro_arw_deg_per_sqrt_h", 0.0, 100.0,
+                                                      o.gyro_arw_rad_per_sqrt_s / arw);
     m.get_double_in("gyro_bias_instability_deg_per_h", 0.0, 1e4, 0.5); // informational
     o.gyro_bias_rw_rad_per_s_per_sqrt_s = m.get_double_in("gyro_bias_rw_rad_per_s_per_sqrt_s", 0.0,
                                                           1.0, o.gyro_bias_rw_rad_per_s_per_sqrt_s);
-    o.gyro_turn_on_bias_sigma_rad_per_s = deg_per_h_to_rad_per_s(
-        m.get_double_in("gyro_turn_on_bias_sigma_deg_per_h", 0.0, 1e5, 10.0));
-    o.gyro_range_rad_per_s = deg2rad(m.get_double_in("gyro_range_deg_per_s", 1.0, 1e4, 400.0));
+    const double dph = deg_per_h_to_rad_per_s(1.0);
+    o.gyro_turn_on_bias_sigma_rad_per_s =
+        dph * m.get_double_in("gyro_turn_on_bias_sigma_deg_per_h", 0.0, 1e5,
+                              o.gyro_turn_on_bias_sigma_rad_per_s / dph);
+    o.gyro_range_rad_per_s =
+        deg2rad(m.get_double_in("gyro_range_deg_per_s", 1.0, 1e4, rad2deg(o.gyro_range_rad_per_s)));
+    const double vrw = m_per_s_per_sqrt_h_to_si(1.0);
     o.accel_vrw_m_per_s_per_sqrt_s =
-        m_per_s_per_sqrt_h_to_si(m.get_double_in("accel_vrw_m_per_s_per_sqrt_h", 0.0, 100.0, 0.06));
+        vrw * m.get_double_in("accel_vrw_m_per_s_per_sqrt_h", 0.0, 100.0,
+                              o.accel_vrw_m_per_s_per_sqrt_s / vrw);
     m.get_double_in("accel_bias_instability_mg", 0.0, 1e3, 0.05); // informational
     o.accel_bias_rw_m_per_s2_per_sqrt_s = m.get_double_in("accel_bias_rw_m_per_s2_per_sqrt_s", 0.0,
                                                           1.0, o.accel_bias_rw_m_per_s2_per_sqrt_s);
+    const double mg = mg_to_m_per_s2(1.0);
     o.accel_turn_on_bias_sigma_m_per_s2 =
-        mg_to_m_per_s2(m.get_double_in("accel_turn_on_bias_sigma_mg", 0.0, 1e3, 0.5));
-    o.accel_range_m_per_s2 = m.get_double_in("accel_range_g", 0.1, 1000.0, 10.0) * kGravity;
-    o.incl_vrw_m_per_s_per_sqrt_s =
-        m_per_s_per_sqrt_h_to_si(m.get_double_in("incl_vrw_m_per_s_per_sqrt_h", 0.0, 100.0, 0.08));
+        mg * m.get_double_in("accel_turn_on_bias_sigma_mg", 0.0, 1e3,
+                             o.accel_turn_on_bias_sigma_m_per_s2 / mg);
+    o.accel_range_m_per_s2 =
+        m.get_double_in("accel_range_g", 0.1, 1000.0, o.accel_range_m_per_s2 / kGravity) * kGravity;
+    o.incl_vrw_m_per_s_per_sqrt_s = vrw * m.get_double_in("incl_vrw_m_per_s_per_sqrt_h", 0.0, 100.0,
+                                                          o.incl_vrw_m_per_s_per_sqrt_s / vrw);
     m.get_double_in("incl_bias_instability_mg", 0.0, 1e3, 0.06); // informational
     o.incl_time_constant_s =
         m.get_double_in("incl_time_constant_s", 0.0, 10.0, o.incl_time_constant_s);
-    o.incl_range_m_per_s2 = m.get_double_in("incl_range_g", 0.1, 100.0, 1.7) * kGravity;
-    o.incl_roll_bias_rad = deg2rad(m.get_double_in("incl_roll_bias_deg", -30.0, 30.0, -0.4));
-    o.incl_pitch_bias_rad = deg2rad(m.get_double_in("incl_pitch_bias_deg", -30.0, 30.0, -0.2539));
-    o.M_gyro = get_matrix(m, "gyro_misalignment");
-    o.M_accel = get_matrix(m, "accel_misalignment");
-    o.r_imu_b = get_vec3(m, "lever_arm_m", Vector3d::Zero());
-    o.startup_invalid_s = m.get_double_in("startup_invalid_s", 0.0, 3600.0, 0.0);
-    c.emulator.latency_us = static_cast<int>(m.get_int_in("latency_us", 0, 65535, 300));
+    o.incl_range_m_per_s2 =
+        m.get_double_in("incl_range_g", 0.1, 100.0, o.incl_range_m_per_s2 / kGravity) * kGravity;
+    o.incl_roll_bias_rad =
+        deg2rad(m.get_double_in("incl_roll_bias_deg", -30.0, 30.0, rad2deg(o.incl_roll_bias_rad)));
+    o.incl_pitch_bias_rad = deg2rad(
+        m.get_double_in("incl_pitch_bias_deg", -30.0, 30.0, rad2deg(o.incl_pitch_bias_rad)));
+    o.M_gyro = get_matrix(m, "gyro_misalignment", o.M_gyro);
+    o.M_accel = get_matrix(m, "accel_misalignment", o.M_accel);
+    o.r_imu_b = get_vec3(m, "lever_arm_m", o.r_imu_b);
+    o.startup_invalid_s = m.get_double_in("startup_invalid_s", 0.0, 3600.0, o.startup_invalid_s);
+    c.emulator.latency_us =
+        static_cast<int>(m.get_int_in("latency_us", 0, 65535, c.emulator.latency_us));
     m.finish();
   }
   if (auto dm = y.get_map_optional("driver")) {
     YamlMap& m = *dm;
     auto& d = c.driver;
-    d.baud_rate = static_cast<int>(m.get_int_in("baud_rate", 1200, 100'000'000, 921600));
-    const std::string go =
-        m.get_choice("gyro_output", {"angular_rate", "incremental_angle"}, "angular_rate");
+    d.baud_rate = static_cast<int>(m.get_int_in("baud_rate", 1200, 100'000'000, d.baud_rate));
+    const bool rate = d.protocol.gyro_output == protocol::Stim300GyroOutput::AngularRate;
+    const std::string go = m.get_choice("gyro_output", {"angular_rate", "incremental_angle"},
+                                        rate ? "angular_rate" : "incremental_angle");
     d.protocol.gyro_output = go == "angular_rate" ? protocol::Stim300GyroOutput::AngularRate
                                                   : protocol::Stim300GyroOutput::IncrementalAngle;
-    d.protocol.acc_range = acc_range(m, "accel_range_g");
-    d.averager.block_size = static_cast<int>(m.get_int_in("block_size", 1, 128, 10));
-    d.averager.max_unexplained_gap_periods = static_cast<int>(
-        m.get_int_in("max_unexplained_gap_periods", 1, 255 - d.averager.block_size, 128));
-    d.averager.emit_empty_blocks = m.get_bool("emit_empty_blocks", false);
-    d.compensation.incl_roll_bias_rad =
-        deg2rad(m.get_double_in("incl_roll_bias_deg", -30.0, 30.0, -0.4));
-    d.compensation.incl_pitch_bias_rad =
-        deg2rad(m.get_double_in("incl_pitch_bias_deg", -30.0, 30.0, -0.2539));
-    d.compensation.M_gyro = get_matrix(m, "gyro_misalignment");
-    d.compensation.M_accel = get_matrix(m, "accel_misalignment");
-    d.compensation.r_imu_b = get_vec3(m, "lever_arm_m", Vector3d::Zero());
+    d.protocol.acc_range = acc_range(m, "accel_range_g", d.protocol.acc_range);
+    d.averager.block_size =
+        static_cast<int>(m.get_int_in("block_size", 1, 128, d.averager.block_size));
+    d.averager.max_unexplained_gap_periods =
+        static_cast<int>(m.get_int_in("max_unexplained_gap_periods", 1, 255 - d.averager.block_size,
+                                      d.averager.max_unexplained_gap_periods));
+    d.averager.emit_empty_blocks = m.get_bool("emit_empty_blocks", d.averager.emit_empty_blocks);
+    auto& k = d.compensation;
+    k.incl_roll_bias_rad =
+        deg2rad(m.get_double_in("incl_roll_bias_deg", -30.0, 30.0, rad2deg(k.incl_roll_bias_rad)));
+    k.incl_pitch_bias_rad = deg2rad(
+        m.get_double_in("incl_pitch_bias_deg", -30.0, 30.0, rad2deg(k.incl_pitch_bias_rad)));
+    k.M_gyro = get_matrix(m, "gyro_misalignment", k.M_gyro);
+    k.M_accel = get_matrix(m, "accel_misalignment", k.M_accel);
+    k.r_imu_b = get_vec3(m, "lever_arm_m", k.r_imu_b);
     m.finish();
   }
   const double fs = c.emulator.model.sample_rate_hz;
@@ -156,17 +183,18 @@ GnssConfig gnss_config_from_yaml(YamlMap& y) {
     fm->finish();
   }
   mo.heading_sigma_rad = dr.heading_sigma_rad =
-      deg2rad(y.get_double_in("heading_sigma_deg", 0.0, 180.0, 0.272));
+      deg2rad(y.get_double_in("heading_sigma_deg", 0.0, 180.0, rad2deg(mo.heading_sigma_rad)));
   mo.velocity_sigma_m_per_s = dr.velocity_sigma_m_per_s =
-      y.get_double_in("velocity_sigma_m_per_s", 0.0, 100.0, 0.03);
-  mo.latency_s = dr.latency_s = y.get_double_in("latency_s", 0.0, 10.0, 0.02);
+      y.get_double_in("velocity_sigma_m_per_s", 0.0, 100.0, mo.velocity_sigma_m_per_s);
+  mo.latency_s = dr.latency_s = y.get_double_in("latency_s", 0.0, 10.0, mo.latency_s);
   if (auto mm = y.get_map_optional("model")) {
     YamlMap& m = *mm;
-    mo.rate_hz = m.get_double_in("rate_hz", 0.01, 100.0, 5.0);
+    mo.rate_hz = m.get_double_in("rate_hz", 0.01, 100.0, mo.rate_hz);
     mo.antenna_lever_b = get_vec3(m, "antenna_lever_arm_m", mo.antenna_lever_b);
-    mo.heading_enabled = m.get_bool("heading_enabled", true);
-    mo.heading_offset_rad = deg2rad(m.get_double_in("heading_offset_deg", -180.0, 180.0, 0.0));
-    mo.default_fix = get_fix(m, "default_fix", sensors::FixQuality::kRtkFixed);
+    mo.heading_enabled = m.get_bool("heading_enabled", mo.heading_enabled);
+    mo.heading_offset_rad = deg2rad(
+        m.get_double_in("heading_offset_deg", -180.0, 180.0, rad2deg(mo.heading_offset_rad)));
+    mo.default_fix = get_fix(m, "default_fix", mo.default_fix);
     if (m.has("schedule")) {
       for (auto& e : m.get_map_list("schedule")) {
         sensors::FixEvent ev;
@@ -186,32 +214,38 @@ GnssConfig gnss_config_from_yaml(YamlMap& y) {
   if (auto em = y.get_map_optional("emulator")) {
     YamlMap& m = *em;
     auto& e = c.emulator;
-    e.baud_rate = static_cast<int>(m.get_int_in("baud_rate", 1200, 100'000'000, 115200));
-    e.talker = m.get_string("talker", "GN");
+    e.baud_rate = static_cast<int>(m.get_int_in("baud_rate", 1200, 100'000'000, e.baud_rate));
+    e.talker = m.get_string("talker", e.talker);
     if (e.talker.size() != 2)
       m.fail("talker", "must be two characters (GP, GN, ...)");
-    e.heading_sentence = m.get_choice("heading_sentence", {"hdt", "avr"}, "hdt") == "hdt"
-                             ? sim::NmeaEmulatorOptions::Heading::kHdt
-                             : sim::NmeaEmulatorOptions::Heading::kAvr;
-    e.gst = m.get_bool("gst", true);
-    e.geoid_separation_m = m.get_double_in("geoid_separation_m", -200.0, 200.0, 40.0);
-    e.origin_lat_deg = m.get_double_in("origin_lat_deg", -89.0, 89.0, 57.05);
-    e.origin_lon_deg = m.get_double_in("origin_lon_deg", -180.0, 180.0, 9.92);
-    e.origin_alt_msl_m = m.get_double_in("origin_alt_msl_m", -500.0, 9000.0, 0.0);
-    const std::string start = m.get_string("start_utc", "2026-06-01T10:00:00Z");
-    try {
-      e.start_utc_unix_ns = sim::parse_utc_iso8601(start);
-    } catch (const ConfigError& err) {
-      m.fail("start_utc", err.what());
+    using Heading = sim::NmeaEmulatorOptions::Heading;
+    const bool hdt = e.heading_sentence == Heading::kHdt;
+    e.heading_sentence =
+        m.get_choice("heading_sentence", {"hdt", "avr"}, hdt ? "hdt" : "avr") == "hdt"
+            ? Heading::kHdt
+            : Heading::kAvr;
+    e.gst = m.get_bool("gst", e.gst);
+    e.geoid_separation_m =
+        m.get_double_in("geoid_separation_m", -200.0, 200.0, e.geoid_separation_m);
+    e.origin_lat_deg = m.get_double_in("origin_lat_deg", -89.0, 89.0, e.origin_lat_deg);
+    e.origin_lon_deg = m.get_double_in("origin_lon_deg", -180.0, 180.0, e.origin_lon_deg);
+    e.origin_alt_msl_m = m.get_double_in("origin_alt_msl_m", -500.0, 9000.0, e.origin_alt_msl_m);
+    if (m.has("start_utc")) {
+      try {
+        e.start_utc_unix_ns = sim::parse_utc_iso8601(m.get_string("start_utc"));
+      } catch (const ConfigError& err) {
+        m.fail("start_utc", err.what());
+      }
     }
-    e.satellites = static_cast<int>(m.get_int_in("satellites", 0, 99, 14));
-    e.hdop = m.get_double_in("hdop", 0.1, 99.0, 0.8);
-    e.baseline_m = m.get_double_in("baseline_m", 0.1, 100.0, 1.5);
+    e.satellites = static_cast<int>(m.get_int_in("satellites", 0, 99, e.satellites));
+    e.hdop = m.get_double_in("hdop", 0.1, 99.0, e.hdop);
+    e.baseline_m = m.get_double_in("baseline_m", 0.1, 100.0, e.baseline_m);
     m.finish();
   }
   if (auto dm = y.get_map_optional("driver")) {
     YamlMap& m = *dm;
-    const std::string ref = m.get_choice("reference", {"first_fix", "base_station"}, "first_fix");
+    const std::string ref = m.get_choice("reference", {"first_fix", "base_station"},
+                                         dr.base_station ? "base_station" : "first_fix");
     if (ref == "base_station") {
       auto b = m.get_map("base_station");
       dr.base_station = geo::GeodeticPoint{b.get_double_in("lat_deg", -90.0, 90.0),
@@ -221,12 +255,13 @@ GnssConfig gnss_config_from_yaml(YamlMap& y) {
     } else if (m.has("base_station")) {
       m.fail("base_station", "given, but reference is not base_station");
     }
-    dr.min_fix = get_fix(m, "min_fix", sensors::FixQuality::kAutonomous);
+    dr.min_fix = get_fix(m, "min_fix", dr.min_fix);
     if (dr.min_fix == sensors::FixQuality::kNone)
       m.fail("min_fix", "must not be none");
-    dr.use_gst = m.get_bool("use_gst", true);
-    dr.heading_offset_rad = deg2rad(m.get_double_in("heading_offset_deg", -180.0, 180.0, 0.0));
-    dr.baud_rate = static_cast<int>(m.get_int_in("baud_rate", 1200, 100'000'000, 115200));
+    dr.use_gst = m.get_bool("use_gst", dr.use_gst);
+    dr.heading_offset_rad = deg2rad(
+        m.get_double_in("heading_offset_deg", -180.0, 180.0, rad2deg(dr.heading_offset_rad)));
+    dr.baud_rate = static_cast<int>(m.get_int_in("baud_rate", 1200, 100'000'000, dr.baud_rate));
     m.finish();
   }
   y.finish();
