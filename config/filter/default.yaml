@@ -2,7 +2,9 @@
 # defaults, written out (tests/io/filter_defaults_test.cpp checks that they agree). Every key is
 # optional; absent keys keep the values derived from the sensor files (measurement noise, bias
 # random walks, initial bias sigmas, inclinometer colored noise, lever arms: docs/filter.md,
-# "Noise from the sensor files"), so this file leaves them out. Units in key names, else SI.
+# "Noise from the sensor files"; gravity: WGS84 normal gravity at the GNSS origin), so this file
+# leaves them out. Units in key names, else SI. The keys, their ranges and meanings are the
+# table of filter/options.cpp; config.used.yaml lists every key with its meaning.
 ekf:
   Ts_s: 0.005                          # 200 Hz (thesis 5.1)
   inclinometer_specific_force: true    # false: thesis eq. 5.13 (roll, pitch = attitude)

@@ -10,6 +10,7 @@
 
 #include "asvnav/core/random.h"
 #include "asvnav/core/units.h"
+#include "asvnav/geo/normal_gravity.h"
 #include "asvnav/io/filter_config.h"
 #include "asvnav/sensors/imu_model.h"
 
@@ -63,7 +64,8 @@ TEST(FilterDefaults, InclinometerNoiseModelIsTheExactBlockMeanCovariance) {
   const double fr = m.sample_rate_hz;
   const int n = 10;
   const double a = std::exp(-1.0 / (fr * m.incl_time_constant_s));
-  const double s = m.incl_vrw_m_per_s_per_sqrt_s * std::sqrt(fr) / kGravity;
+  // Angles from specific force: d(angle) = df / g with the filter's (the site's) gravity.
+  const double s = m.incl_vrw_m_per_s_per_sqrt_s * std::sqrt(fr) / o.gravity_m_s2;
   const double v = s * s * (1.0 - a) / (1.0 + a);
   double g0 = 0.0, g1 = 0.0;
   for (int i = 0; i < n; ++i)
@@ -98,7 +100,7 @@ TEST(FilterDefaults, InclinometerNoiseMatchesTheSensorModel) {
     double s = 0.0;
     for (int i = 0; i < n; ++i)
       s += imu.step(t).incl_b.y();
-    y[static_cast<std::size_t>(b)] = s / n / kGravity; // roll ~ -f_y / g, small angles
+    y[static_cast<std::size_t>(b)] = s / n / o.gravity_m_s2; // roll ~ -f_y / g, small angles
   }
   double mean = 0.0;
   for (double v : y)
@@ -171,4 +173,21 @@ TEST(FilterDefaults, InclinometerDelayIsTheSensorModelsLag) {
   EXPECT_EQ(blocks, 300);
   EXPECT_LT(max_dev, 1e-9) << "derived delay " << c.ekf.inclinometer_delay_s << " s";
   EXPECT_GT(c.ekf.inclinometer_delay_s, 0.006); // ~ the 6.67 ms time constant, less Ts_raw/2
+}
+
+// Gravity (docs/deviations.md): WGS84 normal gravity at the GNSS origin (the survey site of the
+// GNSS file, or its base station), unless the filter file sets ekf.gravity_m_s2.
+TEST(FilterDefaults, GravityIsNormalGravityAtTheGnssOrigin) {
+  const io::Stim300Config stim = io::default_stim300_config();
+  io::GnssConfig gnss = io::default_gnss_config();
+  const auto& e = gnss.emulator;
+  const double site = geo::normal_gravity_m_s2(
+      {e.origin_lat_deg, e.origin_lon_deg, e.origin_alt_msl_m + e.geoid_separation_m});
+  EXPECT_EQ(io::filter_defaults_from_sensors(stim, gnss).ekf.gravity_m_s2, site);
+  EXPECT_GT(std::abs(site - kGravity), 6e-3); // the thesis's 9.81 is 0.65 mg off at 57 N
+  gnss.driver.base_station = geo::GeodeticPoint{0.0, 10.0, 0.0}; // the equator
+  const io::FilterConfig c = io::filter_defaults_from_sensors(stim, gnss);
+  EXPECT_EQ(c.ekf.gravity_m_s2, geo::normal_gravity_m_s2(*gnss.driver.base_station));
+  io::YamlMap m = io::YamlMap::load_string("ekf:\n  gravity_m_s2: 9.81\n", "f.yaml");
+  EXPECT_EQ(io::filter_config_from_yaml(m, c).ekf.gravity_m_s2, 9.81);
 }

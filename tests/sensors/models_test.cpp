@@ -4,13 +4,16 @@
 
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/units.h"
+#include "asvnav/geo/normal_gravity.h"
 #include "asvnav/sensors/gnss_model.h"
 #include "asvnav/sensors/imu_compensation.h"
 #include "asvnav/sensors/imu_model.h"
+#include "asvnav/sim/sensor_emulator.h"
 
 using namespace asvnav;
 using namespace asvnav::sensors;
@@ -204,7 +207,7 @@ TEST(ImuModel, LeverArmTermsOfEq221) {
   t.omega_b = Vector3d(0.1, -0.2, 0.3);
   t.omega_dot_b = Vector3d(0.5, 0.0, -0.4);
   const Vector3d r(0.3, 0.2, -0.1);
-  const Vector3d d = specific_force(t, r) - specific_force(t, Vector3d::Zero());
+  const Vector3d d = specific_force(t, r, kGravity) - specific_force(t, Vector3d::Zero(), kGravity);
   EXPECT_LT((d - (t.omega_dot_b.cross(r) + t.omega_b.cross(t.omega_b.cross(r)))).norm(), 1e-15);
 }
 
@@ -280,4 +283,21 @@ TEST(GnssModel, LeverArmAndLatency) {
   EXPECT_NEAR(g.v_ne.x(), -0.1, 1e-12);
   EXPECT_NEAR(g.v_ne.y(), -0.05, 1e-12);
   EXPECT_NEAR(g.heading_rad, kPi / 2, 1e-12);
+}
+
+// The simulated world's gravity (docs/deviations.md): WGS84 normal gravity at the emulator's
+// origin unless SensorEmulatorOptions::gravity_m_s2 sets it; the IMU's specific force at rest
+// is then exactly -g.
+TEST(SensorEmulatorGravity, NormalGravityAtTheOriginUnlessConfigured) {
+  sim::SensorEmulatorOptions o;
+  o.gnss.origin_lat_deg = 10.0;
+  o.gnss.origin_alt_msl_m = 200.0;
+  o.gnss.geoid_separation_m = 30.0;
+  auto sink = [](sim::RawDevice, TimeNs, std::span<const std::uint8_t>) {};
+  const sim::SensorEmulator e(o, 1, sink);
+  const double g = geo::normal_gravity_m_s2({10.0, o.gnss.origin_lon_deg, 230.0});
+  EXPECT_EQ(e.imu_model().options().gravity_m_s2, g);
+  EXPECT_EQ(specific_force(ImuTruth{}, Vector3d::Zero(), g), Vector3d(0, 0, -g));
+  o.gravity_m_s2 = 9.81;
+  EXPECT_EQ(sim::SensorEmulator(o, 1, sink).imu_model().options().gravity_m_s2, 9.81);
 }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "asvnav/core/units.h"
+#include "asvnav/geo/normal_gravity.h"
 #include "asvnav/io/option_yaml.h"
 
 namespace asvnav::io {
@@ -35,6 +36,9 @@ FilterConfig filter_defaults_from_sensors(const Stim300Config& stim300, const Gn
   FilterConfig c;
   filter::EkfOptions& o = c.ekf;
   const sensors::ImuModelOptions& imu = stim300.emulator.model;
+  // Gravity: WGS84 normal gravity at the GNSS origin, as in the simulated truth
+  // (docs/deviations.md); a filter file's `ekf.gravity_m_s2` overrides it.
+  o.gravity_m_s2 = geo::normal_gravity_m_s2(gnss_origin(gnss));
   const double fs = 1.0 / o.Ts_s; // one filter sample averages the raw samples of Ts
   // White noise of density N averaged over Ts: sigma = N / sqrt(Ts).
   o.gyro_noise_rad_s = imu.gyro_arw_rad_per_sqrt_s * std::sqrt(fs);
@@ -76,7 +80,7 @@ FilterConfig filter_defaults_from_sensors(const Stim300Config& stim300, const Gn
     c_s += std::pow(a, m + 1) / n;
   }
   const double an = std::pow(a, n);
-  const double g2 = kGravity * kGravity; // small-angle: d(angle) = df / g
+  const double g2 = o.gravity_m_s2 * o.gravity_m_s2; // small-angle: d(angle) = df / g
   if (an > 1e-6) {
     const double beta = cov / var_xi;
     o.inclinometer_colored = true;

@@ -372,6 +372,13 @@ YAML::Node gnss_config_to_yaml(const GnssConfig& c) {
   return n;
 }
 
+geo::GeodeticPoint gnss_origin(const GnssConfig& c) {
+  if (c.driver.base_station)
+    return *c.driver.base_station;
+  const sim::NmeaEmulatorOptions& e = c.emulator;
+  return {e.origin_lat_deg, e.origin_lon_deg, e.origin_alt_msl_m + e.geoid_separation_m};
+}
+
 Stim300Config load_stim300_config(const std::string& path) {
   YamlMap m = YamlMap::load_file(path);
   return stim300_config_from_yaml(m);

@@ -33,6 +33,10 @@ GnssConfig gnss_config_from_yaml(YamlMap& m);
 YAML::Node stim300_config_to_yaml(const Stim300Config& c);
 YAML::Node gnss_config_to_yaml(const GnssConfig& c);
 
+/// The origin of the GNSS frame {n}: the driver's base station if it has one, else the
+/// emulator's origin (the survey site). The filter's normal gravity is taken there.
+geo::GeodeticPoint gnss_origin(const GnssConfig& c);
+
 /// The defaults of the files shipped in config/sensors (the in-class defaults of the option
 /// structs, with the thesis's inclinometer biases of app. F).
 Stim300Config default_stim300_config();

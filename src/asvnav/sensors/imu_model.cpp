@@ -8,8 +8,8 @@
 
 namespace asvnav::sensors {
 
-Vector3d specific_force(const ImuTruth& t, const Vector3d& r_b) {
-  const Vector3d g_n(0.0, 0.0, kGravity);
+Vector3d specific_force(const ImuTruth& t, const Vector3d& r_b, double g_m_s2) {
+  const Vector3d g_n(0.0, 0.0, g_m_s2);
   return t.v_dot_b + t.omega_b.cross(t.v_b) + t.omega_dot_b.cross(r_b) +
          t.omega_b.cross(t.omega_b.cross(r_b)) - t.R_nb.transpose() * g_n;
 }
@@ -59,7 +59,7 @@ ImuRawSample ImuModel::step(const ImuTruth& t) {
   ImuRawSample s;
   s.t_ns = t.t_ns;
   s.counter = counter_++;
-  const Vector3d f = specific_force(t, opt_.r_imu_b);
+  const Vector3d f = specific_force(t, opt_.r_imu_b, opt_.gravity_m_s2);
   // Bias: constant + random walk (thesis eq. 3.31), advanced before use.
   b_g_ += normal3(rng_, sig_bg_);
   b_a_ += normal3(rng_, sig_ba_);

@@ -8,6 +8,7 @@
 
 #include "asvnav/core/random.h"
 #include "asvnav/core/types.h"
+#include "asvnav/core/units.h"
 #include "asvnav/sensors/samples.h"
 
 namespace asvnav::sensors {
@@ -42,6 +43,9 @@ struct ImuModelOptions {
   Vector3d r_imu_b = Vector3d::Zero();
   /// Samples at the start flagged "start-up, gyros not stabilised" (status bit 6).
   double startup_invalid_s = 0.0;
+  /// Gravity of the truth's specific force [m/s^2]; the sensor emulator sets WGS84 normal
+  /// gravity at its origin (sim::SensorEmulatorOptions::gravity_m_s2).
+  double gravity_m_s2 = kGravity;
 };
 
 /// Rigid-body truth at the CG, everything in {b} except R_nb.
@@ -56,7 +60,7 @@ struct ImuTruth {
 
 /// Specific force at a point r_b of the body: f = v_dot + omega x v + omega_dot x r +
 /// omega x (omega x r) - R_nb^T g_n, with g_n = (0, 0, g) (flat, non-rotating earth).
-Vector3d specific_force(const ImuTruth& truth, const Vector3d& r_b);
+Vector3d specific_force(const ImuTruth& truth, const Vector3d& r_b, double g_m_s2);
 
 class ImuModel {
 public:

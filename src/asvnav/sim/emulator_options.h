@@ -3,6 +3,7 @@
 // not see the truth simulator.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "asvnav/core/time.h"
@@ -54,6 +55,9 @@ struct SensorEmulatorOptions {
   Stim300EmulatorOptions stim300;
   NmeaEmulatorOptions gnss;
   EncoderEmulatorOptions encoders;
+  /// Gravity of the simulated world [m/s^2] (the IMU's specific force); absent: WGS84 normal
+  /// gravity at the origin of {n} (geo/normal_gravity.h). Replaces stim300.model.gravity_m_s2.
+  std::optional<double> gravity_m_s2;
 };
 
 /// The devices of an emulated recording, in this order.

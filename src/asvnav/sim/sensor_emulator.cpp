@@ -7,6 +7,7 @@
 #include "asvnav/core/error.h"
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/units.h"
+#include "asvnav/geo/normal_gravity.h"
 #include "asvnav/protocol/nmea.h"
 #include "asvnav/sensors/encoders.h"
 
@@ -33,13 +34,23 @@ std::span<const std::uint8_t> as_bytes(const std::string& s) {
   return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
 }
 
+geo::GeodeticPoint origin_of(const SensorEmulatorOptions& o) {
+  return {o.gnss.origin_lat_deg, o.gnss.origin_lon_deg,
+          o.gnss.origin_alt_msl_m + o.gnss.geoid_separation_m};
+}
+
+// The IMU model with the world's gravity.
+sensors::ImuModelOptions imu_options(const SensorEmulatorOptions& o) {
+  sensors::ImuModelOptions m = o.stim300.model;
+  m.gravity_m_s2 = o.gravity_m_s2.value_or(geo::normal_gravity_m_s2(origin_of(o)));
+  return m;
+}
+
 } // namespace
 
 SensorEmulator::SensorEmulator(const SensorEmulatorOptions& o, std::uint64_t seed, RawSink sink)
     : opt_(o), sink_(std::move(sink)), rng_(seed, 0x53454E53 /* "SENS" */),
-      imu_(o.stim300.model, rng_.fork(1)), gnss_(o.gnss.model, rng_.fork(2)),
-      ned_(geo::GeodeticPoint{o.gnss.origin_lat_deg, o.gnss.origin_lon_deg,
-                              o.gnss.origin_alt_msl_m + o.gnss.geoid_separation_m}) {
+      imu_(imu_options(o), rng_.fork(1)), gnss_(o.gnss.model, rng_.fork(2)), ned_(origin_of(o)) {
   imu_period_ns_ = period_ns(o.stim300.model.sample_rate_hz, "IMU sample rate");
   gnss_period_ns_ = period_ns(o.gnss.model.rate_hz, "GNSS rate");
   enc_period_ns_ = period_ns(o.encoders.rate_hz, "encoder rate");
