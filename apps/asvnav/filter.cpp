@@ -176,6 +176,7 @@ int run(const Options& o) {
   po.fusion_delay_s = fc.fusion_delay_s;
   if (!o.vessel.empty())
     po.vessel = io::load_vessel_file(o.vessel);
+  eval::check_lever_arm_owners(po); // a configuration error before any output
 
   // The index's full check runs on the output thread (below), not here before decoding starts.
   io::RecordingReader rec(o.recording, io::RecordingReader::IndexCheck::kDeferred);

@@ -103,6 +103,7 @@ int run(const Options& o) {
   setup.complementary = fc.complementary;
   setup.fusion_delay_s = fc.fusion_delay_s;
   setup.seed = o.seed ? *o.seed : setup.scenario.seed;
+  eval::check_lever_arm_owners(eval::montecarlo_pipeline_options(setup, {})); // before any run
   const std::size_t epochs = eval::montecarlo_epochs(setup);
 
   io::make_dir(o.out);

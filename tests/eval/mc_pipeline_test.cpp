@@ -17,6 +17,7 @@
 
 #include "asvnav/core/error.h"
 #include "asvnav/eval/mc_run.h"
+#include "asvnav/io/filter_config.h"
 #include "asvnav/io/recording.h"
 #include "asvnav/io/scenario_config.h"
 #include "asvnav/io/sensor_config.h"
@@ -36,6 +37,9 @@ MonteCarloSetup setup_30s() {
   s.sensors.gnss = gnss.emulator;
   s.stim300_driver = stim.driver;
   s.gnss_driver = gnss.driver;
+  const io::FilterConfig fc = io::filter_defaults_from_sensors(stim, gnss); // as the CLI does
+  s.ekf = fc.ekf;
+  s.complementary = fc.complementary;
   s.scenario.duration_s = 15.0; // long enough for several hundred GNSS epochs of residuals
   s.seed = 5;
   return s;

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace {
@@ -152,4 +153,28 @@ TEST(MonteCarloCli, BadArgumentsExitWithTwo) {
   EXPECT_EQ(run("--runs 3 --out " + out), 2); // --scenario missing
   EXPECT_EQ(run("--scenario /nonexistent.yaml --runs 1 --out " + out), 1);
   std::filesystem::remove_all(out);
+}
+
+// One owner per lever arm (docs/sensors.md, "Lever arms"): the STIM300 driver compensating the
+// IMU's lever arm while the filter file also models it is a configuration error, reported
+// before any run with both keys.
+TEST(MonteCarloCli, LeverArmConfiguredTwiceExitsWithTwo) {
+  const std::string out = tmp("lever");
+  std::filesystem::create_directories(out + ".in");
+  const std::string stim = out + ".in/stim300.yaml", filt = out + ".in/filter.yaml";
+  std::ofstream(stim) << "driver:\n  lever_arm_m: [0.2, 0.0, -0.1]\n";
+  std::ofstream(filt) << "ekf:\n  geometry:\n    imu_lever_arm_b_m: [0.2, 0.0, -0.1]\n";
+  const std::string err = out + ".stderr";
+  const std::string cmd = kBin + " montecarlo --scenario " + kScenario + " --runs 1 --stim300 " +
+                          stim + " --filter " + filt + " --out " + out + " >/dev/null 2>" + err;
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  std::ifstream f(err);
+  const std::string msg((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_NE(msg.find("'driver.lever_arm_m'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'ekf.geometry.imu_lever_arm_b_m'"), std::string::npos) << msg;
+  std::filesystem::remove_all(out);
+  std::filesystem::remove_all(out + ".in");
+  std::filesystem::remove(err);
 }

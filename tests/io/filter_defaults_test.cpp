@@ -8,8 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "asvnav/core/error.h"
 #include "asvnav/core/random.h"
 #include "asvnav/core/units.h"
+#include "asvnav/eval/pipeline.h"
 #include "asvnav/geo/normal_gravity.h"
 #include "asvnav/io/filter_config.h"
 #include "asvnav/sensors/imu_model.h"
@@ -190,4 +192,39 @@ TEST(FilterDefaults, GravityIsNormalGravityAtTheGnssOrigin) {
   EXPECT_EQ(c.ekf.gravity_m_s2, geo::normal_gravity_m_s2(*gnss.driver.base_station));
   io::YamlMap m = io::YamlMap::load_string("ekf:\n  gravity_m_s2: 9.81\n", "f.yaml");
   EXPECT_EQ(io::filter_config_from_yaml(m, c).ekf.gravity_m_s2, 9.81);
+}
+
+// Lever arms (docs/sensors.md, "Lever arms"): by default the filter models both (from the
+// sensor files' installation geometry); when the STIM300 driver compensates the IMU's, the
+// filter's IMU lever arm is zero; setting both is a configuration error naming both keys.
+TEST(FilterDefaults, EachLeverArmHasOneOwner) {
+  io::Stim300Config stim = io::default_stim300_config();
+  const io::GnssConfig gnss = io::default_gnss_config();
+  stim.emulator.model.r_imu_b = Vector3d(0.3, -0.1, 0.2);
+  io::FilterConfig c = io::filter_defaults_from_sensors(stim, gnss);
+  EXPECT_EQ(c.ekf.imu_lever_arm_b_m, stim.emulator.model.r_imu_b);
+  EXPECT_EQ(c.ekf.gnss_lever_arm_b_m, gnss.emulator.model.antenna_lever_b);
+  eval::PipelineOptions po;
+  po.stim300 = stim.driver;
+  po.ekf = c.ekf;
+  EXPECT_NO_THROW(eval::check_lever_arm_owners(po));
+
+  stim.driver.compensation.r_imu_b = stim.emulator.model.r_imu_b; // the driver's now
+  c = io::filter_defaults_from_sensors(stim, gnss);
+  EXPECT_EQ(c.ekf.imu_lever_arm_b_m, Vector3d::Zero());
+  po.stim300 = stim.driver;
+  po.ekf = c.ekf;
+  EXPECT_NO_THROW(eval::check_lever_arm_owners(po));
+
+  io::YamlMap m = io::YamlMap::load_string(
+      "ekf:\n  geometry:\n    imu_lever_arm_b_m: [0.3, -0.1, 0.2]\n", "f.yaml");
+  po.ekf = io::filter_config_from_yaml(m, c).ekf;
+  try {
+    eval::Pipeline p(po);
+    FAIL() << "both owners accepted";
+  } catch (const ConfigError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("'driver.lever_arm_m'"), std::string::npos) << w;
+    EXPECT_NE(w.find("'ekf.geometry.imu_lever_arm_b_m'"), std::string::npos) << w;
+  }
 }

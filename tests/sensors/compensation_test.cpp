@@ -133,3 +133,30 @@ TEST(Encoders, LineRoundTripAndChecksum) {
   EXPECT_FALSE(parse_encoder_line("").has_value());
   EXPECT_FALSE(parse_encoder_line("$ENC,1,2*00").has_value());
 }
+
+// With the IMU's lever arm compensated in the driver, the inclinometer's roll and pitch refer to
+// the CG as the accelerometer does: turning at a steady rate at level, the centripetal
+// acceleration omega x (omega x r) at the IMU is removed from both, so the angles are zero (a
+// 1 m arm at 0.5 rad/s would tilt them by atan(0.25 / g) = 1.46 deg).
+TEST(ImuCompensation, LeverArmIsRemovedFromTheInclinometerToo) {
+  ImuCompensationOptions o;
+  o.r_imu_b = Vector3d(1.0, -0.3, 0.2);
+  ImuCompensator comp(o);
+  const Vector3d w(0.0, 0.0, 0.5);
+  const Vector3d f_imu = w.cross(w.cross(o.r_imu_b)) + Vector3d(0, 0, -kGravity);
+  for (int k = 0; k < 3; ++k) {
+    ImuAverage in;
+    in.t_ns = 5'000'000LL * k;
+    in.gyro_b = w;
+    in.accel_b = f_imu;
+    in.incl_b = f_imu;
+    in.n_valid = in.n_expected = 10;
+    ImuSample imu;
+    InclinometerSample incl;
+    comp.apply(in, imu, incl);
+    EXPECT_NEAR(imu.accel_b.head<2>().norm(), 0.0, 1e-14) << k;
+    EXPECT_NEAR(incl.roll_rad, 0.0, 1e-14) << k;
+    EXPECT_NEAR(incl.pitch_rad, 0.0, 1e-14) << k;
+    EXPECT_EQ(incl.raw_b, f_imu); // the raw vector stays as measured
+  }
+}

@@ -82,10 +82,7 @@ PipelineOptions montecarlo_pipeline_options(const MonteCarloSetup& s,
   o.encoders.helm_offset_rad = s.sensors.encoders.helm_offset_rad;
   o.encoders.max_thruster_angle_rad = s.vessel.thruster_max_angle_rad;
   o.ekf = s.ekf;
-  o.ekf.gnss_lever_arm_b_m = s.sensors.gnss.model.antenna_lever_b;
-  o.ekf.imu_lever_arm_b_m = s.sensors.stim300.model.r_imu_b;
   o.complementary = s.complementary;
-  o.complementary.gnss_lever_arm_b_m = s.sensors.gnss.model.antenna_lever_b;
   o.run_complementary = true;
   o.fusion_delay_s = s.fusion_delay_s;
   return o;

@@ -61,8 +61,9 @@ struct RawStreams {
       const std::function<void(PipelineDevice, TimeNs, std::span<const std::uint8_t>)>& f) const;
 };
 
-/// The pipeline options of a run: the setup's drivers and estimators, the lever arms of the
-/// emulated sensors, the GNSS reference at the simulation's origin.
+/// The pipeline options of a run: the setup's drivers and estimators (with their own lever
+/// arms: io::filter_defaults_from_sensors takes them from the sensor files), the GNSS reference
+/// at the simulation's origin.
 PipelineOptions montecarlo_pipeline_options(const MonteCarloSetup& s,
                                             const geo::GeodeticPoint& origin);
 

@@ -194,8 +194,16 @@ void PipelineDecoder::finish(std::vector<PipelineEvent>& out) {
   }
 }
 
+void check_lever_arm_owners(const PipelineOptions& opt) {
+  if (!opt.stim300.compensation.r_imu_b.isZero(0.0) && !opt.ekf.imu_lever_arm_b_m.isZero(0.0))
+    throw ConfigError("IMU lever arm configured twice: the STIM300 driver compensates it (key "
+                      "'driver.lever_arm_m') and the EKF models it (key "
+                      "'ekf.geometry.imu_lever_arm_b_m'); set one of them to zero");
+}
+
 Pipeline::Pipeline(const PipelineOptions& opt)
     : opt_(opt), dec_(opt), ekf_(opt.vessel, opt.ekf), cf_(opt.complementary) {
+  check_lever_arm_owners(opt);
   events_.reserve(64);
 }
 

@@ -56,6 +56,11 @@ struct PipelineOptions {
   bool time_estimators = false;
 };
 
+/// Throws ConfigError when a lever arm has two owners (docs/sensors.md, "Lever arms"): the
+/// STIM300 driver compensates the IMU's (key `driver.lever_arm_m` of the STIM300 file) and the
+/// EKF models it too (key `ekf.geometry.imu_lever_arm_b_m`). The Pipeline constructor calls it.
+void check_lever_arm_owners(const PipelineOptions& opt);
+
 /// One output epoch (after each IMU sample that reached the estimators).
 struct PipelineEpoch {
   filter::Estimate ekf;

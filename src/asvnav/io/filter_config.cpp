@@ -104,8 +104,12 @@ FilterConfig filter_defaults_from_sensors(const Stim300Config& stim300, const Gn
   }
   o.gnss_heading_noise_rad = gnss.driver.heading_sigma_rad;
   o.gnss_velocity_noise_m_s = gnss.driver.velocity_sigma_m_per_s;
+  // Lever arms (docs/sensors.md, "Lever arms"): the filter models the antenna's (the GNSS driver
+  // has no attitude to compensate it) and the IMU's, unless the STIM300 driver compensates the
+  // IMU's; the sensor files' installation geometry is the default.
   o.gnss_lever_arm_b_m = g.antenna_lever_b;
-  o.imu_lever_arm_b_m = imu.r_imu_b;
+  o.imu_lever_arm_b_m =
+      stim300.driver.compensation.r_imu_b.isZero(0.0) ? imu.r_imu_b : Vector3d::Zero();
   c.complementary.Ts_s = o.Ts_s;
   c.complementary.gnss_lever_arm_b_m = o.gnss_lever_arm_b_m;
   return c;

@@ -39,13 +39,17 @@ void ImuCompensator::apply(const ImuAverage& in, ImuSample& imu, InclinometerSam
   imu.flags = in.flags;
   imu.gyro_b = M_gyro_inv_ * in.gyro_b; // thesis eq. 2.19
   imu.accel_b = M_accel_inv_ * in.accel_b;
+  Vector3d f_b = R_bs_ * in.incl_b;
   if (lever_ && in.n_valid > 0) {
-    // thesis eq. 2.20-2.21: a_m = M (a_b + a_cor) -> a_b = M^-1 a_m - a_cor.
+    // thesis eq. 2.20-2.21: a_m = M (a_b + a_cor) -> a_b = M^-1 a_m - a_cor. The inclinometer
+    // sits in the same housing and senses the same specific force, so it gets the same term.
     const Vector3d& w = imu.gyro_b;
     Vector3d w_dot = Vector3d::Zero();
     if (have_prev_ && in.t_ns > prev_t_ns_)
       w_dot = (w - prev_omega_) / ns_to_s(in.t_ns - prev_t_ns_);
-    imu.accel_b -= w_dot.cross(opt_.r_imu_b) + w.cross(w.cross(opt_.r_imu_b));
+    const Vector3d a_cor = w_dot.cross(opt_.r_imu_b) + w.cross(w.cross(opt_.r_imu_b));
+    imu.accel_b -= a_cor;
+    f_b -= a_cor;
     prev_omega_ = w;
     prev_t_ns_ = in.t_ns;
     have_prev_ = true;
@@ -54,7 +58,6 @@ void ImuCompensator::apply(const ImuAverage& in, ImuSample& imu, InclinometerSam
   incl.n_valid = in.n_valid;
   incl.n_expected = in.n_expected;
   incl.raw_b = in.incl_b;
-  const Vector3d f_b = R_bs_ * in.incl_b;
   incl.roll_rad = roll_from_specific_force(f_b);
   incl.pitch_rad = pitch_from_specific_force(f_b);
 }

@@ -30,7 +30,9 @@ struct ImuCompensationOptions {
   Matrix3d M_accel = Matrix3d::Identity();
   /// Position of the IMU relative to the centre of {b} in {b} [m] (r_b^m of eq. 2.21).
   /// When non-zero the driver removes omega x (omega x r) and omega_dot x r, with omega_dot
-  /// from the difference of consecutive blocks.
+  /// from the difference of consecutive blocks, from the accelerometer and from the
+  /// inclinometer's specific force before its roll and pitch, so both refer to the CG. Then the
+  /// filter must not model the lever arm as well (docs/sensors.md, "Lever arms").
   Vector3d r_imu_b = Vector3d::Zero();
 };
 
