@@ -56,7 +56,7 @@ TEST(NormalGravity, AboveTheEllipsoidFollowsTheFreeAirTerm) {
 }
 
 TEST(NormalGravity, AtTheSurveySiteDiffersFromTheThesisValue) {
-  // Limfjord (57.05 N, 40 m above the ellipsoid): 9.8164, 0.65 mg above the thesis's 9.81.
+  // Limfjord (57.05 N, 40 m above the ellipsoid): 9.8167, 0.68 mg above the thesis's 9.81.
   const double g = normal_gravity_m_s2({57.05, 9.92, 40.0});
   EXPECT_NEAR(g, free_air(57.05, 40.0), free_air_tolerance(40.0));
   EXPECT_GT((g - 9.81) / 9.80665e-3, 0.6);

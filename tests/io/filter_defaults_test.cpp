@@ -186,7 +186,7 @@ TEST(FilterDefaults, GravityIsNormalGravityAtTheGnssOrigin) {
   const double site = geo::normal_gravity_m_s2(
       {e.origin_lat_deg, e.origin_lon_deg, e.origin_alt_msl_m + e.geoid_separation_m});
   EXPECT_EQ(io::filter_defaults_from_sensors(stim, gnss).ekf.gravity_m_s2, site);
-  EXPECT_GT(std::abs(site - kGravity), 6e-3); // the thesis's 9.81 is 0.65 mg off at 57 N
+  EXPECT_GT(std::abs(site - kGravity), 6e-3); // the thesis's 9.81 is 0.68 mg off at 57 N
   gnss.driver.base_station = geo::GeodeticPoint{0.0, 10.0, 0.0}; // the equator
   const io::FilterConfig c = io::filter_defaults_from_sensors(stim, gnss);
   EXPECT_EQ(c.ekf.gravity_m_s2, geo::normal_gravity_m_s2(*gnss.driver.base_station));

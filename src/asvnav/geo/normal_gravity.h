@@ -8,7 +8,7 @@ namespace asvnav::geo {
 
 /// Magnitude of WGS84 normal gravity [m/s^2] at a geodetic point (latitude [deg], height above
 /// the ellipsoid [m]), from GeographicLib::NormalGravity::WGS84(): on the ellipsoid the closed
-/// Somigliana formula, above it the exact normal field. About 9.8164 m/s^2 at 57.05 N, 40 m.
+/// Somigliana formula, above it the exact normal field. About 9.8167 m/s^2 at 57.05 N, 40 m.
 double normal_gravity_m_s2(const GeodeticPoint& p);
 
 } // namespace asvnav::geo
