@@ -80,10 +80,10 @@ Json nmea_json(const pr::NmeaSentence& s) {
   Json j;
   j["sentence"] = std::string(pr::sentence_name(s));
   auto talker = [&j](const pr::NmeaTalker& t) { j["talker"] = std::string(t.data(), 2); };
-  auto quality = [&j](const std::optional<int>& q, pr::FixQuality (*map)(int)) {
+  auto quality = [&j](const std::optional<int>& q, asvnav::FixQuality (*map)(int)) {
     j["quality"] = opt(q);
     if (q)
-      j["fix"] = pr::fix_quality_name(map(*q));
+      j["fix"] = asvnav::fix_quality_name(map(*q));
   };
   if (const auto* g = std::get_if<pr::Gga>(&s)) {
     talker(g->talker);

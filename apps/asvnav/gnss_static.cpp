@@ -44,16 +44,13 @@ struct GnssStaticArgs {
 };
 
 // The qualities a sigma can be written for (mb-two.yaml fix_sigma_m keys), best last.
-constexpr std::array<pr::FixQuality, 4> kUsable = {pr::FixQuality::Autonomous, pr::FixQuality::Dgps,
-                                                   pr::FixQuality::RtkFloat,
-                                                   pr::FixQuality::RtkFixed};
-
-constexpr int kQualities = 9;
+constexpr std::array<FixQuality, 4> kUsable = {FixQuality::kAutonomous, FixQuality::kDgps,
+                                               FixQuality::kRtkFloat, FixQuality::kRtkFixed};
 
 struct Fix {
   std::optional<double> t_s; // unwrapped UTC seconds
   geo::GeodeticPoint p;
-  pr::FixQuality q;
+  FixQuality q;
 };
 struct HeadingSample {
   std::optional<double> t_s;
@@ -121,7 +118,7 @@ Decoded decode(const std::string& input) {
       const auto t = on_time(a->time_utc_s);
       if (!a->yaw_deg)
         return;
-      if (a->quality && pr::fix_quality_from_trimble_avr(*a->quality) == pr::FixQuality::Invalid) {
+      if (a->quality && pr::fix_quality_from_trimble_avr(*a->quality) == FixQuality::kNone) {
         ++d.avr_invalid;
         return;
       }
@@ -227,10 +224,10 @@ int run(const GnssStaticArgs& a) {
     throw UsageError("--drop-seconds must be >= 0");
   if (!(a.confidence > 0.0 && a.confidence < 1.0))
     throw UsageError("--confidence must be in (0, 1)");
-  std::optional<pr::FixQuality> want_q;
+  std::optional<FixQuality> want_q;
   if (a.quality != "best") {
     for (auto q : kUsable)
-      if (a.quality == pr::fix_quality_name(q))
+      if (a.quality == fix_quality_name(q))
         want_q = q;
     if (!want_q)
       throw UsageError("--quality must be best, autonomous, dgps, rtk_float or rtk_fixed, not '" +
@@ -274,17 +271,17 @@ int run(const GnssStaticArgs& a) {
 
   // Fix qualities after the settling period; one quality is analysed (the sigmas are per fix
   // type in mb-two.yaml): --quality, or the best one present.
-  std::array<std::size_t, kQualities> qcount{};
+  std::array<std::size_t, kFixQualityCount> qcount{};
   for (const auto& f : fixes)
     ++qcount[static_cast<int>(f.q)];
-  pr::FixQuality q_used = pr::FixQuality::Invalid;
+  FixQuality q_used = FixQuality::kNone;
   if (want_q) {
     q_used = *want_q;
   } else {
     for (auto q : kUsable)
       if (qcount[static_cast<int>(q)] > 0)
         q_used = q;
-    if (q_used == pr::FixQuality::Invalid)
+    if (q_used == FixQuality::kNone)
       throw Error(a.input + ": no fix of quality autonomous, dgps, rtk_float or rtk_fixed among " +
                   std::to_string(fixes.size()) + " fixes");
   }
@@ -294,7 +291,7 @@ int run(const GnssStaticArgs& a) {
       sel.push_back(f);
   if (sel.size() < 2)
     throw Error(a.input + ": " + std::to_string(sel.size()) + " fix(es) of quality " +
-                pr::fix_quality_name(q_used) + " after the settling period; need at least 2");
+                fix_quality_name(q_used) + " after the settling period; need at least 2");
 
   // Mean position: average the NED coordinates about the first fix and map the mean back
   // (exact up to the tangent plane's curvature, ~1e-9 m for metre spreads); the deviations
@@ -341,9 +338,9 @@ int run(const GnssStaticArgs& a) {
                {"gga_without_geoid_separation", d.gga_no_geoid_sep},
                {"avr_invalid", d.avr_invalid}};
   io::Json qc = io::Json::object();
-  for (int i = 0; i < kQualities; ++i)
+  for (std::size_t i = 0; i < kFixQualityCount; ++i)
     if (qcount[i] > 0)
-      qc[pr::fix_quality_name(static_cast<pr::FixQuality>(i))] = qcount[i];
+      qc[fix_quality_name(static_cast<FixQuality>(i))] = qcount[i];
   auto mean_se = [&](const std::vector<double>& x) -> io::Json {
     const auto bm = batch_mean(x);
     if (!bm)
@@ -355,7 +352,7 @@ int run(const GnssStaticArgs& a) {
   pos["fixes_in_log"] = n_fix_all;
   pos["dropped"] = dropped_fixes;
   pos["quality_counts"] = qc;
-  pos["quality_used"] = pr::fix_quality_name(q_used);
+  pos["quality_used"] = fix_quality_name(q_used);
   pos["n"] = sel.size();
   pos["mean_lat_deg"] = mean.lat_deg;
   pos["mean_lon_deg"] = mean.lon_deg;
@@ -475,11 +472,11 @@ int run(const GnssStaticArgs& a) {
     auto pos_sigma = [](double v) { return yaml_num(std::max(v, 1e-6)); };
     std::ostringstream y;
     y << "# asvnav gnss-static " << a.input << " (thesis app. F): " << sel.size() << " "
-      << pr::fix_quality_name(q_used) << " fixes";
+      << fix_quality_name(q_used) << " fixes";
     if (dropped_fixes > 0)
       y << " after dropping " << dropped_fixes;
     y << "\n# Paste into config/sensors/mb-two.yaml (one-sigma north, east, down in metres).\n";
-    y << "fix_sigma_m:\n  " << pr::fix_quality_name(q_used) << ": [" << pos_sigma(sN.sd) << ", "
+    y << "fix_sigma_m:\n  " << fix_quality_name(q_used) << ": [" << pos_sigma(sN.sd) << ", "
       << pos_sigma(sE.sd) << ", " << pos_sigma(sU.sd) << "]\n";
     if (hs)
       y << "heading_sigma_deg: " << yaml_num(std::max(hs->sd_rad / kDeg, 1e-6)) << "  # "
@@ -490,7 +487,7 @@ int run(const GnssStaticArgs& a) {
                     {{"input", a.input, true},
                      {"drop_samples", std::to_string(a.drop_samples)},
                      {"drop_seconds", num(a.drop_seconds)},
-                     {"quality", pr::fix_quality_name(q_used), true},
+                     {"quality", fix_quality_name(q_used), true},
                      {"reference", a.reference, true},
                      {"confidence", num(a.confidence)}});
   bool figs = false;
@@ -499,7 +496,7 @@ int run(const GnssStaticArgs& a) {
   s["figures"] = figs;
   io::write_json(a.out + "/summary.json", s);
   std::printf("gnss-static: %zu %s fixes (%s), sigma N/E/U %.4f %.4f %.4f m", sel.size(),
-              pr::fix_quality_name(q_used), rejected().c_str(), sN.sd, sE.sd, sU.sd);
+              fix_quality_name(q_used), rejected().c_str(), sN.sd, sE.sd, sU.sd);
   if (hs)
     std::printf(", heading %.4f deg (%zu samples)", hs->sd_rad / kDeg, heads.size());
   std::printf(" -> %s\n", a.out.c_str());

@@ -74,7 +74,7 @@ driver:
   YamlMap m = YamlMap::load_string(yaml, "t.yaml");
   const auto c = gnss_config_from_yaml(m);
   ASSERT_EQ(c.emulator.model.schedule.size(), 2u);
-  EXPECT_EQ(c.emulator.model.schedule[1].fix, sensors::FixQuality::kRtkFloat);
+  EXPECT_EQ(c.emulator.model.schedule[1].fix, FixQuality::kRtkFloat);
   ASSERT_TRUE(c.driver.base_station.has_value());
   EXPECT_EQ(c.driver.base_station->h_m, 42.0);
 }

@@ -26,7 +26,7 @@ TEST(NmeaReadmeExamples, PtnlAvrWithTilt) {
   EXPECT_FALSE(a.roll_deg);
   EXPECT_DOUBLE_EQ(*a.range_m, 12.575);
   EXPECT_EQ(*a.quality, 3);
-  EXPECT_EQ(fix_quality_from_trimble_avr(*a.quality), FixQuality::RtkFixed);
+  EXPECT_EQ(fix_quality_from_trimble_avr(*a.quality), FixQuality::kRtkFixed);
   EXPECT_DOUBLE_EQ(*a.pdop, 1.4);
   EXPECT_EQ(*a.satellites, 16);
 }
@@ -122,21 +122,41 @@ TEST(NmeaParse, PtnlrbaIsNotPtnl) {
 namespace asvnav::protocol {
 namespace {
 
-// GGA and Trimble use different codes for the same fix (testdata README).
+// GGA and Trimble use different codes for the same fix (testdata README); codes that carry no
+// measured fix (invalid, dead reckoning, manual, simulation, unknown) are none.
 TEST(NmeaQuality, EachSentenceHasItsOwnCodes) {
-  EXPECT_EQ(fix_quality_from_gga(4), FixQuality::RtkFixed);
-  EXPECT_EQ(fix_quality_from_gga(5), FixQuality::RtkFloat);
-  EXPECT_EQ(fix_quality_from_gga(2), FixQuality::Dgps);
-  EXPECT_EQ(fix_quality_from_gga(0), FixQuality::Invalid);
-  EXPECT_EQ(fix_quality_from_trimble_avr(3), FixQuality::RtkFixed);
-  EXPECT_EQ(fix_quality_from_trimble_avr(2), FixQuality::RtkFloat);
-  EXPECT_EQ(fix_quality_from_trimble_avr(4), FixQuality::Dgps);
-  EXPECT_EQ(fix_quality_from_trimble_avr(1), FixQuality::Autonomous);
-  EXPECT_EQ(fix_quality_from_trimble_ggk(3), FixQuality::RtkFixed);
-  EXPECT_EQ(fix_quality_from_trimble_ggk(7), FixQuality::RtkFixed);
-  EXPECT_EQ(fix_quality_from_trimble_ggk(2), FixQuality::RtkFloat);
-  EXPECT_EQ(fix_quality_from_trimble_ggk(5), FixQuality::Dgps);
-  EXPECT_EQ(fix_quality_from_trimble_ggk(42), FixQuality::Other);
+  EXPECT_EQ(fix_quality_from_gga(4), FixQuality::kRtkFixed);
+  EXPECT_EQ(fix_quality_from_gga(5), FixQuality::kRtkFloat);
+  EXPECT_EQ(fix_quality_from_gga(2), FixQuality::kDgps);
+  EXPECT_EQ(fix_quality_from_gga(3), FixQuality::kDgps);
+  EXPECT_EQ(fix_quality_from_gga(1), FixQuality::kAutonomous);
+  for (int code : {0, 6, 7, 8, 9, -1})
+    EXPECT_EQ(fix_quality_from_gga(code), FixQuality::kNone) << code;
+  EXPECT_EQ(fix_quality_from_trimble_avr(3), FixQuality::kRtkFixed);
+  EXPECT_EQ(fix_quality_from_trimble_avr(2), FixQuality::kRtkFloat);
+  EXPECT_EQ(fix_quality_from_trimble_avr(4), FixQuality::kDgps);
+  EXPECT_EQ(fix_quality_from_trimble_avr(1), FixQuality::kAutonomous);
+  EXPECT_EQ(fix_quality_from_trimble_avr(0), FixQuality::kNone);
+  EXPECT_EQ(fix_quality_from_trimble_avr(5), FixQuality::kNone);
+  EXPECT_EQ(fix_quality_from_trimble_ggk(3), FixQuality::kRtkFixed);
+  EXPECT_EQ(fix_quality_from_trimble_ggk(7), FixQuality::kRtkFixed);
+  EXPECT_EQ(fix_quality_from_trimble_ggk(2), FixQuality::kRtkFloat);
+  EXPECT_EQ(fix_quality_from_trimble_ggk(6), FixQuality::kRtkFloat);
+  EXPECT_EQ(fix_quality_from_trimble_ggk(4), FixQuality::kDgps);
+  EXPECT_EQ(fix_quality_from_trimble_ggk(5), FixQuality::kDgps);
+  EXPECT_EQ(fix_quality_from_trimble_ggk(0), FixQuality::kNone);
+  EXPECT_EQ(fix_quality_from_trimble_ggk(42), FixQuality::kNone);
+}
+
+// The encoders' codes decode to the quality they were written for.
+TEST(NmeaQuality, EncoderCodesRoundTrip) {
+  for (std::size_t i = 0; i < kFixQualityCount; ++i) {
+    const auto q = static_cast<FixQuality>(i);
+    EXPECT_EQ(fix_quality_from_gga(gga_quality_code(q)), q) << fix_quality_name(q);
+    EXPECT_EQ(fix_quality_from_trimble_avr(trimble_avr_quality_code(q)), q) << fix_quality_name(q);
+  }
+  EXPECT_EQ(gga_quality_code(FixQuality::kRtkFixed), 4);
+  EXPECT_EQ(trimble_avr_quality_code(FixQuality::kRtkFixed), 3);
 }
 
 } // namespace

@@ -27,21 +27,6 @@ sensors::EncoderOptions encoder_options(const PipelineOptions& o) {
 
 } // namespace
 
-filter::FixQuality to_filter_quality(sensors::FixQuality q) {
-  switch (q) {
-  case sensors::FixQuality::kAutonomous:
-    return filter::FixQuality::kAutonomous;
-  case sensors::FixQuality::kDgps:
-    return filter::FixQuality::kDgps;
-  case sensors::FixQuality::kRtkFloat:
-    return filter::FixQuality::kRtkFloat;
-  case sensors::FixQuality::kRtkFixed:
-    return filter::FixQuality::kRtkFixed;
-  default:
-    return filter::FixQuality::kNone;
-  }
-}
-
 filter::ImuMeasurement to_measurement(const sensors::ImuSample& s) {
   filter::ImuMeasurement m;
   m.t_ns = s.t_ns;
@@ -66,7 +51,7 @@ filter::InclinometerMeasurement to_measurement(const sensors::InclinometerSample
 filter::GnssMeasurement to_measurement(const sensors::GnssSample& s) {
   filter::GnssMeasurement m;
   m.t_ns = s.t_ns;
-  m.quality = to_filter_quality(s.fix);
+  m.quality = s.fix;
   if (s.p_n) {
     m.has_position = true;
     m.p_n_m = *s.p_n;

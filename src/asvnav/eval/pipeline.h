@@ -241,7 +241,6 @@ ThreadedRunTimes run_threaded(Pipeline& p, const std::function<bool(DeviceChunk&
 filter::ImuMeasurement to_measurement(const sensors::ImuSample& s);
 filter::InclinometerMeasurement to_measurement(const sensors::InclinometerSample& s);
 filter::GnssMeasurement to_measurement(const sensors::GnssSample& s);
-filter::FixQuality to_filter_quality(sensors::FixQuality q);
 
 /// Convenience for in-memory runs: runs the pipeline over chunks (stable-sorted by receive time
 /// first) and returns every epoch (every `decimation`-th one).

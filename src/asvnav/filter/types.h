@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "asvnav/core/fix_quality.h"
 #include "asvnav/core/time.h"
 #include "asvnav/core/types.h"
 #include "asvnav/filter/state.h"
@@ -28,9 +29,6 @@ struct InclinometerMeasurement {
   double roll_rad = 0.0;
   double pitch_rad = 0.0;
 };
-
-/// GNSS fix quality, ordered from worst to best; sets R (thesis 3.5, DESIGN.md).
-enum class FixQuality : std::uint8_t { kNone = 0, kAutonomous, kDgps, kRtkFloat, kRtkFixed };
 
 /// One GNSS epoch. Each part is optional; a NaN part counts as "invalid" and is rejected.
 struct GnssMeasurement {

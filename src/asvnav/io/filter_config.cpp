@@ -218,7 +218,7 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
                         kQualityNames[static_cast<std::size_t>(o.gnss_min_quality)]);
       for (std::size_t i = 1; i < kQualityNames.size(); ++i)
         if (kQualityNames[i] == minq)
-          o.gnss_min_quality = static_cast<filter::FixQuality>(i);
+          o.gnss_min_quality = static_cast<FixQuality>(i);
       r->finish();
     }
     if (auto g = e->get_map_optional("geometry")) {

@@ -28,12 +28,10 @@ Vector3d get_vec3(YamlMap& m, const std::string& key, const Vector3d& fallback) 
   return {v[0], v[1], v[2]};
 }
 
-sensors::FixQuality get_fix(YamlMap& m, const std::string& key, sensors::FixQuality fallback) {
+FixQuality get_fix(YamlMap& m, const std::string& key, FixQuality fallback) {
   const std::string s = m.get_choice(key, {"none", "autonomous", "dgps", "rtk_float", "rtk_fixed"},
-                                     sensors::fix_quality_name(fallback));
-  sensors::FixQuality q = fallback;
-  sensors::fix_quality_from_name(s.c_str(), q);
-  return q;
+                                     fix_quality_name(fallback));
+  return fix_quality_from_name(s).value_or(fallback);
 }
 
 protocol::Stim300AccRange acc_range(YamlMap& m, const std::string& key) {
@@ -142,10 +140,10 @@ GnssConfig gnss_config_from_yaml(YamlMap& y) {
   auto& mo = c.emulator.model;
   auto& dr = c.driver;
   if (auto fm = y.get_map_optional("fix_sigma_m")) {
-    for (auto q : {sensors::FixQuality::kAutonomous, sensors::FixQuality::kDgps,
-                   sensors::FixQuality::kRtkFloat, sensors::FixQuality::kRtkFixed}) {
+    for (auto q : {FixQuality::kAutonomous, FixQuality::kDgps, FixQuality::kRtkFloat,
+                   FixQuality::kRtkFixed}) {
       const int i = static_cast<int>(q);
-      const std::string name = sensors::fix_quality_name(q);
+      const std::string name = fix_quality_name(q);
       const Vector3d& f = mo.sigma_ned[i];
       const auto v = fm->get_doubles(name, 3, {f.x(), f.y(), f.z()});
       for (double x : v)
@@ -166,7 +164,7 @@ GnssConfig gnss_config_from_yaml(YamlMap& y) {
     mo.antenna_lever_b = get_vec3(m, "antenna_lever_arm_m", mo.antenna_lever_b);
     mo.heading_enabled = m.get_bool("heading_enabled", true);
     mo.heading_offset_rad = deg2rad(m.get_double_in("heading_offset_deg", -180.0, 180.0, 0.0));
-    mo.default_fix = get_fix(m, "default_fix", sensors::FixQuality::kRtkFixed);
+    mo.default_fix = get_fix(m, "default_fix", FixQuality::kRtkFixed);
     if (m.has("schedule")) {
       for (auto& e : m.get_map_list("schedule")) {
         sensors::FixEvent ev;
@@ -174,7 +172,7 @@ GnssConfig gnss_config_from_yaml(YamlMap& y) {
         ev.t_end_s = e.get_double_in("t_end_s", 0.0, 1e9);
         if (!(ev.t_end_s > ev.t_start_s))
           e.fail("t_end_s", "must be greater than t_start_s");
-        ev.fix = get_fix(e, "fix", sensors::FixQuality::kNone);
+        ev.fix = get_fix(e, "fix", FixQuality::kNone);
         e.finish();
         mo.schedule.push_back(ev);
       }
@@ -221,8 +219,8 @@ GnssConfig gnss_config_from_yaml(YamlMap& y) {
     } else if (m.has("base_station")) {
       m.fail("base_station", "given, but reference is not base_station");
     }
-    dr.min_fix = get_fix(m, "min_fix", sensors::FixQuality::kAutonomous);
-    if (dr.min_fix == sensors::FixQuality::kNone)
+    dr.min_fix = get_fix(m, "min_fix", FixQuality::kAutonomous);
+    if (dr.min_fix == FixQuality::kNone)
       m.fail("min_fix", "must not be none");
     dr.use_gst = m.get_bool("use_gst", true);
     dr.heading_offset_rad = deg2rad(m.get_double_in("heading_offset_deg", -180.0, 180.0, 0.0));
@@ -294,15 +292,14 @@ YAML::Node gnss_config_to_yaml(const GnssConfig& c) {
   mo["rate_hz"] = m.rate_hz;
   mo["latency_s"] = m.latency_s;
   mo["antenna_lever_arm_m"] = vec(m.antenna_lever_b);
-  for (int i = 1; i < 5; ++i)
-    mo["fix_sigma_m"][sensors::fix_quality_name(static_cast<sensors::FixQuality>(i))] =
-        vec(m.sigma_ned[i]);
-  mo["default_fix"] = sensors::fix_quality_name(m.default_fix);
+  for (std::size_t i = 1; i < kFixQualityCount; ++i)
+    mo["fix_sigma_m"][fix_quality_name(static_cast<FixQuality>(i))] = vec(m.sigma_ned[i]);
+  mo["default_fix"] = fix_quality_name(m.default_fix);
   for (const auto& e : m.schedule) {
     YAML::Node ev;
     ev["t_start_s"] = e.t_start_s;
     ev["t_end_s"] = e.t_end_s;
-    ev["fix"] = sensors::fix_quality_name(e.fix);
+    ev["fix"] = fix_quality_name(e.fix);
     mo["schedule"].push_back(ev);
   }
   mo["heading_enabled"] = m.heading_enabled;
@@ -327,7 +324,7 @@ YAML::Node gnss_config_to_yaml(const GnssConfig& c) {
     d["base_station"]["lon_deg"] = c.driver.base_station->lon_deg;
     d["base_station"]["h_m"] = c.driver.base_station->h_m;
   }
-  d["min_fix"] = sensors::fix_quality_name(c.driver.min_fix);
+  d["min_fix"] = fix_quality_name(c.driver.min_fix);
   d["use_gst"] = c.driver.use_gst;
   d["latency_s"] = c.driver.latency_s;
   d["heading_sigma_rad"] = c.driver.heading_sigma_rad;

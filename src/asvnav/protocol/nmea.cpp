@@ -350,87 +350,83 @@ NmeaError parse_ggk(const Fields& f, NmeaSentence& out) {
 
 FixQuality fix_quality_from_gga(int code) {
   switch (code) {
-  case 0:
-    return FixQuality::Invalid;
   case 1:
-    return FixQuality::Autonomous;
+    return FixQuality::kAutonomous;
   case 2:
   case 3:
-    return FixQuality::Dgps;
+    return FixQuality::kDgps;
   case 4:
-    return FixQuality::RtkFixed;
+    return FixQuality::kRtkFixed;
   case 5:
-    return FixQuality::RtkFloat;
-  case 6:
-    return FixQuality::DeadReckoning;
-  case 7:
-    return FixQuality::Manual;
-  case 8:
-    return FixQuality::Simulation;
+    return FixQuality::kRtkFloat;
   default:
-    return FixQuality::Other;
+    return FixQuality::kNone;
   }
 }
 
 FixQuality fix_quality_from_trimble_avr(int code) {
   switch (code) {
-  case 0:
-    return FixQuality::Invalid;
   case 1:
-    return FixQuality::Autonomous;
+    return FixQuality::kAutonomous;
   case 2:
-    return FixQuality::RtkFloat;
+    return FixQuality::kRtkFloat;
   case 3:
-    return FixQuality::RtkFixed;
+    return FixQuality::kRtkFixed;
   case 4:
-    return FixQuality::Dgps;
+    return FixQuality::kDgps;
   default:
-    return FixQuality::Other;
+    return FixQuality::kNone;
   }
-}
-
-const char* fix_quality_name(FixQuality q) {
-  switch (q) {
-  case FixQuality::Invalid:
-    return "invalid";
-  case FixQuality::Autonomous:
-    return "autonomous";
-  case FixQuality::Dgps:
-    return "dgps";
-  case FixQuality::RtkFloat:
-    return "rtk_float";
-  case FixQuality::RtkFixed:
-    return "rtk_fixed";
-  case FixQuality::DeadReckoning:
-    return "dead_reckoning";
-  case FixQuality::Manual:
-    return "manual";
-  case FixQuality::Simulation:
-    return "simulation";
-  case FixQuality::Other:
-    break;
-  }
-  return "other";
 }
 
 FixQuality fix_quality_from_trimble_ggk(int code) {
   switch (code) {
-  case 0:
-    return FixQuality::Invalid;
   case 1:
-    return FixQuality::Autonomous;
+    return FixQuality::kAutonomous;
   case 2:
   case 6:
-    return FixQuality::RtkFloat;
+    return FixQuality::kRtkFloat;
   case 3:
   case 7:
-    return FixQuality::RtkFixed;
+    return FixQuality::kRtkFixed;
   case 4:
   case 5:
-    return FixQuality::Dgps;
+    return FixQuality::kDgps;
   default:
-    return FixQuality::Other;
+    return FixQuality::kNone;
   }
+}
+
+int gga_quality_code(FixQuality q) {
+  switch (q) {
+  case FixQuality::kNone:
+    break;
+  case FixQuality::kAutonomous:
+    return 1;
+  case FixQuality::kDgps:
+    return 2;
+  case FixQuality::kRtkFloat:
+    return 5;
+  case FixQuality::kRtkFixed:
+    return 4;
+  }
+  return 0;
+}
+
+int trimble_avr_quality_code(FixQuality q) {
+  switch (q) {
+  case FixQuality::kNone:
+    break;
+  case FixQuality::kAutonomous:
+    return 1;
+  case FixQuality::kDgps:
+    return 4;
+  case FixQuality::kRtkFloat:
+    return 2;
+  case FixQuality::kRtkFixed:
+    return 3;
+  }
+  return 0;
 }
 
 std::string_view sentence_name(const NmeaSentence& s) {

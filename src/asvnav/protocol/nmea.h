@@ -13,6 +13,7 @@
 #include <variant>
 #include <vector>
 
+#include "asvnav/core/fix_quality.h"
 #include "asvnav/core/time.h"
 
 namespace asvnav::protocol {
@@ -34,29 +35,20 @@ struct NmeaDate {
   bool operator==(const NmeaDate&) const = default;
 };
 
-/// Position quality on a common scale, mapped from each sentence's own codes.
-enum class FixQuality : std::uint8_t {
-  Invalid,
-  Autonomous,
-  Dgps, ///< code differential, SBAS, PPS
-  RtkFloat,
-  RtkFixed,
-  DeadReckoning, ///< estimated
-  Manual,
-  Simulation,
-  Other,
-};
-/// GGA field 6: 0 invalid, 1 GPS, 2 DGPS, 3 PPS, 4 RTK fixed, 5 RTK float, 6 estimated,
-/// 7 manual, 8 simulation.
+/// GGA field 6 -> FixQuality: 1 GPS -> autonomous, 2 DGPS and 3 PPS -> dgps, 4 RTK fixed,
+/// 5 RTK float; 0 invalid, 6 estimated (dead reckoning), 7 manual, 8 simulation and unknown
+/// codes carry no measured fix -> none.
 FixQuality fix_quality_from_gga(int code);
-/// Trimble PTNL,AVR and PTNL,VHD: 0 invalid, 1 autonomous, 2 RTK float, 3 RTK fixed, 4 DGPS.
+/// Trimble PTNL,AVR and PTNL,VHD: 1 autonomous, 2 RTK float, 3 RTK fixed, 4 DGPS; 0 invalid and
+/// unknown codes -> none.
 FixQuality fix_quality_from_trimble_avr(int code);
-/// Trimble PTNL,GGK: 0 invalid, 1 autonomous, 2 RTK float, 3 RTK fixed, 4 DGPS, 5 WAAS/SBAS
-/// (-> Dgps), 6 network RTK float, 7 network RTK fixed; other codes -> Other.
+/// Trimble PTNL,GGK: 1 autonomous, 2 RTK float, 3 RTK fixed, 4 DGPS, 5 WAAS/SBAS (-> dgps),
+/// 6 network RTK float, 7 network RTK fixed; 0 invalid and unknown codes -> none.
 FixQuality fix_quality_from_trimble_ggk(int code);
-/// Name in outputs and configs: "invalid", "autonomous", "dgps", "rtk_float", "rtk_fixed",
-/// "dead_reckoning", "manual", "simulation", "other".
-const char* fix_quality_name(FixQuality q);
+/// The GGA code the encoder writes for q (0, 1, 2, 5, 4).
+int gga_quality_code(FixQuality q);
+/// The Trimble PTNL,AVR / PTNL,VHD code the encoder writes for q (0, 1, 4, 2, 3).
+int trimble_avr_quality_code(FixQuality q);
 
 /// GGA: fix data.
 struct Gga {

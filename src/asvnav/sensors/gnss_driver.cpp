@@ -10,21 +10,6 @@ namespace asvnav::sensors {
 
 namespace {
 
-FixQuality from_protocol(protocol::FixQuality q) {
-  switch (q) {
-  case protocol::FixQuality::Autonomous:
-    return FixQuality::kAutonomous;
-  case protocol::FixQuality::Dgps:
-    return FixQuality::kDgps;
-  case protocol::FixQuality::RtkFloat:
-    return FixQuality::kRtkFloat;
-  case protocol::FixQuality::RtkFixed:
-    return FixQuality::kRtkFixed;
-  default: // invalid, dead reckoning, manual, simulation, other: not a measurement
-    return FixQuality::kNone;
-  }
-}
-
 std::optional<double> time_of(const protocol::NmeaSentence& s) {
   return std::visit(
       [](const auto& x) -> std::optional<double> {
@@ -161,14 +146,14 @@ void GnssDriver::build(const Epoch& e, GnssSample& s) {
   FixQuality fix = FixQuality::kNone;
   std::optional<geo::GeodeticPoint> g;
   if (e.gga && e.gga->quality) {
-    fix = from_protocol(protocol::fix_quality_from_gga(*e.gga->quality));
+    fix = protocol::fix_quality_from_gga(*e.gga->quality);
     if (e.gga->lat_deg && e.gga->lon_deg && e.gga->alt_msl_m)
       g = geo::GeodeticPoint{*e.gga->lat_deg, *e.gga->lon_deg,
                              *e.gga->alt_msl_m + e.gga->geoid_sep_m.value_or(0.0)};
     s.num_satellites = e.gga->satellites.value_or(0);
     s.hdop = e.gga->hdop;
   } else if (e.ggk && e.ggk->quality) {
-    fix = from_protocol(protocol::fix_quality_from_trimble_ggk(*e.ggk->quality));
+    fix = protocol::fix_quality_from_trimble_ggk(*e.ggk->quality);
     if (e.ggk->lat_deg && e.ggk->lon_deg && e.ggk->height_ellipsoid_m)
       g = geo::GeodeticPoint{*e.ggk->lat_deg, *e.ggk->lon_deg, *e.ggk->height_ellipsoid_m};
     s.num_satellites = e.ggk->satellites.value_or(0);
@@ -196,8 +181,7 @@ void GnssDriver::build(const Epoch& e, GnssSample& s) {
   if (e.hdt && e.hdt->heading_deg)
     hdg_deg = e.hdt->heading_deg;
   else if (e.avr && e.avr->yaw_deg && e.avr->quality &&
-           from_protocol(protocol::fix_quality_from_trimble_avr(*e.avr->quality)) !=
-               FixQuality::kNone)
+           protocol::fix_quality_from_trimble_avr(*e.avr->quality) != FixQuality::kNone)
     hdg_deg = e.avr->yaw_deg;
   if (hdg_deg) {
     s.heading_rad = wrap_2pi(deg2rad(*hdg_deg) - opt_.heading_offset_rad);

@@ -12,7 +12,7 @@
 
 #include "asvnav/geo/local_ned.h"
 #include "asvnav/protocol/nmea.h"
-#include "asvnav/sensors/gnss_model.h"
+#include "asvnav/sensors/fix_sigmas.h"
 #include "asvnav/sensors/samples.h"
 
 namespace asvnav::sensors {

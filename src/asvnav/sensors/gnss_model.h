@@ -8,16 +8,10 @@
 
 #include "asvnav/core/random.h"
 #include "asvnav/core/types.h"
+#include "asvnav/sensors/fix_sigmas.h"
 #include "asvnav/sensors/samples.h"
 
 namespace asvnav::sensors {
-
-/// One-sigma position noise north, east, down [m] for each FixQuality (index = enum value).
-using FixSigmaTable = std::array<Vector3d, 5>;
-
-/// Defaults: none = large, autonomous from app. F, DGPS and RTK float assumed, RTK fixed
-/// 24 mm horizontal (thesis 1.4) and 20 mm vertical (assumed; MB-Two 2 cm vertical).
-FixSigmaTable default_fix_sigmas();
 
 /// The fix quality over [t_start_s, t_end_s) of the simulation (later entries win).
 struct FixEvent {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "asvnav/core/fix_quality.h"
 #include "asvnav/core/time.h"
 #include "asvnav/core/types.h"
 #include "asvnav/geo/local_ned.h"
@@ -65,24 +66,6 @@ struct InclinometerSample {
   int n_valid = 0;
   int n_expected = 0;
 };
-
-/// GNSS fix quality, receiver-independent (GGA codes and Trimble's AVR codes map onto it).
-enum class FixQuality : std::uint8_t { kNone = 0, kAutonomous, kDgps, kRtkFloat, kRtkFixed };
-
-/// Name used in configs and outputs: "none", "autonomous", "dgps", "rtk_float", "rtk_fixed".
-const char* fix_quality_name(FixQuality q);
-/// Inverse of fix_quality_name; returns false for an unknown name.
-bool fix_quality_from_name(const char* name, FixQuality& out);
-/// From the NMEA GGA quality indicator (0 none, 1 GPS, 2 DGPS, 4 RTK fixed, 5 RTK float;
-/// 3 PPS, 6 dead reckoning, 7 manual, 8 simulator map to none/autonomous as documented in
-/// docs/sensors.md).
-FixQuality fix_quality_from_gga(int gga_quality);
-/// To the NMEA GGA quality indicator.
-int fix_quality_to_gga(FixQuality q);
-/// From Trimble's PTNL,AVR / PTNL,VHD quality (0 invalid, 1 autonomous, 2 RTK float,
-/// 3 RTK fixed, 4 DGPS).
-FixQuality fix_quality_from_trimble(int trimble_quality);
-int fix_quality_to_trimble(FixQuality q);
 
 /// One GNSS epoch, assembled from the sentences with the same UTC time.
 struct GnssSample {

@@ -119,13 +119,13 @@ void SensorEmulator::emit_gnss(const TruthSample& s) {
   const std::chrono::year_month_day ymd{std::chrono::sys_days{std::chrono::days{day}}};
   const NmeaDate date{int(ymd.year()), int(unsigned(ymd.month())), int(unsigned(ymd.day()))};
   const NmeaTalker talker = make_talker(o.talker.c_str());
-  const bool fix = m.fix != sensors::FixQuality::kNone;
+  const bool fix = m.fix != FixQuality::kNone;
 
   std::vector<std::string> lines;
   Gga gga;
   gga.talker = talker;
   gga.time_utc_s = tod_s;
-  gga.quality = sensors::fix_quality_to_gga(m.fix);
+  gga.quality = gga_quality_code(m.fix);
   gga.satellites = fix ? o.satellites : 0;
   geo::GeodeticPoint g;
   if (fix) {
@@ -152,13 +152,13 @@ void SensorEmulator::emit_gnss(const TruthSample& s) {
       cog += 360.0;
     rmc.course_deg = cog;
     switch (m.fix) {
-    case sensors::FixQuality::kRtkFixed:
+    case FixQuality::kRtkFixed:
       rmc.mode = 'R';
       break;
-    case sensors::FixQuality::kRtkFloat:
+    case FixQuality::kRtkFloat:
       rmc.mode = 'F';
       break;
-    case sensors::FixQuality::kDgps:
+    case FixQuality::kDgps:
       rmc.mode = 'D';
       break;
     default:
@@ -181,7 +181,7 @@ void SensorEmulator::emit_gnss(const TruthSample& s) {
       avr.yaw_deg = rad2deg(m.heading_rad);
       avr.tilt_deg = 0.0;
       avr.range_m = o.baseline_m;
-      avr.quality = sensors::fix_quality_to_trimble(m.fix);
+      avr.quality = trimble_avr_quality_code(m.fix);
       avr.pdop = o.hdop * 1.5;
       avr.satellites = o.satellites;
       lines.push_back(encode_nmea(avr));
