@@ -1,6 +1,5 @@
 // `asvnav simulate` and `asvnav verify-model` end to end through the binary (ASVNAV_BIN).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -8,6 +7,7 @@
 #include <string>
 
 #include "asvnav/io/output.h"
+#include "cli_util.h"
 
 namespace fs = std::filesystem;
 using asvnav::io::read_text;
@@ -16,18 +16,17 @@ namespace {
 
 const std::string kSrc = ASVNAV_SOURCE_DIR;
 
+// `ENV asvnav ARGS` through the shared helper (cli_util.h): the exit status, and the standard
+// error written to err_file.
 int run(const std::string& args, const std::string& err_file = "/dev/null",
         const std::string& env = "") {
-  const std::string cmd =
-      env + " '" + std::string(ASVNAV_BIN) + "' " + args + " >/dev/null 2>'" + err_file + "'";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  const auto r = asvnav::testing::run(args, "/dev/null", env);
+  asvnav::testing::write(err_file, r.err);
+  return r.rc;
 }
 
 std::string tmp(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/asvnav_vessel_cli_" + name;
-  fs::remove_all(d);
-  return d;
+  return asvnav::testing::tmp_path("vessel_" + name);
 }
 
 /// The disturbed reference scenario shortened to `seconds`.

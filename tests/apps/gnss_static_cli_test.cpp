@@ -120,7 +120,7 @@ Bounds chi2_bounds(double s, std::size_t n) {
 }
 
 nlohmann::json summary(const std::string& dir) {
-  return nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
+  return asvnav::testing::load_json(dir + "/summary.json");
 }
 
 } // namespace
@@ -142,7 +142,7 @@ TEST(GnssStaticCli, SyntheticLogRecoversSigmasMeanAndHeading) {
   const int n_fixed = kMain - n_float - kBadChecksum;
   EXPECT_EQ(p["quality_counts"]["rtk_float"], n_float);
   EXPECT_EQ(p["quality_counts"]["rtk_fixed"], n_fixed);
-  EXPECT_EQ(p["quality_counts"]["invalid"], kInvalid);
+  EXPECT_EQ(p["quality_counts"]["none"], kInvalid); // GGA code 0: no fix
   const std::size_t n = p["n"];
   EXPECT_EQ(n, std::size_t(n_fixed));
   // sigmas inside their 99.9 % chi-square intervals
@@ -186,12 +186,12 @@ TEST(GnssStaticCli, SyntheticLogRecoversSigmasMeanAndHeading) {
   EXPECT_TRUE(fs::exists(d + "/out/config.used.yaml"));
   // The mb-two.yaml fragment loads with the real loader and carries the measured sigmas.
   const auto cfg = io::load_gnss_config(d + "/out/mb-two.yaml");
-  const auto& sig = cfg.driver.sigma_ned[static_cast<int>(sensors::FixQuality::kRtkFixed)];
+  const auto& sig = cfg.driver.sigma_ned[static_cast<int>(FixQuality::kRtkFixed)];
   for (int a = 0; a < 3; ++a)
     EXPECT_NEAR(sig[a], p[axes[a]]["sd_m"].get<double>(), 1e-5 * sig[a]) << axes[a];
   EXPECT_NEAR(cfg.driver.heading_sigma_rad, hsd * kDeg, 1e-5 * hsd * kDeg);
   const auto def = io::default_gnss_config();
-  const int fl = static_cast<int>(sensors::FixQuality::kRtkFloat);
+  const int fl = static_cast<int>(FixQuality::kRtkFloat);
   EXPECT_EQ(cfg.driver.sigma_ned[fl], def.driver.sigma_ned[fl]); // untouched
 
   // Without dropping the settling period the 3 deg heading offset inflates the sigma.

@@ -1,6 +1,5 @@
 // `asvnav decode ...` end to end (the binary is built before the tests, see tests/CMakeLists).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <fstream>
@@ -9,31 +8,18 @@
 #include <string>
 
 #include "asvnav/protocol/stim300.h"
+#include "cli_util.h"
 
 namespace {
 
-struct CliResult {
-  int rc;
-  std::string out;
-};
+using CliResult = asvnav::testing::RunResult;
+using asvnav::testing::data;
+using asvnav::testing::run;
 
-CliResult run_cli(const std::string& args) {
-  const std::string cmd = std::string(ASVNAV_BIN) + " " + args + " 2>/dev/null";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  EXPECT_NE(p, nullptr);
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0)
-    out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-const std::string kGpsd = std::string(ASVNAV_TEST_DATA_DIR) + "/gpsd/";
+const std::string kGpsd = data("gpsd/");
 
 TEST(DecodeCli, NmeaJsonLines) {
-  const CliResult r = run_cli("decode nmea --json " + kGpsd + "hemi.log");
+  const CliResult r = run("decode nmea --json " + kGpsd + "hemi.log");
   ASSERT_EQ(r.rc, 0);
   std::istringstream in(r.out);
   std::string line;
@@ -59,7 +45,7 @@ TEST(DecodeCli, NmeaJsonLines) {
 }
 
 TEST(DecodeCli, NmeaSummary) {
-  const CliResult r = run_cli("decode nmea " + kGpsd + "ericsson-gru04.log");
+  const CliResult r = run("decode nmea " + kGpsd + "ericsson-gru04.log");
   ASSERT_EQ(r.rc, 0);
   EXPECT_NE(r.out.find("accepted: 4"), std::string::npos) << r.out; // 2 GGA, VTG, ZDA
   EXPECT_NE(r.out.find("rejected.unknown:"), std::string::npos);
@@ -77,7 +63,7 @@ TEST(DecodeCli, Stim300) {
       f.write(reinterpret_cast<const char*>(d.data()), static_cast<std::streamsize>(d.size()));
     }
   }
-  const CliResult r = run_cli("decode stim300 --json " + path);
+  const CliResult r = run("decode stim300 --json " + path);
   ASSERT_EQ(r.rc, 0);
   std::istringstream in(r.out);
   std::string line;
@@ -88,16 +74,16 @@ TEST(DecodeCli, Stim300) {
     ++n;
   }
   EXPECT_EQ(n, 10);
-  const CliResult s = run_cli("decode stim300 " + path);
+  const CliResult s = run("decode stim300 " + path);
   EXPECT_NE(s.out.find("samples_lost: 1"), std::string::npos) << s.out;
 }
 
 TEST(DecodeCli, Errors) {
-  EXPECT_EQ(run_cli("decode nmea /nonexistent/file.log").rc, 1);
-  EXPECT_EQ(run_cli("decode stim300 /nonexistent/file.bin").rc, 1);
-  EXPECT_EQ(run_cli("decode stim300 " + kGpsd + "hemi.log --datagram 0x95").rc, 2);
-  EXPECT_EQ(run_cli("decode stim300 " + kGpsd + "hemi.log --acc-range 7").rc, 2);
-  EXPECT_EQ(run_cli("decode stim300 " + kGpsd + "hemi.log --gyro fast").rc, 2);
+  EXPECT_EQ(run("decode nmea /nonexistent/file.log").rc, 1);
+  EXPECT_EQ(run("decode stim300 /nonexistent/file.bin").rc, 1);
+  EXPECT_EQ(run("decode stim300 " + kGpsd + "hemi.log --datagram 0x95").rc, 2);
+  EXPECT_EQ(run("decode stim300 " + kGpsd + "hemi.log --acc-range 7").rc, 2);
+  EXPECT_EQ(run("decode stim300 " + kGpsd + "hemi.log --gyro fast").rc, 2);
 }
 
 } // namespace

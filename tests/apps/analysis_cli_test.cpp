@@ -18,6 +18,7 @@
 using namespace asvnav;
 namespace fs = std::filesystem;
 using asvnav::testing::data;
+using asvnav::testing::load_json;
 using asvnav::testing::read_csv;
 using asvnav::testing::run;
 using asvnav::testing::tmpdir;
@@ -63,7 +64,7 @@ TEST(AllanCli, PhaseDatMatchesStable32) {
   ASSERT_EQ(rows.rows.size(), 8u);
   for (std::size_t i = 0; i < 8; ++i)
     EXPECT_NEAR(std::stod(rows.rows[i][4]), want[i], 1e-4 * want[i]) << i;
-  const auto s = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  const auto s = load_json(out + "/summary.json");
   EXPECT_EQ(s["n_samples"], 1000);
   EXPECT_TRUE(s["channels"]["x"]["coefficients"].contains("bias_instability_ieee"));
   EXPECT_TRUE(fs::exists(out + "/config.used.yaml"));
@@ -75,7 +76,7 @@ TEST(AllanCli, RecordingGivesNineChannelsAndTheirNoise) {
   write_recording(dir + "/rec", protocol::Stim300Datagram::RateAccIncl, 40000, gs, as);
   const auto r = run("allan " + dir + "/rec --tau0 0.0005 --no-figures --out " + dir + "/out");
   ASSERT_EQ(r.rc, 0) << r.err;
-  const auto s = nlohmann::json::parse(std::ifstream(dir + "/out/summary.json"));
+  const auto s = load_json(dir + "/out/summary.json");
   ASSERT_EQ(s["channels"].size(), 9u);
   EXPECT_EQ(s["n_samples"], 40000);
   // White noise of sigma per sample: N = sigma sqrt(tau0). The 24-bit quantisation of the
@@ -142,7 +143,7 @@ TEST(WhitenessCli, LhMatchesR) {
   const auto r =
       run("whiteness " + data("stats/lh.txt") + " --lags 1,5,10,20 --no-figures --out " + out);
   ASSERT_EQ(r.rc, 0) << r.err;
-  const auto s = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  const auto s = load_json(out + "/summary.json");
   EXPECT_EQ(s["n"], 48);
   auto rel = [](double got, double want) { EXPECT_NEAR(got, want, 1e-8 * std::fabs(want)); };
   // R 4.2.2 (tests/data/stats/R_reference_lh.txt)
@@ -171,7 +172,7 @@ TEST(WhitenessCli, DecimatedAndAveragedVariantsAndFigures) {
   write(d + "/g.csv", o.str());
   const auto r = run("whiteness " + d + "/g.csv --decimate 10 --average 10 --out " + d + "/out");
   ASSERT_EQ(r.rc, 0) << r.err;
-  const auto s = nlohmann::json::parse(std::ifstream(d + "/out/summary.json"));
+  const auto s = load_json(d + "/out/summary.json");
   EXPECT_EQ(s["variants"]["decimated_10"]["n"], 400);
   EXPECT_EQ(s["variants"]["averaged_10"]["n"], 400);
   EXPECT_NEAR(s["variants"]["averaged_10"]["sample_interval_s"].get<double>(), 0.005, 1e-12);
@@ -209,7 +210,7 @@ TEST(ThrustTableCli, TableC1InTheVesselFormat) {
   const auto r = run("thrust-table " + d + "/pull.csv --no-figures --scale-N-per-px " +
                      std::string(scale) + " --out " + d + "/out");
   ASSERT_EQ(r.rc, 0) << r.err;
-  const auto s = nlohmann::json::parse(std::ifstream(d + "/out/summary.json"));
+  const auto s = load_json(d + "/out/summary.json");
   ASSERT_EQ(s["table"].size(), 7u);
   EXPECT_EQ(s["table"][0]["lever_deg"], 15.0);
   EXPECT_NEAR(s["table"][0]["force_N"].get<double>(), 94.284, 1e-4);
@@ -235,7 +236,7 @@ TEST(SysidCli, YawDecayAndBadInput) {
   write(d + "/yaw.csv", o.str());
   auto r = run("sysid " + d + "/yaw.csv --axis yaw --no-figures --out " + d + "/out");
   ASSERT_EQ(r.rc, 0) << r.err;
-  const auto s = nlohmann::json::parse(std::ifstream(d + "/out/summary.json"));
+  const auto s = load_json(d + "/out/summary.json");
   EXPECT_NEAR(s["coefficients"]["d_psi_per_s"]["value"].get<double>(), 0.27, 1e-6);
   EXPECT_TRUE(fs::exists(d + "/out/vessel.yaml"));
   EXPECT_EQ(run("sysid " + d + "/yaw.csv --axis twist --out " + d + "/o").rc, 2);
@@ -270,7 +271,7 @@ TEST(InclBiasCli, BiasWithinItsBatchMeansError) {
   f.close();
   const auto r = run("incl-bias " + d + "/rec --out " + d + "/out");
   ASSERT_EQ(r.rc, 0) << r.err;
-  const auto s = nlohmann::json::parse(std::ifstream(d + "/out/summary.json"));
+  const auto s = load_json(d + "/out/summary.json");
   const double rb = s["roll"]["bias_deg"], rse = s["roll"]["stderr_deg"];
   EXPECT_GT(rse, 2.0 * s["roll"]["stderr_iid_deg"].get<double>()); // coloured noise
   EXPECT_NEAR(rb, -0.4, 4.0 * rse);

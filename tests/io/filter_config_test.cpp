@@ -14,7 +14,7 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   c.ekf.gnss_lever_arm_b_m = Vector3d(0.5, -0.25, -1.0);
   c.ekf.initial_gyro_bias_rad_s = Vector3d(1e-5, -2e-5, 3e-5);
   c.ekf.gnss_position_noise[4].horizontal_m = 0.015;
-  c.ekf.gnss_min_quality = filter::FixQuality::kDgps;
+  c.ekf.gnss_min_quality = FixQuality::kDgps;
   c.ekf.reacquire_after = 7;
   c.complementary.kp_roll_pitch_s = 2.5;
   c.ekf.model_error_accel_time_s = 45.0;
@@ -45,7 +45,7 @@ TEST(FilterConfig, RoundTripsThroughYaml) {
   EXPECT_LT((r.ekf.gnss_lever_arm_b_m - c.ekf.gnss_lever_arm_b_m).norm(), 1e-15);
   EXPECT_LT((r.ekf.initial_gyro_bias_rad_s - c.ekf.initial_gyro_bias_rad_s).norm(), 1e-18);
   EXPECT_DOUBLE_EQ(r.ekf.gnss_position_noise[4].horizontal_m, 0.015);
-  EXPECT_EQ(r.ekf.gnss_min_quality, filter::FixQuality::kDgps);
+  EXPECT_EQ(r.ekf.gnss_min_quality, FixQuality::kDgps);
   EXPECT_EQ(r.ekf.reacquire_after, 7);
   EXPECT_DOUBLE_EQ(r.complementary.kp_roll_pitch_s, 2.5);
   EXPECT_NEAR(r.ekf.inclinometer_noise_rad, c.ekf.inclinometer_noise_rad, 1e-15);

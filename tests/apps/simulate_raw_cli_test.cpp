@@ -1,4 +1,4 @@
-// End to end: `asvnav simulate --raw` writes a recording that the protocol decoders accept
+// `asvnav simulate --raw` end to end: writes a recording that the protocol decoders accept
 // with zero CRC failures and zero rejected sentences, and whose samples, run through the
 // drivers, agree with truth.csv within the configured noise (chi-square 99 % intervals).
 #include <gtest/gtest.h>
@@ -20,6 +20,7 @@
 #include "asvnav/sensors/encoders.h"
 #include "asvnav/sensors/gnss_driver.h"
 #include "asvnav/sensors/stim300_driver.h"
+#include "cli_util.h"
 
 using namespace asvnav;
 namespace fs = std::filesystem;
@@ -64,15 +65,13 @@ Truth read_truth(const std::string& path) {
 
 std::string run_simulate(const std::string& name, double duration, const std::string& gnss_extra,
                          const std::string& heading) {
-  const fs::path dir = fs::temp_directory_path() / ("asvnav_simraw_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = asvnav::testing::tmpdir("simraw_" + name);
   const std::string scen = (dir / "scenario.yaml").string();
   io::write_text(scen,
                  "name: raw-test\nduration_s: " + std::to_string(duration) +
                      "\nrate_hz: 2000.0\nseed: 3\n"
                      "inputs:\n  - {t_start_s: 0.0, thrust_N: 30.0, thruster_angle_deg: 36.0}\n");
-  std::string gnss = io::read_text(std::string(ASVNAV_SOURCE_DIR) + "/config/sensors/mb-two.yaml");
+  std::string gnss = io::read_text(asvnav::testing::source("config/sensors/mb-two.yaml"));
   const auto pos = gnss.find("  schedule: []");
   EXPECT_NE(pos, std::string::npos);
   gnss.replace(pos, std::string("  schedule: []").size(), gnss_extra);
@@ -81,11 +80,10 @@ std::string run_simulate(const std::string& name, double duration, const std::st
   const std::string gpath = (dir / "gnss.yaml").string();
   io::write_text(gpath, gnss);
   const std::string out = (dir / "out").string();
-  const std::string cmd = std::string(ASVNAV_BIN) + " simulate --scenario " + scen +
-                          " --raw --stim300 " + ASVNAV_SOURCE_DIR +
-                          "/config/sensors/stim300.yaml --gnss " + gpath + " --out " + out +
-                          " 2>/dev/null";
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const auto r = asvnav::testing::run("simulate --scenario " + scen + " --raw --stim300 " +
+                                      asvnav::testing::source("config/sensors/stim300.yaml") +
+                                      " --gnss " + gpath + " --out " + out);
+  EXPECT_EQ(r.rc, 0) << r.err;
   return out;
 }
 
@@ -201,11 +199,11 @@ TEST(SimulateRaw, RecordingDecodesCleanlyAndMatchesTruth) {
     EXPECT_TRUE(s.sigma_from_gst);
     const Vector3d z = err.cwiseQuotient(s.sigma_p_n);
     if (t >= 10.0 && t < 12.0) {
-      EXPECT_EQ(s.fix, sensors::FixQuality::kAutonomous);
+      EXPECT_EQ(s.fix, FixQuality::kAutonomous);
       chi_aut += z.squaredNorm();
       ++n_aut;
     } else {
-      EXPECT_EQ(s.fix, sensors::FixQuality::kRtkFixed);
+      EXPECT_EQ(s.fix, FixQuality::kRtkFixed);
       chi_rtk += z.squaredNorm();
       ++n_rtk;
     }

@@ -46,7 +46,7 @@ nlohmann::json sysid(const std::string& rec, const std::string& axis, const std:
   const auto r = run("sysid --recording " + rec + " --axis " + axis + " " + extra +
                      " --no-figures --out " + out);
   EXPECT_EQ(r.rc, 0) << r.err;
-  return nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  return asvnav::testing::load_json(out + "/summary.json");
 }
 
 } // namespace

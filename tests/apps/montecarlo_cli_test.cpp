@@ -4,31 +4,25 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "cli_util.h"
+
 namespace {
 
-const std::string kBin = ASVNAV_BIN;
-const std::string kScenario = std::string(ASVNAV_TEST_DATA_DIR) + "/montecarlo-30s.yaml";
+const std::string kScenario = asvnav::testing::data("montecarlo-30s.yaml");
 
+// The shared helpers (cli_util.h) for `asvnav montecarlo ARGS`: exit status, stdout to a file.
 int run(const std::string& args, const std::string& stdout_file = "/dev/null") {
-  const std::string cmd = kBin + " montecarlo " + args + " >" + stdout_file + " 2>/dev/null";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return asvnav::testing::run("montecarlo " + args, stdout_file).rc;
 }
-
 nlohmann::json load(const std::string& path) {
-  std::ifstream f(path);
-  return nlohmann::json::parse(f);
+  return asvnav::testing::load_json(path);
 }
-
 std::string tmp(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("asvnav_mc_" + name);
-  std::filesystem::remove_all(d);
-  return d.string();
+  return asvnav::testing::tmp_path("mc_" + name);
 }
 
 } // namespace

@@ -8,45 +8,25 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
-#include "../tmp_dirs.h"
+#include "cli_util.h"
 
 namespace {
 
-const std::string kBin = ASVNAV_BIN;
-const std::string kSource = ASVNAV_SOURCE_DIR;
-
-int run(const std::string& args) {
-  const std::string cmd = kBin + " " + args + " >/dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-nlohmann::json load(const std::string& path) {
-  std::ifstream f(path);
-  return nlohmann::json::parse(f);
-}
-
-// A fresh path in the temp area (per process), removed when the test program ends.
-std::string tmp(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() /
-                 ("asvnav_filter_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(d);
-  asvnav::testing::remove_at_exit(d);
-  return d.string();
-}
+using asvnav::testing::load_json;
+using asvnav::testing::run;
+using asvnav::testing::source;
+using asvnav::testing::tmp_path;
 
 // One simulated recording of reference-disturbed, shared by the tests of this file.
 const std::string& disturbed_recording() {
   static const std::string dir = [] {
-    const std::string d = tmp("disturbed");
-    const int rc = run("simulate --scenario " + kSource +
-                       "/config/scenarios/reference-disturbed.yaml --raw --out " + d);
+    const std::string d = tmp_path("disturbed");
+    const int rc = run("simulate --scenario " +
+                       source("config/scenarios/reference-disturbed.yaml") + " --raw --out " + d)
+                       .rc;
     EXPECT_EQ(rc, 0);
     return d;
   }();
@@ -56,20 +36,17 @@ const std::string& disturbed_recording() {
 // `asvnav filter` on d/recording into d/o: its exit status (-1 if it did not exit), and its
 // standard error in err.
 int filter_with_stderr(const std::string& d, std::string& err) {
-  const std::string cmd =
-      kBin + " filter --recording " + d + "/recording --out " + d + "/o 2>" + d + "/err.txt";
-  const int rc = std::system(cmd.c_str());
-  std::ifstream ef(d + "/err.txt");
-  err.assign(std::istreambuf_iterator<char>(ef), std::istreambuf_iterator<char>());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  const auto r = run("filter --recording " + d + "/recording --out " + d + "/o");
+  err = r.err;
+  return r.rc;
 }
 
 } // namespace
 
 TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
-  const std::string out = tmp("disturbed_out");
-  ASSERT_EQ(run("filter --recording " + disturbed_recording() + "/recording --out " + out), 0);
-  const auto s = load(out + "/summary.json");
+  const std::string out = tmp_path("disturbed_out");
+  ASSERT_EQ(run("filter --recording " + disturbed_recording() + "/recording --out " + out).rc, 0);
+  const auto s = load_json(out + "/summary.json");
   ASSERT_TRUE(s.contains("roll_error_p95_deg")) << "no truth comparison";
   // Issue 4 section 8: the EKF's 95th-percentile roll and pitch errors are smaller than the
   // complementary filter's on reference-disturbed.
@@ -100,11 +77,12 @@ TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
   ASSERT_TRUE(std::filesystem::exists(out + "/config.used.yaml"));
   // config.used.yaml is a valid --config and gives the same estimates (to the rounding of the
   // degree-valued keys written in it).
-  const std::string again = tmp("again");
+  const std::string again = tmp_path("again");
   ASSERT_EQ(run("filter --recording " + disturbed_recording() + "/recording --config " + out +
-                "/config.used.yaml --out " + again),
+                "/config.used.yaml --out " + again)
+                .rc,
             0);
-  const auto s2 = load(again + "/summary.json");
+  const auto s2 = load_json(again + "/summary.json");
   for (const char* k : {"roll_error_p95_deg", "pitch_error_p95_deg", "horizontal_error_p95_m"})
     EXPECT_NEAR(s[k].get<double>(), s2[k].get<double>(), 1e-9 * s[k].get<double>()) << k;
   // The CPU time of each of the three threads: positive, and none longer than the run.
@@ -120,13 +98,14 @@ TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
   // Each replay re-runs the epochs from its fix's time to the present, at least the receiver's
   // 20 ms latency (config/sensors/mb-two.yaml) of 5 ms epochs and the fix's own.
   EXPECT_GE(s["replayed_epochs"].get<double>(), 5.0 * s["replays"].get<double>());
-  const std::string cfg = tmp("delay.yaml");
+  const std::string cfg = tmp_path("delay.yaml");
   std::ofstream(cfg) << "pipeline:\n  fusion_delay_s: 0.05\n";
-  const std::string delayed = tmp("delayed");
+  const std::string delayed = tmp_path("delayed");
   ASSERT_EQ(run("filter --recording " + disturbed_recording() + "/recording --config " + cfg +
-                " --out " + delayed),
+                " --out " + delayed)
+                .rc,
             0);
-  const auto s3 = load(delayed + "/summary.json");
+  const auto s3 = load_json(delayed + "/summary.json");
   EXPECT_EQ(s3["replays"], 0);
   EXPECT_EQ(s3["replayed_epochs"], 0);
   EXPECT_EQ(s3["updates"]["gnss_position"]["applied_late"], 0);
@@ -142,7 +121,7 @@ TEST(FilterCli, CorruptTruthIsAClearErrorBeforeAnyOutput) {
   // A copy of the simulated recording whose truth.csv has a non-numeric cell on line 3: exit 1
   // with the file and line in the message, and no estimates written.
   namespace fs = std::filesystem;
-  const std::string d = tmp("badtruth");
+  const std::string d = tmp_path("badtruth");
   fs::create_directories(d);
   fs::copy(disturbed_recording() + "/recording", d + "/recording", fs::copy_options::recursive);
   {
@@ -165,7 +144,7 @@ TEST(FilterCli, CorruptIndexIsAClearErrorBeforeAnyOutput) {
   // (io::RecordingReader::IndexCheck::kDeferred); the run must still stop with exit 1, the
   // record in the message, and no file written.
   namespace fs = std::filesystem;
-  const std::string d = tmp("badindex");
+  const std::string d = tmp_path("badindex");
   fs::remove_all(d);
   fs::create_directories(d);
   fs::copy(disturbed_recording() + "/recording", d + "/recording", fs::copy_options::recursive);
@@ -187,24 +166,27 @@ TEST(FilterCli, CorruptIndexIsAClearErrorBeforeAnyOutput) {
 }
 
 TEST(FilterCli, BadInputExits) {
-  const std::string out = tmp("bad");
-  EXPECT_EQ(run("filter --recording /nonexistent/recording --out " + out), 1);
+  const std::string out = tmp_path("bad");
+  EXPECT_EQ(run("filter --recording /nonexistent/recording --out " + out).rc, 1);
   std::filesystem::create_directories(out);
   {
     std::ofstream f(out + "/bad.yaml");
     f << "ekf:\n  process_noise:\n    accel_disturbance_m_s2: -1\n";
   }
   EXPECT_EQ(run(std::string("filter --recording /nonexistent --config ") + out +
-                "/bad.yaml --out " + out + "/o"),
+                "/bad.yaml --out " + out + "/o")
+                .rc,
             2);
   {
     std::ofstream f(out + "/unknown.yaml");
     f << "ekf:\n  no_such_key: 1\n";
   }
   EXPECT_EQ(run(std::string("filter --recording /nonexistent --config ") + out +
-                "/unknown.yaml --out " + out + "/o"),
+                "/unknown.yaml --out " + out + "/o")
+                .rc,
             2);
   EXPECT_EQ(run(std::string("filter --recording /nonexistent --config ") + out +
-                "/absent.yaml --out " + out + "/o"),
+                "/absent.yaml --out " + out + "/o")
+                .rc,
             1);
 }
