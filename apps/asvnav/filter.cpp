@@ -179,16 +179,9 @@ int run(const Options& o) {
 
   // The index's full check runs on the output thread (below), not here before decoding starts.
   io::RecordingReader rec(o.recording, io::RecordingReader::IndexCheck::kDeferred);
-  std::vector<int> map(rec.manifest().devices.size(), -1);
-  for (std::size_t i = 0; i < map.size(); ++i) {
-    const io::RecordingDevice& d = rec.manifest().devices[i];
-    if (d.protocol.rfind("stim300", 0) == 0)
-      map[i] = 0;
-    else if (d.protocol.rfind("nmea", 0) == 0)
-      map[i] = 1;
-    else if (d.protocol.rfind("asvnav-enc", 0) == 0)
-      map[i] = 2;
-  }
+  std::vector<std::optional<eval::PipelineDevice>> input; // per recorded device
+  for (const io::RecordingDevice& d : rec.manifest().devices)
+    input.push_back(eval::pipeline_device_for_protocol(d.protocol));
   const io::Json& sim = rec.manifest().simulation;
   std::string truth_path;
   if (sim.is_object() && sim.contains("truth_file") && sim["truth_file"].is_string())
@@ -372,10 +365,9 @@ int run(const Options& o) {
       p,
       [&](eval::DeviceChunk& c) {
         while (rec.next(rc)) {
-          const int d = map[rc.device];
-          if (d < 0)
+          if (!input[rc.device])
             continue;
-          c.device = static_cast<eval::PipelineDevice>(d);
+          c.device = *input[rc.device];
           c.t_ns = rc.t_ns;
           c.bytes.swap(rc.bytes);
           return true;

@@ -27,6 +27,16 @@ sensors::EncoderOptions encoder_options(const PipelineOptions& o) {
 
 } // namespace
 
+std::optional<PipelineDevice> pipeline_device_for_protocol(std::string_view protocol) {
+  if (protocol.starts_with("stim300"))
+    return PipelineDevice::kStim300;
+  if (protocol.starts_with("nmea"))
+    return PipelineDevice::kGnss;
+  if (protocol.starts_with("asvnav-enc"))
+    return PipelineDevice::kEncoders;
+  return std::nullopt;
+}
+
 filter::ImuMeasurement to_measurement(const sensors::ImuSample& s) {
   filter::ImuMeasurement m;
   m.t_ns = s.t_ns;

@@ -13,6 +13,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -28,6 +29,11 @@ namespace asvnav::eval {
 
 /// Device indices; the order of sim::RawDevice and of simulated recordings.
 enum class PipelineDevice : std::size_t { kStim300 = 0, kGnss = 1, kEncoders = 2 };
+
+/// The pipeline input that reads a byte stream of this protocol (a recording device's, see
+/// io/recording.h): "stim300..." -> kStim300, "nmea..." -> kGnss, "asvnav-enc..." -> kEncoders;
+/// nullopt for any other stream (the pipeline does not read it).
+std::optional<PipelineDevice> pipeline_device_for_protocol(std::string_view protocol);
 
 /// One chunk of one device's bytes with its host receive time.
 struct DeviceChunk {
