@@ -11,6 +11,7 @@
 #include <random>
 
 #include "asvnav/core/error.h"
+#include "asvnav/io/recording.h"
 #include "asvnav/protocol/stim300_framer.h"
 
 namespace asvnav::app {
@@ -44,45 +45,20 @@ private:
   fs::path path_;
 };
 
-std::optional<double> manifest_rate_hz(const fs::path& dir) {
-  // The manifest is JSON (a YAML subset); look for a STIM300 sample rate in the usual places.
-  const fs::path p = dir / "manifest.json";
-  if (!fs::exists(p))
-    return std::nullopt;
-  try {
-    const YAML::Node m = YAML::LoadFile(p.string());
-    auto rate_of = [](const YAML::Node& n) -> std::optional<double> {
-      for (const char* k : {"sample_rate_hz", "rate_hz", "sample_rate"})
-        if (n[k] && n[k].IsScalar())
-          return n[k].as<double>();
-      return std::nullopt;
-    };
-    if (m["devices"] && m["devices"].IsSequence()) {
-      for (const auto& d : m["devices"]) {
-        const std::string name = d["name"] ? d["name"].as<std::string>() : "";
-        if (name.find("stim300") != std::string::npos)
-          if (auto r = rate_of(d))
-            return r;
-      }
-    } else if (m["devices"] && m["devices"]["stim300"]) {
-      if (auto r = rate_of(m["devices"]["stim300"]))
-        return r;
-    }
-  } catch (const std::exception&) {
-  }
-  return std::nullopt;
-}
-
 class FramedRecording final : public RecordingChannels {
 public:
   FramedRecording(const std::string& dir, std::optional<double> tau0) {
-    const fs::path bin = fs::path(dir) / "stim300.bin";
-    if (!fs::exists(bin))
-      throw FileError("recording '" + dir + "' has no stim300.bin (the STIM300 channels)");
-    std::ifstream in(bin, std::ios::binary);
-    if (!in)
-      throw FileError("cannot open '" + bin.string() + "'");
-    const auto cfg = detect(bin);
+    io::RecordingReader rec(dir);
+    const int found = rec.find_device("stim300");
+    if (found < 0)
+      throw FileError("recording '" + dir + "' has no stim300 device (the STIM300 channels)");
+    const auto dev = static_cast<std::size_t>(found);
+    const io::RecordingDevice& info = rec.manifest().devices[dev];
+    protocol::Stim300Config cfg;
+    if (const auto id = io::stim300_datagram(info))
+      cfg.datagram = static_cast<protocol::Stim300Datagram>(*id);
+    else
+      cfg = detect(rec, dev);
     protocol::Stim300Framer framer(cfg);
     const auto& lay = framer.layout();
     if (!lay.has_acc || !lay.has_incl)
@@ -131,15 +107,10 @@ public:
       if (buf[0].size() >= (1u << 16))
         flush(false);
     };
-    std::vector<std::uint8_t> chunk(1 << 20);
+    io::RecordingChunk chunk;
     try {
-      while (in) {
-        in.read(reinterpret_cast<char*>(chunk.data()), static_cast<std::streamsize>(chunk.size()));
-        const auto got = static_cast<std::size_t>(in.gcount());
-        if (got == 0)
-          break;
-        framer.feed(std::span<const std::uint8_t>(chunk.data(), got), 0, sink);
-      }
+      while (rec.next(dev, chunk))
+        framer.feed(chunk.bytes, chunk.t_ns, sink);
       framer.flush(sink);
       flush(true);
     } catch (...) {
@@ -152,7 +123,7 @@ public:
         throw FileError("write error on a temporary file (disk full?)");
     const auto& st = framer.stats();
     if (n_ == 0)
-      throw FileError("recording '" + dir + "': no valid STIM300 datagram in stim300.bin");
+      throw FileError("recording '" + dir + "': no valid STIM300 datagram in " + info.file);
     if (st.samples_lost > n_ / 100)
       throw FileError("recording '" + dir + "': " + std::to_string(st.samples_lost) +
                       " STIM300 samples missing (counter gaps) of " + std::to_string(n_) +
@@ -165,8 +136,8 @@ public:
     if (tau0) {
       tau0_ = *tau0;
       tau0_source_ = "--tau0";
-    } else if (auto r = manifest_rate_hz(dir); r && *r > 0.0) {
-      tau0_ = 1.0 / *r;
+    } else if (info.sample_rate_hz > 0.0) {
+      tau0_ = 1.0 / info.sample_rate_hz;
       tau0_source_ = "manifest.json";
     } else {
       tau0_ = 1.0 / 2000.0;
@@ -204,13 +175,16 @@ private:
     return b;
   }
 
-  // The datagram type is not in the file name: take the one that frames the most datagrams in
-  // the first 64 KiB.
-  static protocol::Stim300Config detect(const fs::path& bin) {
-    std::ifstream in(bin, std::ios::binary);
-    std::vector<std::uint8_t> head(1 << 16);
-    in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<std::size_t>(in.gcount()));
+  // A device whose protocol does not name the datagram ("stim300"): take the datagram type
+  // that frames the most datagrams in the first 64 KiB, then rewind.
+  static protocol::Stim300Config detect(io::RecordingReader& rec, std::size_t dev) {
+    std::vector<std::uint8_t> head;
+    io::RecordingChunk c;
+    while (head.size() < (1u << 16) && rec.next(dev, c))
+      head.insert(head.end(), c.bytes.begin(), c.bytes.end());
+    rec.rewind();
+    if (head.size() > (1u << 16))
+      head.resize(1u << 16);
     protocol::Stim300Config best;
     std::uint64_t best_n = 0;
     for (auto id : protocol::kStim300Datagrams) {
@@ -225,7 +199,8 @@ private:
       }
     }
     if (best_n == 0)
-      throw FileError("'" + bin.string() + "': no STIM300 datagram found in the first 64 KiB");
+      throw FileError("recording '" + rec.dir() +
+                      "': no STIM300 datagram found in the first 64 KiB");
     return best;
   }
 

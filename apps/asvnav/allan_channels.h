@@ -1,8 +1,8 @@
 #pragma once
 // Channels of a STIM300 recording for `asvnav allan`, and the datasheet comparison.
 //
-// A recording folder holds stim300.bin (the raw bytes as received) beside its time index and
-// manifest (DESIGN.md). The bytes are framed and decoded once (protocol/stim300_framer); the
+// The recording is read through io::RecordingReader (DESIGN.md, "Interfaces"): its stim300
+// device's bytes are framed and decoded once (protocol/stim300_framer); the
 // nine channels (gyro x/y/z in rad/s, accelerometer and inclinometer x/y/z in m/s^2) are
 // written as float files into a temporary folder, and each Allan worker loads one channel at a
 // time, so memory stays at (threads x one channel) for a 24 h recording.
@@ -34,9 +34,11 @@ public:
   virtual io::Json report() const = 0;
 };
 
-/// Opens `dir`/stim300.bin. tau0: `tau0` if given, else the manifest's STIM300 sample rate if
-/// it has one, else 1/2000 s (the thesis's rate; reported as assumed). Throws FileError if the
-/// folder has no stim300.bin, no decodable datagram, or a channel the analysis needs is absent
+/// Opens the recording `dir` and its stim300 device (the datagram type from the device's
+/// protocol, e.g. "stim300-0x93", else detected from the bytes). tau0: `tau0` if given, else
+/// 1 / the device's sample_rate_hz in the manifest if it has one, else 1/2000 s (the thesis's
+/// rate; reported as assumed). Throws FileError if `dir` is not a readable recording, has no
+/// stim300 device, no decodable datagram, or a channel the analysis needs is absent
 /// (datagram without accelerometers or inclinometers), or if more than 1 % of the samples are
 /// missing (counter gaps: the sampling would not be uniform).
 std::unique_ptr<RecordingChannels> open_recording_channels(const std::string& dir,

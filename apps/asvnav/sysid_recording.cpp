@@ -1,7 +1,6 @@
 #include "sysid_recording.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <optional>
 
 #include "asvnav/core/error.h"
@@ -12,21 +11,6 @@
 #include "asvnav/sensors/stim300_driver.h"
 
 namespace asvnav::app {
-namespace {
-
-// "stim300-0x93" -> 0x93.
-std::optional<std::uint8_t> datagram_of(const std::string& protocol) {
-  const auto p = protocol.find("0x");
-  if (p == std::string::npos)
-    return std::nullopt;
-  char* end = nullptr;
-  const long v = std::strtol(protocol.c_str() + p + 2, &end, 16);
-  if (end == protocol.c_str() + p + 2 || v < 0 || v > 255)
-    return std::nullopt;
-  return static_cast<std::uint8_t>(v);
-}
-
-} // namespace
 
 DecaySeries decay_series_from_recording(const std::string& dir, const std::string& axis,
                                         const std::string& stim300_yaml,
@@ -50,7 +34,7 @@ DecaySeries decay_series_from_recording(const std::string& dir, const std::strin
     auto opt = stim300_yaml.empty() ? io::default_stim300_config().driver
                                     : io::load_stim300_config(stim300_yaml).driver;
     const auto& devinfo = rec.manifest().devices[static_cast<std::size_t>(dev)];
-    if (const auto id = datagram_of(devinfo.protocol)) {
+    if (const auto id = io::stim300_datagram(devinfo)) {
       const auto lay = protocol::stim300_layout(*id);
       if (!lay)
         throw FileError("recording '" + dir + "': unknown STIM300 datagram '" + devinfo.protocol +

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "asvnav/core/random.h"
+#include "asvnav/io/recording.h"
 #include "asvnav/protocol/stim300.h"
 #include "cli_util.h"
 
@@ -26,26 +27,43 @@ using asvnav::testing::write;
 
 namespace {
 
-// A small STIM300 recording: white noise of known density on every channel.
-void write_recording(const fs::path& dir, protocol::Stim300Datagram dg, std::size_t n,
-                     double gyro_sigma, double acc_sigma) {
-  fs::create_directories(dir);
+// A STIM300 recording (io::RecordingWriter: one chunk per datagram, 2 kHz receive times) of n
+// samples filled by fill(i, sample). sample_rate_hz > 0 is written into the manifest.
+template <class Fill>
+void record_stim300(const fs::path& dir, protocol::Stim300Datagram dg, std::size_t n, Fill&& fill,
+                    double sample_rate_hz = 0.0) {
   protocol::Stim300Config cfg;
   cfg.datagram = dg;
-  std::ofstream f(dir / "stim300.bin", std::ios::binary);
-  core::RandomStream rs(77);
+  char id[8];
+  std::snprintf(id, sizeof id, "%02X", static_cast<unsigned>(dg));
+  io::RecordingManifest m;
+  m.devices = {{"stim300", "stim300.bin", std::string("stim300-0x") + id, 921600}};
+  m.devices[0].sample_rate_hz = sample_rate_hz;
+  io::RecordingWriter w(dir.string(), m);
   for (std::size_t i = 0; i < n; ++i) {
     protocol::Stim300Sample s;
-    for (int k = 0; k < 3; ++k) {
-      s.gyro[k] = gyro_sigma * rs.normal();
-      s.acc[k] = (k == 2 ? -9.80665 : 0.0) + acc_sigma * rs.normal();
-      s.incl[k] = (k == 2 ? -9.80665 : 0.0) + acc_sigma * rs.normal();
-    }
+    fill(i, s);
     s.counter = static_cast<std::uint8_t>(i & 0xFF);
     const auto bytes = protocol::encode_stim300(s, cfg);
-    f.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
+    w.write(0, static_cast<TimeNs>(i) * 500'000, bytes);
   }
+  w.close();
+}
+
+// A small STIM300 recording: white noise of known density on every channel.
+void write_recording(const fs::path& dir, protocol::Stim300Datagram dg, std::size_t n,
+                     double gyro_sigma, double acc_sigma, double sample_rate_hz = 0.0) {
+  core::RandomStream rs(77);
+  record_stim300(
+      dir, dg, n,
+      [&](std::size_t, protocol::Stim300Sample& s) {
+        for (int k = 0; k < 3; ++k) {
+          s.gyro[k] = gyro_sigma * rs.normal();
+          s.acc[k] = (k == 2 ? -9.80665 : 0.0) + acc_sigma * rs.normal();
+          s.incl[k] = (k == 2 ? -9.80665 : 0.0) + acc_sigma * rs.normal();
+        }
+      },
+      sample_rate_hz);
 }
 
 } // namespace
@@ -97,6 +115,24 @@ TEST(AllanCli, RecordingGivesNineChannelsAndTheirNoise) {
     check(ch, as);
 }
 
+// Without --tau0 the sampling interval comes from the manifest's sample_rate_hz, else the
+// thesis's 2000 Hz is assumed; either way the summary names the source.
+TEST(AllanCli, RecordingTau0FromTheManifestElseAssumed) {
+  const auto dir = tmpdir("allan_tau0");
+  write_recording(dir + "/rate", protocol::Stim300Datagram::RateAccIncl, 2000, 1e-3, 1e-3, 1000.0);
+  write_recording(dir + "/norate", protocol::Stim300Datagram::RateAccIncl, 2000, 1e-3, 1e-3);
+  const auto r = run("allan " + dir + "/rate --no-figures --out " + dir + "/o1");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto s = load_json(dir + "/o1/summary.json");
+  EXPECT_DOUBLE_EQ(s["tau0_s"].get<double>(), 1e-3);
+  EXPECT_EQ(s["recording"]["tau0_source"], "manifest.json");
+  const auto r2 = run("allan " + dir + "/norate --no-figures --out " + dir + "/o2");
+  ASSERT_EQ(r2.rc, 0) << r2.err;
+  const auto s2 = load_json(dir + "/o2/summary.json");
+  EXPECT_DOUBLE_EQ(s2["tau0_s"].get<double>(), 5e-4);
+  EXPECT_NE(s2["recording"]["tau0_source"].get<std::string>().find("assumed"), std::string::npos);
+}
+
 TEST(AllanCli, BadInputStopsWithOneClearMessage) {
   const auto d = tmpdir("allan_bad");
   struct Case {
@@ -112,6 +148,11 @@ TEST(AllanCli, BadInputStopsWithOneClearMessage) {
   write(d + "/ragged.csv", "t_s,x\n0,1\n1\n");
   write(d + "/empty.txt", "# nothing\n");
   fs::create_directories(d + "/norec");
+  {
+    io::RecordingManifest m;
+    m.devices = {{"gnss", "gnss.nmea", "nmea0183", 115200}};
+    io::RecordingWriter(d + "/nostim", m).close();
+  }
   write_recording(d + "/noincl", protocol::Stim300Datagram::RateAcc, 200, 1e-3, 1e-3);
   const std::vector<Case> cases = {
       {"allan " + d + "/one.txt --out " + d + "/o", 2, "--tau0"},
@@ -126,7 +167,8 @@ TEST(AllanCli, BadInputStopsWithOneClearMessage) {
       {"allan " + d + "/empty.txt --tau0 1 --out " + d + "/o", 1, "no data rows"},
       {"allan " + d + "/missing.txt --tau0 1 --out " + d + "/o", 1, "does not exist"},
       {"allan " + d + "/one.txt --tau0 1 --column y --out " + d + "/o", 1, "no column 'y'"},
-      {"allan " + d + "/norec --out " + d + "/o", 1, "no stim300.bin"},
+      {"allan " + d + "/norec --out " + d + "/o", 1, "no manifest.json"},
+      {"allan " + d + "/nostim --out " + d + "/o", 1, "has no stim300 device"},
       {"allan " + d + "/noincl --tau0 0.0005 --out " + d + "/o", 1, "inclinometer"},
   };
   for (const auto& c : cases) {
@@ -251,24 +293,17 @@ TEST(SysidCli, YawDecayAndBadInput) {
 
 TEST(InclBiasCli, BiasWithinItsBatchMeansError) {
   const auto d = tmpdir("incl");
-  fs::create_directories(d + "/rec");
-  protocol::Stim300Config cfg;
-  std::ofstream f(d + "/rec/stim300.bin", std::ios::binary);
   core::RandomStream rs(5);
   const double phi = -0.4 * M_PI / 180, th = -0.2539 * M_PI / 180, g = 9.80665;
   double ex = 0, ey = 0; // AR(1) coloured noise, a = 0.95 (thesis app. E: ~40-sample memory)
-  for (int i = 0; i < 30000; ++i) {
-    ex = 0.95 * ex + 3e-4 * rs.normal();
-    ey = 0.95 * ey + 3e-4 * rs.normal();
-    protocol::Stim300Sample s;
-    s.incl = Eigen::Vector3d(g * std::sin(th), -g * std::sin(phi) * std::cos(th),
-                             -g * std::cos(phi) * std::cos(th)) +
-             Eigen::Vector3d(ex, ey, 0);
-    s.counter = static_cast<std::uint8_t>(i & 0xFF);
-    const auto b = protocol::encode_stim300(s, cfg);
-    f.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
-  }
-  f.close();
+  record_stim300(d + "/rec", protocol::Stim300Config{}.datagram, 30000,
+                 [&](std::size_t, protocol::Stim300Sample& s) {
+                   ex = 0.95 * ex + 3e-4 * rs.normal();
+                   ey = 0.95 * ey + 3e-4 * rs.normal();
+                   s.incl = Eigen::Vector3d(g * std::sin(th), -g * std::sin(phi) * std::cos(th),
+                                            -g * std::cos(phi) * std::cos(th)) +
+                            Eigen::Vector3d(ex, ey, 0);
+                 });
   const auto r = run("incl-bias " + d + "/rec --out " + d + "/out");
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto s = load_json(d + "/out/summary.json");

@@ -8,6 +8,7 @@
 
 #include "asvnav/core/error.h"
 #include "asvnav/core/random.h"
+#include "asvnav/io/output.h"
 
 using namespace asvnav;
 using namespace asvnav::io;
@@ -227,4 +228,42 @@ TEST(Recording, WriterRejectsBackwardsTimeAndDuplicates) {
   m.devices[1].name = "stim300";
   EXPECT_THROW(RecordingWriter(dir, m), Error);
   fs::remove_all(dir);
+}
+
+TEST(Recording, SampleRateRoundTripsAndIsOptional) {
+  const std::string dir = tmpdir("rate");
+  RecordingManifest m = two_devices();
+  m.devices[0].sample_rate_hz = 2000.0;
+  RecordingWriter(dir, m).close();
+  const RecordingReader r(dir);
+  EXPECT_DOUBLE_EQ(r.manifest().devices[0].sample_rate_hz, 2000.0);
+  EXPECT_DOUBLE_EQ(r.manifest().devices[1].sample_rate_hz, 0.0); // not recorded
+  EXPECT_NE(io::read_text(dir + "/manifest.json").find("\"sample_rate_hz\""), std::string::npos);
+
+  // A negative rate in a hand-edited manifest names the file and the device.
+  std::string text = io::read_text(dir + "/manifest.json");
+  const auto at = text.find("2000");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 4, "-5");
+  io::write_text(dir + "/manifest.json", text);
+  try {
+    RecordingReader bad(dir);
+    FAIL() << "negative sample_rate_hz accepted";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("manifest.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'stim300': sample_rate_hz"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Recording, Stim300DatagramFromTheDeviceProtocol) {
+  RecordingDevice d;
+  d.protocol = "stim300-0x93";
+  EXPECT_EQ(stim300_datagram(d), std::uint8_t{0x93});
+  d.protocol = "stim300-0xA7";
+  EXPECT_EQ(stim300_datagram(d), std::uint8_t{0xA7});
+  for (const char* p : {"stim300", "stim300-0x", "stim300-0xZZ", "nmea0183", "gnss-0x93", ""}) {
+    d.protocol = p;
+    EXPECT_FALSE(stim300_datagram(d)) << p;
+  }
 }

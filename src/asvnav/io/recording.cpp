@@ -1,6 +1,7 @@
 #include "asvnav/io/recording.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -56,6 +57,18 @@ bool safe_file_name(const std::string& f) {
 }
 
 } // namespace
+
+std::optional<std::uint8_t> stim300_datagram(const RecordingDevice& d) {
+  const std::string& p = d.protocol;
+  const auto at = p.find("0x");
+  if (p.rfind("stim300", 0) != 0 || at == std::string::npos)
+    return std::nullopt;
+  char* end = nullptr;
+  const long v = std::strtol(p.c_str() + at + 2, &end, 16);
+  if (end == p.c_str() + at + 2 || v < 0 || v > 255)
+    return std::nullopt;
+  return static_cast<std::uint8_t>(v);
+}
 
 RecordingWriter::RecordingWriter(const std::string& dir, RecordingManifest manifest)
     : dir_(dir), manifest_(std::move(manifest)) {
@@ -140,6 +153,8 @@ void RecordingWriter::close() {
     dj["index"] = d.file + ".idx";
     dj["protocol"] = d.protocol;
     dj["baud_rate"] = d.baud_rate;
+    if (d.sample_rate_hz > 0.0)
+      dj["sample_rate_hz"] = d.sample_rate_hz;
     dj["bytes"] = d.bytes;
     dj["chunks"] = d.chunks;
     j["devices"].push_back(dj);
@@ -172,6 +187,9 @@ RecordingReader::RecordingReader(const std::string& dir, IndexCheck check) : dir
       d.file = dj.at("file").get<std::string>();
       d.protocol = dj.value("protocol", "");
       d.baud_rate = dj.value("baud_rate", 0);
+      d.sample_rate_hz = dj.value("sample_rate_hz", 0.0);
+      if (!(d.sample_rate_hz >= 0.0))
+        throw FileError(mpath + ": device '" + d.name + "': sample_rate_hz must be >= 0");
       d.bytes = dj.value("bytes", std::uint64_t{0});
       d.chunks = dj.value("chunks", std::uint64_t{0});
       if (!safe_file_name(d.file))
@@ -330,6 +348,37 @@ bool RecordingReader::next(RecordingChunk& out) {
   if (best < 0)
     return false;
   return read_chunk(static_cast<std::size_t>(best), out);
+}
+
+void for_each_chunk(const std::string& path, const std::string& device,
+                    const std::function<void(std::span<const std::uint8_t>, TimeNs)>& fn) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(path))
+    throw FileError("'" + path + "' does not exist");
+  if (fs::is_directory(path)) {
+    RecordingReader rec(path);
+    const int dev = rec.find_device(device);
+    if (dev < 0)
+      throw FileError("recording '" + path + "' has no " + device + " device");
+    RecordingChunk c;
+    while (rec.next(static_cast<std::size_t>(dev), c))
+      fn(c.bytes, c.t_ns);
+    return;
+  }
+  FilePtr f(std::fopen(path.c_str(), "rb"));
+  if (!f)
+    throw FileError("cannot read '" + path + "'");
+  std::vector<std::uint8_t> buf(1 << 16);
+  for (;;) {
+    const std::size_t n = std::fread(buf.data(), 1, buf.size(), f.get());
+    if (n > 0)
+      fn(std::span<const std::uint8_t>(buf.data(), n), 0);
+    if (n < buf.size()) {
+      if (std::ferror(f.get()))
+        throw FileError("cannot read '" + path + "'");
+      return;
+    }
+  }
 }
 
 } // namespace asvnav::io

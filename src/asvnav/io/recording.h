@@ -12,7 +12,9 @@
 //                       scenario, seed and truth file.
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -31,6 +33,8 @@ struct RecordingDevice {
   std::string file;     ///< data file name inside the folder, e.g. "stim300.bin"
   std::string protocol; ///< "stim300" (+ datagram, e.g. "stim300-0x93"), "nmea0183", "asvnav-enc"
   int baud_rate = 0;    ///< 0 = not a serial port
+  double sample_rate_hz =
+      0.0;                  ///< nominal sample rate (manifest key sample_rate_hz); 0 = not recorded
   std::uint64_t bytes = 0;  ///< filled by the writer
   std::uint64_t chunks = 0; ///< filled by the writer
 };
@@ -46,6 +50,17 @@ struct RecordingManifest {
   /// simulated recordings; written as "simulation" when not null.
   Json simulation;
 };
+
+/// The STIM300 datagram a device's protocol names ("stim300-0x93" -> 0x93); nullopt when it
+/// names none ("stim300", "nmea0183", ...).
+std::optional<std::uint8_t> stim300_datagram(const RecordingDevice& d);
+
+/// Calls fn(bytes, t_ns) for every chunk of `path`: a recording folder's device `device` (its
+/// chunks as received, with their receive times, read through RecordingReader) or a plain file
+/// of that device's bytes (64 KiB chunks, receive time 0). Throws FileError naming `path` if it
+/// does not exist or cannot be read, or if the recording has no such device.
+void for_each_chunk(const std::string& path, const std::string& device,
+                    const std::function<void(std::span<const std::uint8_t>, TimeNs)>& fn);
 
 /// Writes a recording folder. Every write() appends the bytes and one index record.
 class RecordingWriter {
