@@ -267,3 +267,42 @@ TEST(Recording, Stim300DatagramFromTheDeviceProtocol) {
     EXPECT_FALSE(stim300_datagram(d)) << p;
   }
 }
+
+TEST(Recording, ForEachChunkOfARecordingDeviceOrAPlainFile) {
+  const std::string dir = tmpdir("each");
+  const Written w = write_random(dir, 11, 50);
+  std::vector<std::uint8_t> got;
+  std::vector<TimeNs> times;
+  for_each_chunk(dir, "gnss", [&](std::span<const std::uint8_t> b, TimeNs t) {
+    got.insert(got.end(), b.begin(), b.end());
+    times.push_back(t);
+  });
+  std::vector<std::uint8_t> want;
+  for (const auto& c : w.chunks[1])
+    want.insert(want.end(), c.begin(), c.end());
+  ASSERT_FALSE(want.empty());
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(times, w.times[1]);
+
+  // A plain file: its bytes, receive time 0.
+  got.clear();
+  times.clear();
+  for_each_chunk(dir + "/gnss.nmea", "gnss", [&](std::span<const std::uint8_t> b, TimeNs t) {
+    got.insert(got.end(), b.begin(), b.end());
+    times.push_back(t);
+  });
+  EXPECT_EQ(got, want);
+  for (TimeNs t : times)
+    EXPECT_EQ(t, 0);
+
+  auto error_of = [](const std::string& path, const std::string& device) {
+    try {
+      for_each_chunk(path, device, [](std::span<const std::uint8_t>, TimeNs) {});
+    } catch (const FileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of(dir, "encoders").find("has no encoders device"), std::string::npos);
+  EXPECT_NE(error_of(dir + "/absent", "gnss").find("does not exist"), std::string::npos);
+}
