@@ -59,6 +59,90 @@ io::Json coefficients_json(const analysis::NoiseCoefficients& c, const std::stri
   return j;
 }
 
+// The channels of a text/CSV input and their Allan curves; returns the sample count. tau0 from
+// the time column or --tau0.
+std::size_t text_channels(const AllanArgs& a, analysis::AllanOptions& opt, double& tau0,
+                          std::vector<ChannelInfo>& info,
+                          std::vector<std::vector<analysis::AllanPoint>>& curves) {
+  std::size_t n_samples = 0;
+  if (!std::filesystem::exists(a.input))
+    throw FileError("'" + a.input + "' does not exist");
+  const auto table = io::NumericTable::read(a.input);
+  std::vector<std::string> cols;
+  std::optional<double> tau0_file;
+  static const std::vector<std::string> kTimeNames = {"t_s", "time_s", "t"};
+  std::string time_col;
+  for (const auto& n : kTimeNames)
+    if (table.has(n))
+      time_col = n;
+  if (!time_col.empty())
+    tau0_file = io::check_time_column(table, table.column(time_col), 1e-3);
+  if (!a.column.empty()) {
+    table.column(a.column); // throws with the list of columns
+    cols.push_back(a.column);
+  } else {
+    for (const auto& n : table.names())
+      if (n != time_col)
+        cols.push_back(n);
+  }
+  if (cols.empty())
+    throw FileError(a.input + ": no data column besides the time column");
+  if (tau0_file && a.tau0 && std::fabs(*tau0_file - *a.tau0) > 1e-6 * *a.tau0)
+    throw UsageError("--tau0 " + num(*a.tau0) + " s disagrees with the time column's step " +
+                     num(*tau0_file) + " s");
+  if (!tau0_file && !a.tau0)
+    throw UsageError("--tau0 SECONDS is required for a file without a time column");
+  tau0 = tau0_file ? *tau0_file : *a.tau0;
+  opt.tau0_s = tau0;
+  for (const auto& c : cols) {
+    std::vector<double> y = table.column(c);
+    if (a.data == "phase") {
+      if (y.size() < 9)
+        throw UsageError(a.input + ": column '" + c + "' has " + std::to_string(y.size()) +
+                         " phase values; an Allan deviation needs at least 9");
+      y = analysis::phase_to_rate(y, tau0);
+    }
+    n_samples = y.size();
+    ChannelInfo ci;
+    ci.name = cols.size() == 1 && !a.channel.empty() ? a.channel
+              : table.has_header()                   ? c
+                                                     : (cols.size() == 1 ? "x" : "x" + c);
+    ci.unit = a.unit;
+    try {
+      curves.push_back(analysis::allan_deviation(std::span<const double>(y), opt));
+    } catch (const DomainError& e) {
+      throw FileError(a.input + ": column '" + c + "': " + e.what());
+    }
+    info.push_back(ci);
+  }
+  return n_samples;
+}
+
+// allan.csv and allan_edf.csv.
+void write_curves(const std::string& out, const std::vector<ChannelInfo>& info,
+                  const std::vector<std::vector<analysis::AllanPoint>>& curves) {
+  const std::string path = out + "/allan.csv";
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f)
+    throw FileError("cannot write '" + path + "'");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> guard(f, &std::fclose);
+  std::fprintf(f, "channel,tau_s,n,adev,oadev,oadev_lo,oadev_hi\n");
+  for (std::size_t k = 0; k < info.size(); ++k)
+    for (const auto& p : curves[k])
+      std::fprintf(f, "%s,%.9g,%zu,%.9g,%.9g,%.9g,%.9g\n", info[k].name.c_str(), p.tau_s, p.n,
+                   p.adev, p.oadev, p.oadev_lo, p.oadev_hi);
+  const std::string path2 = out + "/allan_edf.csv";
+  std::FILE* g = std::fopen(path2.c_str(), "wb");
+  if (!g)
+    throw FileError("cannot write '" + path2 + "'");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> guard2(g, &std::fclose);
+  std::fprintf(g, "channel,tau_s,m,n_adev,alpha,alpha_identified,edf\n");
+  for (std::size_t k = 0; k < info.size(); ++k)
+    for (const auto& p : curves[k])
+      std::fprintf(g, "%s,%.9g,%zu,%zu,%d,%d,%.9g\n", info[k].name.c_str(), p.tau_s, p.m, p.n_adev,
+                   p.alpha, p.alpha_identified ? 1 : 0, p.edf);
+}
+
 int run(const AllanArgs& a) {
   if (a.data != "rate" && a.data != "phase")
     throw UsageError("--data must be rate or phase (got '" + a.data + "')");
@@ -89,82 +173,11 @@ int run(const AllanArgs& a) {
     curves = analysis::allan_deviation_parallel(
         info.size(), [&](std::size_t k) { return src->load(k); }, opt, a.threads);
   } else {
-    if (!std::filesystem::exists(a.input))
-      throw FileError("'" + a.input + "' does not exist");
-    const auto table = io::NumericTable::read(a.input);
-    std::vector<std::string> cols;
-    std::optional<double> tau0_file;
-    static const std::vector<std::string> kTimeNames = {"t_s", "time_s", "t"};
-    std::string time_col;
-    for (const auto& n : kTimeNames)
-      if (table.has(n))
-        time_col = n;
-    if (!time_col.empty())
-      tau0_file = io::check_time_column(table, table.column(time_col), 1e-3);
-    if (!a.column.empty()) {
-      table.column(a.column); // throws with the list of columns
-      cols.push_back(a.column);
-    } else {
-      for (const auto& n : table.names())
-        if (n != time_col)
-          cols.push_back(n);
-    }
-    if (cols.empty())
-      throw FileError(a.input + ": no data column besides the time column");
-    if (tau0_file && a.tau0 && std::fabs(*tau0_file - *a.tau0) > 1e-6 * *a.tau0)
-      throw UsageError("--tau0 " + num(*a.tau0) + " s disagrees with the time column's step " +
-                       num(*tau0_file) + " s");
-    if (!tau0_file && !a.tau0)
-      throw UsageError("--tau0 SECONDS is required for a file without a time column");
-    tau0 = tau0_file ? *tau0_file : *a.tau0;
-    opt.tau0_s = tau0;
-    for (const auto& c : cols) {
-      std::vector<double> y = table.column(c);
-      if (a.data == "phase") {
-        if (y.size() < 9)
-          throw UsageError(a.input + ": column '" + c + "' has " + std::to_string(y.size()) +
-                           " phase values; an Allan deviation needs at least 9");
-        y = analysis::phase_to_rate(y, tau0);
-      }
-      n_samples = y.size();
-      ChannelInfo ci;
-      ci.name = cols.size() == 1 && !a.channel.empty() ? a.channel
-                : table.has_header()                   ? c
-                                                       : (cols.size() == 1 ? "x" : "x" + c);
-      ci.unit = a.unit;
-      try {
-        curves.push_back(analysis::allan_deviation(std::span<const double>(y), opt));
-      } catch (const DomainError& e) {
-        throw FileError(a.input + ": column '" + c + "': " + e.what());
-      }
-      info.push_back(ci);
-    }
+    n_samples = text_channels(a, opt, tau0, info, curves);
   }
 
   io::make_dir(a.out);
-  // allan.csv
-  {
-    const std::string path = a.out + "/allan.csv";
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    if (!f)
-      throw FileError("cannot write '" + path + "'");
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> guard(f, &std::fclose);
-    std::fprintf(f, "channel,tau_s,n,adev,oadev,oadev_lo,oadev_hi\n");
-    for (std::size_t k = 0; k < info.size(); ++k)
-      for (const auto& p : curves[k])
-        std::fprintf(f, "%s,%.9g,%zu,%.9g,%.9g,%.9g,%.9g\n", info[k].name.c_str(), p.tau_s, p.n,
-                     p.adev, p.oadev, p.oadev_lo, p.oadev_hi);
-    const std::string path2 = a.out + "/allan_edf.csv";
-    std::FILE* g = std::fopen(path2.c_str(), "wb");
-    if (!g)
-      throw FileError("cannot write '" + path2 + "'");
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> guard2(g, &std::fclose);
-    std::fprintf(g, "channel,tau_s,m,n_adev,alpha,alpha_identified,edf\n");
-    for (std::size_t k = 0; k < info.size(); ++k)
-      for (const auto& p : curves[k])
-        std::fprintf(g, "%s,%.9g,%zu,%zu,%d,%d,%.9g\n", info[k].name.c_str(), p.tau_s, p.m,
-                     p.n_adev, p.alpha, p.alpha_identified ? 1 : 0, p.edf);
-  }
+  write_curves(a.out, info, curves);
   // summary.json
   io::Json s;
   s["command"] = "allan";
