@@ -3,7 +3,6 @@
 // kurtosis, histogram and normal probability plot; at the raw rate and after decimation or
 // block averaging.
 #include <algorithm>
-#include <boost/math/distributions/normal.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "analysis_support.h"
+#include "asvnav/analysis/static_noise.h"
 #include "asvnav/analysis/whiteness.h"
 #include "asvnav/core/error.h"
 #include "asvnav/io/numeric_table.h"
@@ -57,6 +57,22 @@ struct Series {
   std::vector<double> x;
   double dt_s;
 };
+
+// The rows of one series in acf.csv, histogram.csv (sqrt(n) bins, at most 80, over [min, max],
+// with the counts of the fitted normal) and normal_probability.csv (at most 2000 order
+// statistics, Blom plotting positions).
+void write_series_tables(const Series& se, const analysis::WhitenessReport& w, std::FILE* facf,
+                         std::FILE* fh, std::FILE* fq) {
+  for (std::size_t k = 0; k < w.acf.size(); ++k)
+    std::fprintf(facf, "%s,%zu,%.9g,%.9g,%.9g\n", se.name.c_str(), k + 1, (k + 1) * se.dt_s,
+                 w.acf[k], w.acf_bound);
+  const analysis::Histogram h = analysis::histogram(se.x);
+  for (std::size_t b = 0; b < h.count.size(); ++b)
+    std::fprintf(fh, "%s,%.9g,%.9g,%zu,%.9g\n", se.name.c_str(), h.lo[b], h.hi[b], h.count[b],
+                 h.normal_count[b]);
+  for (const auto& p : analysis::normal_probability_points(se.x))
+    std::fprintf(fq, "%s,%.9g,%.9g\n", se.name.c_str(), p.normal_quantile, p.sample_quantile);
+}
 
 int run(const WhitenessArgs& a) {
   const auto lags = parse_size_list(a.lags, "--lags");
@@ -114,7 +130,6 @@ int run(const WhitenessArgs& a) {
   std::fprintf(facf, "series,lag,lag_s,acf,bound\n");
   std::fprintf(fh, "series,bin_lo,bin_hi,count,normal_count\n");
   std::fprintf(fq, "series,normal_quantile,sample_quantile\n");
-  const boost::math::normal nd;
   std::size_t max_lag = 0;
   for (const auto& se : series) {
     // --acf-lags 0: 50 lags, or fewer for short series, but never fewer than the largest --lags.
@@ -139,36 +154,7 @@ int run(const WhitenessArgs& a) {
       for (auto it = rj.begin(); it != rj.end(); ++it)
         s[it.key()] = it.value();
     }
-    for (std::size_t k = 0; k < w.acf.size(); ++k)
-      std::fprintf(facf, "%s,%zu,%.9g,%.9g,%.9g\n", se.name.c_str(), k + 1, (k + 1) * se.dt_s,
-                   w.acf[k], w.acf_bound);
-    // Histogram: sqrt(n) bins, at most 80, over [min, max].
-    auto [mn, mx] = std::minmax_element(se.x.begin(), se.x.end());
-    const std::size_t nb = std::clamp<std::size_t>(
-        static_cast<std::size_t>(std::sqrt(static_cast<double>(se.x.size()))), 5, 80);
-    const double lo = *mn, hi = *mx > *mn ? *mx : *mn + 1.0;
-    const double bw = (hi - lo) / static_cast<double>(nb);
-    std::vector<std::size_t> cnt(nb, 0);
-    for (double v : se.x)
-      ++cnt[std::min(nb - 1, static_cast<std::size_t>((v - lo) / bw))];
-    const double sd = std::sqrt(w.moments.variance);
-    for (std::size_t b = 0; b < nb; ++b) {
-      const double b0 = lo + b * bw, b1 = b0 + bw;
-      const double expct =
-          static_cast<double>(se.x.size()) * (boost::math::cdf(nd, (b1 - w.moments.mean) / sd) -
-                                              boost::math::cdf(nd, (b0 - w.moments.mean) / sd));
-      std::fprintf(fh, "%s,%.9g,%.9g,%zu,%.9g\n", se.name.c_str(), b0, b1, cnt[b], expct);
-    }
-    // Normal probability plot: at most 2000 order statistics, Blom plotting positions.
-    std::vector<double> sorted = se.x;
-    std::sort(sorted.begin(), sorted.end());
-    const std::size_t n = sorted.size();
-    const std::size_t pts = std::min<std::size_t>(n, 2000);
-    for (std::size_t i = 0; i < pts; ++i) {
-      const std::size_t r = pts == 1 ? 0 : i * (n - 1) / (pts - 1);
-      const double pp = (static_cast<double>(r) + 1.0 - 0.375) / (static_cast<double>(n) + 0.25);
-      std::fprintf(fq, "%s,%.9g,%.9g\n", se.name.c_str(), boost::math::quantile(nd, pp), sorted[r]);
-    }
+    write_series_tables(se, w, facf, fh, fq);
   }
   s["variants"] = variants;
   g1.reset();

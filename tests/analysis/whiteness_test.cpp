@@ -3,11 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
-#include <cctype>
-#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,20 +34,24 @@ struct RefSet {
 // The number after the first "key = " in `line` (what the regex key\s*=\s*number matched;
 // parsed by hand because GCC 12 under -fsanitize warns falsely inside <regex>).
 double num(const std::string& line, const std::string& key_pattern) {
-  std::string key;  // callers pass regex-escaped keys such as "skew\\(biased\\)"
+  std::string key; // callers pass regex-escaped keys such as "skew\\(biased\\)"
   for (char c : key_pattern)
-    if (c != '\\') key += c;
-  for (std::size_t pos = line.find(key); pos != std::string::npos;
-       pos = line.find(key, pos + 1)) {
+    if (c != '\\')
+      key += c;
+  for (std::size_t pos = line.find(key); pos != std::string::npos; pos = line.find(key, pos + 1)) {
     std::size_t i = pos + key.size();
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    if (i >= line.size() || line[i] != '=') continue;
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])))
+      ++i;
+    if (i >= line.size() || line[i] != '=')
+      continue;
     ++i;
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])))
+      ++i;
     const char* begin = line.c_str() + i;
     char* end = nullptr;
     const double v = std::strtod(begin, &end);
-    if (end != begin) return v;
+    if (end != begin)
+      return v;
   }
   ADD_FAILURE() << "no " << key << " in " << line;
   return NAN;
@@ -203,4 +207,33 @@ TEST(Whiteness, BadInput) {
   EXPECT_THROW(whiteness(std::vector<double>{1, 2, 3, 4}, {0}, 1), UsageError);
   EXPECT_THROW(decimate(std::vector<double>{1, 2}, 0), UsageError);
   EXPECT_THROW(block_average(std::vector<double>{1, 2}, 0), UsageError);
+}
+
+// Blom plotting positions (r + 1 - 3/8) / (n + 1/4): for n = 3 they are 0.625/3.25, 0.5 and
+// 2.625/3.25, whose normal quantiles are -z, 0, +z with z = Phi^-1(2.625/3.25) = 0.86942377
+// (Python's statistics.NormalDist().inv_cdf).
+TEST(NormalProbability, BlomPositionsOfTheOrderStatistics) {
+  const std::vector<double> x = {5.0, -1.0, 2.0};
+  const auto p = normal_probability_points(x);
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_DOUBLE_EQ(p[0].sample_quantile, -1.0);
+  EXPECT_DOUBLE_EQ(p[1].sample_quantile, 2.0);
+  EXPECT_DOUBLE_EQ(p[2].sample_quantile, 5.0);
+  EXPECT_NEAR(p[1].normal_quantile, 0.0, 1e-15);
+  EXPECT_NEAR(p[2].normal_quantile, 0.8694237, 1e-6);
+  EXPECT_DOUBLE_EQ(p[0].normal_quantile, -p[2].normal_quantile);
+  EXPECT_TRUE(normal_probability_points(std::vector<double>{}).empty());
+}
+
+TEST(NormalProbability, AtMostMaxPointsWithTheExtremes) {
+  std::vector<double> x(10001);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] = static_cast<double>(x.size() - i); // descending: 10001 .. 1
+  const auto p = normal_probability_points(x, 101);
+  ASSERT_EQ(p.size(), 101u);
+  EXPECT_DOUBLE_EQ(p.front().sample_quantile, 1.0);
+  EXPECT_DOUBLE_EQ(p.back().sample_quantile, 10001.0);
+  EXPECT_DOUBLE_EQ(p[50].sample_quantile, 5001.0); // rank 5000 of 0..10000
+  for (std::size_t i = 1; i < p.size(); ++i)
+    EXPECT_GT(p[i].normal_quantile, p[i - 1].normal_quantile);
 }

@@ -183,6 +183,23 @@ std::vector<double> decimate(std::span<const double> x, std::size_t factor) {
   return y;
 }
 
+std::vector<NormalProbabilityPoint> normal_probability_points(std::span<const double> x,
+                                                              std::size_t max_points) {
+  std::vector<double> sorted(x.begin(), x.end());
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t n = sorted.size();
+  const std::size_t pts = std::min(n, max_points);
+  const boost::math::normal nd;
+  std::vector<NormalProbabilityPoint> out;
+  out.reserve(pts);
+  for (std::size_t i = 0; i < pts; ++i) {
+    const std::size_t r = pts == 1 ? 0 : i * (n - 1) / (pts - 1);
+    const double pp = (static_cast<double>(r) + 1.0 - 0.375) / (static_cast<double>(n) + 0.25);
+    out.push_back({boost::math::quantile(nd, pp), sorted[r]});
+  }
+  return out;
+}
+
 std::vector<double> block_average(std::span<const double> x, std::size_t factor) {
   if (factor == 0)
     throw UsageError("averaging factor must be at least 1");

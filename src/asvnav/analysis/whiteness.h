@@ -69,6 +69,18 @@ std::vector<double> decimate(std::span<const double> x, std::size_t factor);
 /// Means of consecutive blocks of `factor` samples (an incomplete last block is dropped).
 std::vector<double> block_average(std::span<const double> x, std::size_t factor);
 
+/// One point of a normal probability plot: an order statistic of the sample and the standard
+/// normal quantile of its plotting position.
+struct NormalProbabilityPoint {
+  double normal_quantile = 0.0;
+  double sample_quantile = 0.0;
+};
+/// At most `max_points` order statistics x_(r) of x (evenly spaced ranks r, the first and the
+/// last included), each with the normal quantile of Blom's plotting position
+/// (r + 1 - 3/8) / (n + 1/4). Empty for empty x.
+std::vector<NormalProbabilityPoint> normal_probability_points(std::span<const double> x,
+                                                              std::size_t max_points = 2000);
+
 /// Upper-tail chi-square probability P(X > q), X ~ chi2(df) (Boost.Math).
 double chi2_sf(double q, double df);
 
