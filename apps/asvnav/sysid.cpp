@@ -29,6 +29,44 @@ struct SysidArgs {
   bool figures = true;
 };
 
+// The time column and the value column (--column, else the only one) of a CSV decay test;
+// returns the value column's name.
+std::string read_csv_series(const SysidArgs& a, std::vector<double>& t, std::vector<double>& y) {
+  if (!std::filesystem::exists(a.input))
+    throw FileError("'" + a.input + "' does not exist");
+  const auto table = io::NumericTable::read(a.input);
+  t = table.column_any({"t_s", "time_s", "t"});
+  io::check_time_column(table, t, 0.0); // increasing; decay tests may have jitter
+  std::string col = a.column;
+  if (col.empty()) {
+    for (const auto& n : table.names())
+      if (n != "t_s" && n != "time_s" && n != "t") {
+        if (!col.empty())
+          throw UsageError(a.input + " has several value columns; choose one with --column");
+        col = n;
+      }
+    if (col.empty())
+      throw FileError(a.input + ": no value column besides the time column");
+  }
+  y = table.column(col);
+  return col;
+}
+
+// fit.csv: each sample with the fitted decay and the residual.
+void write_fit_csv(const std::string& out, analysis::DecayModel model,
+                   const analysis::DecayFit& fit, const std::vector<double>& t,
+                   const std::vector<double>& y) {
+  std::FILE* f = std::fopen((out + "/fit.csv").c_str(), "wb");
+  if (!f)
+    throw FileError("cannot write into '" + out + "'");
+  std::fprintf(f, "t_s,measured,fitted,residual\n");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double m = analysis::decay_model(model, fit.params, t[i] - t[0]);
+    std::fprintf(f, "%.9g,%.9g,%.9g,%.9g\n", t[i], y[i], m, y[i] - m);
+  }
+  std::fclose(f);
+}
+
 int run(const SysidArgs& a) {
   const auto model = analysis::model_for_axis(a.axis);
   if (a.input.empty() == a.recording.empty())
@@ -45,23 +83,7 @@ int run(const SysidArgs& a) {
     col = ds.channel;
     rec_report = std::move(ds.report);
   } else {
-    if (!std::filesystem::exists(a.input))
-      throw FileError("'" + a.input + "' does not exist");
-    const auto table = io::NumericTable::read(a.input);
-    t_all = table.column_any({"t_s", "time_s", "t"});
-    io::check_time_column(table, t_all, 0.0); // increasing; decay tests may have jitter
-    col = a.column;
-    if (col.empty()) {
-      for (const auto& n : table.names())
-        if (n != "t_s" && n != "time_s" && n != "t") {
-          if (!col.empty())
-            throw UsageError(a.input + " has several value columns; choose one with --column");
-          col = n;
-        }
-      if (col.empty())
-        throw FileError(a.input + ": no value column besides the time column");
-    }
-    y_all = table.column(col);
+    col = read_csv_series(a, t_all, y_all);
   }
   const std::string source = a.recording.empty() ? a.input : a.recording;
   std::vector<double> t, y;
@@ -81,17 +103,7 @@ int run(const SysidArgs& a) {
   }
   const auto coefs = analysis::coefficients_for_axis(a.axis, fit);
   io::make_dir(a.out);
-  {
-    std::FILE* f = std::fopen((a.out + "/fit.csv").c_str(), "wb");
-    if (!f)
-      throw FileError("cannot write into '" + a.out + "'");
-    std::fprintf(f, "t_s,measured,fitted,residual\n");
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      const double m = analysis::decay_model(model, fit.params, t[i] - t[0]);
-      std::fprintf(f, "%.9g,%.9g,%.9g,%.9g\n", t[i], y[i], m, y[i] - m);
-    }
-    std::fclose(f);
-  }
+  write_fit_csv(a.out, model, fit, t, y);
   io::Json s;
   s["command"] = "sysid";
   s["axis"] = a.axis;
