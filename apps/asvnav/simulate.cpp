@@ -52,6 +52,34 @@ struct Maxima {
   }
 };
 
+// The manifest of the --raw recording: the three devices in sim::RawDevice order, and what
+// `asvnav filter` needs to compare with the truth (truth file, origin of {n}).
+io::RecordingManifest raw_manifest(const Options& o, const sim::Scenario& sc,
+                                   const sim::SensorEmulatorOptions& eo) {
+  io::RecordingManifest m;
+  m.software_version = ASVNAV_VERSION;
+  m.start_time_utc = sim::format_utc_iso8601(eo.gnss.start_utc_unix_ns);
+  m.start_host_ns = 0;
+  const std::string dg =
+      io::stim300_protocol(static_cast<std::uint8_t>(eo.stim300.protocol.datagram));
+  m.devices = {{"stim300", "stim300.bin", dg, eo.stim300.baud_rate},
+               {"gnss", "gnss.nmea", "nmea0183", eo.gnss.baud_rate},
+               {"encoders", "encoders.txt", "asvnav-enc", eo.encoders.baud_rate}};
+  m.simulation = {{"scenario", sc.name},
+                  {"scenario_file", o.scenario},
+                  {"seed", sc.seed},
+                  {"truth_file", "../truth.csv"},
+                  {"truth_rate_hz", o.output_rate_hz},
+                  {"stim300_file", o.stim300},
+                  {"gnss_file", o.gnss},
+                  {"origin_lat_deg", eo.gnss.origin_lat_deg},
+                  {"origin_lon_deg", eo.gnss.origin_lon_deg},
+                  {"origin_h_ellipsoid_m", eo.gnss.origin_alt_msl_m + eo.gnss.geoid_separation_m},
+                  {"geoid_separation_m", eo.gnss.geoid_separation_m},
+                  {"host_time_is_simulation_time", true}};
+  return m;
+}
+
 int run(const Options& o) {
   const vessel::VesselParams p =
       o.vessel.empty() ? vessel::falcon360t_defaults() : io::load_vessel_file(o.vessel);
@@ -101,31 +129,7 @@ int run(const Options& o) {
     eo.stim300 = stim->emulator;
     eo.gnss = gnss->emulator;
     eo.encoders.helm_gain = 1.0;
-    io::RecordingManifest m;
-    m.software_version = ASVNAV_VERSION;
-    m.start_time_utc = sim::format_utc_iso8601(eo.gnss.start_utc_unix_ns);
-    m.start_host_ns = 0;
-    const std::string dg = "stim300-0x" + [&] {
-      char b[8];
-      std::snprintf(b, sizeof b, "%02X", static_cast<unsigned>(eo.stim300.protocol.datagram));
-      return std::string(b);
-    }();
-    m.devices = {{"stim300", "stim300.bin", dg, eo.stim300.baud_rate},
-                 {"gnss", "gnss.nmea", "nmea0183", eo.gnss.baud_rate},
-                 {"encoders", "encoders.txt", "asvnav-enc", eo.encoders.baud_rate}};
-    m.simulation = {{"scenario", sc.name},
-                    {"scenario_file", o.scenario},
-                    {"seed", sc.seed},
-                    {"truth_file", "../truth.csv"},
-                    {"truth_rate_hz", o.output_rate_hz},
-                    {"stim300_file", o.stim300},
-                    {"gnss_file", o.gnss},
-                    {"origin_lat_deg", eo.gnss.origin_lat_deg},
-                    {"origin_lon_deg", eo.gnss.origin_lon_deg},
-                    {"origin_h_ellipsoid_m", eo.gnss.origin_alt_msl_m + eo.gnss.geoid_separation_m},
-                    {"geoid_separation_m", eo.gnss.geoid_separation_m},
-                    {"host_time_is_simulation_time", true}};
-    rec = std::make_unique<io::RecordingWriter>(o.out + "/recording", m);
+    rec = std::make_unique<io::RecordingWriter>(o.out + "/recording", raw_manifest(o, sc, eo));
     emu = std::make_unique<sim::SensorEmulator>(
         eo, sc.seed, [&rec](sim::RawDevice d, TimeNs t, std::span<const std::uint8_t> b) {
           rec->write(static_cast<std::size_t>(d), t, b);

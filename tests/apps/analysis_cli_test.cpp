@@ -34,10 +34,9 @@ void record_stim300(const fs::path& dir, protocol::Stim300Datagram dg, std::size
                     double sample_rate_hz = 0.0) {
   protocol::Stim300Config cfg;
   cfg.datagram = dg;
-  char id[8];
-  std::snprintf(id, sizeof id, "%02X", static_cast<unsigned>(dg));
   io::RecordingManifest m;
-  m.devices = {{"stim300", "stim300.bin", std::string("stim300-0x") + id, 921600}};
+  m.devices = {
+      {"stim300", "stim300.bin", io::stim300_protocol(static_cast<std::uint8_t>(dg)), 921600}};
   m.devices[0].sample_rate_hz = sample_rate_hz;
   io::RecordingWriter w(dir.string(), m);
   for (std::size_t i = 0; i < n; ++i) {

@@ -257,11 +257,17 @@ TEST(Recording, SampleRateRoundTripsAndIsOptional) {
 }
 
 TEST(Recording, Stim300DatagramFromTheDeviceProtocol) {
+  EXPECT_EQ(stim300_protocol(0x93), "stim300-0x93");
+  EXPECT_EQ(stim300_protocol(0xA7), "stim300-0xA7");
   RecordingDevice d;
   d.protocol = "stim300-0x93";
   EXPECT_EQ(stim300_datagram(d), std::uint8_t{0x93});
   d.protocol = "stim300-0xA7";
   EXPECT_EQ(stim300_datagram(d), std::uint8_t{0xA7});
+  for (int id : {0x00, 0x90, 0x93, 0xA7, 0xFF}) {
+    d.protocol = stim300_protocol(static_cast<std::uint8_t>(id));
+    EXPECT_EQ(stim300_datagram(d), static_cast<std::uint8_t>(id)) << d.protocol;
+  }
   for (const char* p : {"stim300", "stim300-0x", "stim300-0xZZ", "nmea0183", "gnss-0x93", ""}) {
     d.protocol = p;
     EXPECT_FALSE(stim300_datagram(d)) << p;

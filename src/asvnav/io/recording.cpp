@@ -1,6 +1,7 @@
 #include "asvnav/io/recording.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -57,6 +58,12 @@ bool safe_file_name(const std::string& f) {
 }
 
 } // namespace
+
+std::string stim300_protocol(std::uint8_t id) {
+  char b[16];
+  std::snprintf(b, sizeof b, "stim300-0x%02X", static_cast<unsigned>(id));
+  return b;
+}
 
 std::optional<std::uint8_t> stim300_datagram(const RecordingDevice& d) {
   const std::string& p = d.protocol;

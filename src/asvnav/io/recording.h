@@ -51,8 +51,10 @@ struct RecordingManifest {
   Json simulation;
 };
 
-/// The STIM300 datagram a device's protocol names ("stim300-0x93" -> 0x93); nullopt when it
-/// names none ("stim300", "nmea0183", ...).
+/// The protocol of a STIM300 device sending datagram `id`: "stim300-0x93" for 0x93.
+std::string stim300_protocol(std::uint8_t id);
+/// The STIM300 datagram a device's protocol names (the inverse of stim300_protocol);
+/// nullopt when it names none ("stim300", "nmea0183", ...).
 std::optional<std::uint8_t> stim300_datagram(const RecordingDevice& d);
 
 /// Calls fn(bytes, t_ns) for every chunk of `path`: a recording folder's device `device` (its
