@@ -56,6 +56,73 @@ std::string draw_figures(const std::string& out) {
   return "";
 }
 
+// The largest deviations of the discrete model's trajectory d from the continuous one c, and
+// the peaks of c, over the run.
+struct Deviations {
+  double dv[3] = {0, 0, 0}, dacc[2] = {0, 0}, dpos[3] = {0, 0, 0}, dpos_norm = 0.0;
+  double peak_v[3] = {0, 0, 0}, peak_acc[2] = {0, 0};
+
+  void add(const sim::TruthSample& c, const sim::TruthSample& d) {
+    for (int i = 0; i < 3; ++i) {
+      dv[i] = std::max(dv[i], std::abs(d.nu(i) - c.nu(i)));
+      peak_v[i] = std::max(peak_v[i], std::abs(c.nu(i)));
+      dpos[i] = std::max(dpos[i], std::abs(d.eta(i) - c.eta(i)));
+    }
+    dpos_norm = std::max(dpos_norm, (d.eta.head<3>() - c.eta.head<3>()).norm());
+    for (int i = 0; i < 2; ++i) {
+      dacc[i] = std::max(dacc[i], std::abs(d.nu_dot(3 + i) - c.nu_dot(3 + i)));
+      peak_acc[i] = std::max(peak_acc[i], std::abs(c.nu_dot(3 + i)));
+    }
+  }
+
+  void write(io::Json& j) const {
+    j["max_dev_u_m_per_s"] = dv[0];
+    j["max_dev_v_m_per_s"] = dv[1];
+    j["max_dev_w_m_per_s"] = dv[2];
+    j["max_dev_translational_velocity_m_per_s"] = std::max({dv[0], dv[1], dv[2]});
+    j["peak_abs_u_m_per_s"] = peak_v[0];
+    j["peak_abs_v_m_per_s"] = peak_v[1];
+    j["max_dev_p_dot_rad_per_s2"] = dacc[0];
+    j["max_dev_q_dot_rad_per_s2"] = dacc[1];
+    j["max_dev_roll_pitch_acceleration_rad_per_s2"] = std::max(dacc[0], dacc[1]);
+    j["peak_abs_p_dot_rad_per_s2"] = peak_acc[0];
+    j["peak_abs_q_dot_rad_per_s2"] = peak_acc[1];
+    j["max_dev_x_n_m"] = dpos[0];
+    j["max_dev_y_n_m"] = dpos[1];
+    j["max_dev_z_n_m"] = dpos[2];
+    j["max_dev_position_m"] = dpos_norm;
+  }
+};
+
+// report.md: the largest deviations and the stability verdict of summary.json `j`.
+void write_report(const Options& o, const vessel::ThrusterInput& u, const io::Json& j,
+                  const std::string& fig_note) {
+  std::string r;
+  r += "# verify-model: discrete filter model against the continuous model (thesis 5.2)\n\n";
+  r += "Input u = (alpha = " + std::to_string(rad2deg(u.alpha_rad)) +
+       " deg, f = " + std::to_string(u.f_N) + " N) from rest, " + std::to_string(o.duration_s) +
+       " s. Discrete: forward Euler at Ts = 5 ms, no Coriolis, small-angle restoring "
+       "(thesis eq. 5.1-5.11). Continuous: full 6-DOF model (thesis eq. 3.1), RK4 at 2 kHz.\n\n";
+  r += "| group | largest deviation |\n|---|---|\n";
+  r += "| translational velocities | " +
+       std::to_string(j["max_dev_translational_velocity_m_per_s"].get<double>()) + " m/s |\n";
+  r += "| roll and pitch accelerations | " +
+       std::to_string(j["max_dev_roll_pitch_acceleration_rad_per_s2"].get<double>()) +
+       " rad/s^2 |\n";
+  r += "| positions | " + std::to_string(j["max_dev_position_m"].get<double>()) + " m |\n\n";
+  r += std::string("Stability: ") + (j["stable"].get<bool>() ? "stable" : "UNSTABLE") +
+       " (largest |eigenvalue| of the discrete Jacobian outside the x, y, psi integrators: " +
+       std::to_string(j["discrete_spectral_radius_non_integrator"].get<double>()) + ").\n\n";
+  if (fig_note.empty()) {
+    r += "![translational velocities](figures/verify_translational_velocities.png)\n\n";
+    r += "![roll and pitch accelerations](figures/verify_roll_pitch_accelerations.png)\n\n";
+    r += "![positions](figures/verify_positions.png)\n";
+  } else {
+    r += "Figures not drawn: " + fig_note + ".\n";
+  }
+  io::write_text(o.out + "/report.md", r);
+}
+
 int run(const Options& o) {
   const vessel::VesselParams p =
       o.vessel.empty() ? vessel::falcon360t_defaults() : io::load_vessel_file(o.vessel);
@@ -85,8 +152,7 @@ int run(const Options& o) {
   vessel::ModelVector xn;
   vessel::ModelJacobian F;
 
-  double dv[3] = {0, 0, 0}, dacc[2] = {0, 0}, dpos[3] = {0, 0, 0}, dpos_norm = 0.0;
-  double peak_v[3] = {0, 0, 0}, peak_acc[2] = {0, 0};
+  Deviations dev;
   bool finite = true;
   double rho_max = 0.0, rho_non_int = 0.0;
 
@@ -101,16 +167,7 @@ int run(const Options& o) {
     ccsv.write(c);
     dcsv.write(d);
     finite = finite && x.allFinite();
-    for (int i = 0; i < 3; ++i) {
-      dv[i] = std::max(dv[i], std::abs(d.nu(i) - c.nu(i)));
-      peak_v[i] = std::max(peak_v[i], std::abs(c.nu(i)));
-      dpos[i] = std::max(dpos[i], std::abs(d.eta(i) - c.eta(i)));
-    }
-    dpos_norm = std::max(dpos_norm, (d.eta.head<3>() - c.eta.head<3>()).norm());
-    for (int i = 0; i < 2; ++i) {
-      dacc[i] = std::max(dacc[i], std::abs(d.nu_dot(3 + i) - c.nu_dot(3 + i)));
-      peak_acc[i] = std::max(peak_acc[i], std::abs(c.nu_dot(3 + i)));
-    }
+    dev.add(c, d);
   };
 
   compare(cont.current());
@@ -145,21 +202,7 @@ int run(const Options& o) {
   j["thruster_angle_rad"] = u.alpha_rad;
   j["discrete_Ts_s"] = Ts;
   j["continuous_rate_hz"] = sc.rate_hz;
-  j["max_dev_u_m_per_s"] = dv[0];
-  j["max_dev_v_m_per_s"] = dv[1];
-  j["max_dev_w_m_per_s"] = dv[2];
-  j["max_dev_translational_velocity_m_per_s"] = std::max({dv[0], dv[1], dv[2]});
-  j["peak_abs_u_m_per_s"] = peak_v[0];
-  j["peak_abs_v_m_per_s"] = peak_v[1];
-  j["max_dev_p_dot_rad_per_s2"] = dacc[0];
-  j["max_dev_q_dot_rad_per_s2"] = dacc[1];
-  j["max_dev_roll_pitch_acceleration_rad_per_s2"] = std::max(dacc[0], dacc[1]);
-  j["peak_abs_p_dot_rad_per_s2"] = peak_acc[0];
-  j["peak_abs_q_dot_rad_per_s2"] = peak_acc[1];
-  j["max_dev_x_n_m"] = dpos[0];
-  j["max_dev_y_n_m"] = dpos[1];
-  j["max_dev_z_n_m"] = dpos[2];
-  j["max_dev_position_m"] = dpos_norm;
+  dev.write(j);
   j["discrete_spectral_radius"] = rho_max;
   j["discrete_spectral_radius_non_integrator"] = rho_non_int;
   j["discrete_finite"] = finite;
@@ -192,30 +235,7 @@ int run(const Options& o) {
   j["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   io::write_json(o.out + "/summary.json", j);
 
-  std::string r;
-  r += "# verify-model: discrete filter model against the continuous model (thesis 5.2)\n\n";
-  r += "Input u = (alpha = " + std::to_string(rad2deg(u.alpha_rad)) +
-       " deg, f = " + std::to_string(u.f_N) + " N) from rest, " + std::to_string(o.duration_s) +
-       " s. Discrete: forward Euler at Ts = 5 ms, no Coriolis, small-angle restoring "
-       "(thesis eq. 5.1-5.11). Continuous: full 6-DOF model (thesis eq. 3.1), RK4 at 2 kHz.\n\n";
-  r += "| group | largest deviation |\n|---|---|\n";
-  r += "| translational velocities | " +
-       std::to_string(j["max_dev_translational_velocity_m_per_s"].get<double>()) + " m/s |\n";
-  r += "| roll and pitch accelerations | " +
-       std::to_string(j["max_dev_roll_pitch_acceleration_rad_per_s2"].get<double>()) +
-       " rad/s^2 |\n";
-  r += "| positions | " + std::to_string(dpos_norm) + " m |\n\n";
-  r += std::string("Stability: ") + (stable ? "stable" : "UNSTABLE") +
-       " (largest |eigenvalue| of the discrete Jacobian outside the x, y, psi integrators: " +
-       std::to_string(rho_non_int) + ").\n\n";
-  if (fig_note.empty()) {
-    r += "![translational velocities](figures/verify_translational_velocities.png)\n\n";
-    r += "![roll and pitch accelerations](figures/verify_roll_pitch_accelerations.png)\n\n";
-    r += "![positions](figures/verify_positions.png)\n";
-  } else {
-    r += "Figures not drawn: " + fig_note + ".\n";
-  }
-  io::write_text(o.out + "/report.md", r);
+  write_report(o, u, j, fig_note);
   std::fprintf(stderr, "verify-model: %s; outputs in %s\n", stable ? "stable" : "UNSTABLE",
                o.out.c_str());
   return 0;

@@ -1,5 +1,5 @@
 # The reference scenario of thesis 5.6.1 shortened to 30 s (thrust cut at 20 s instead of
-# 50 s), for the Monte Carlo CLI tests (tests/eval/montecarlo_cli_test.cpp).
+# 50 s), for the Monte Carlo CLI tests (tests/apps/montecarlo_cli_test.cpp).
 name: reference-calm-30s
 duration_s: 30.0
 rate_hz: 2000.0
