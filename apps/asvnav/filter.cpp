@@ -158,6 +158,104 @@ struct Errors {
   }
 };
 
+// The columns of estimates.csv, in the order of the rows (kRow values, kColCf the first
+// complementary filter column).
+std::vector<std::string> estimate_columns() {
+  std::vector<std::string> cols = {"t_s"};
+  const char* eta_names[6] = {"x_n_m", "y_n_m", "z_n_m", "phi_rad", "theta_rad", "psi_rad"};
+  const char* nu_names[6] = {"u_m_per_s",   "v_m_per_s",   "w_m_per_s",
+                             "p_rad_per_s", "q_rad_per_s", "r_rad_per_s"};
+  for (auto n : eta_names)
+    cols.push_back(n);
+  for (auto n : nu_names)
+    cols.push_back(n);
+  for (auto n : eta_names)
+    cols.push_back(std::string("sigma_") + n);
+  for (auto n : nu_names)
+    cols.push_back(std::string("sigma_") + n);
+  for (auto n :
+       {"mode", "time_since_fix_s", "nis_imu", "nis_inclinometer", "nis_gnss_position",
+        "nis_gnss_heading", "nis_gnss_velocity", "cf_phi_rad", "cf_theta_rad", "cf_psi_rad"})
+    cols.push_back(n);
+  if (cols.size() != kRow || cols[kColCf] != "cf_phi_rad")
+    throw Error("asvnav filter: estimates.csv layout out of step with its columns");
+  return cols;
+}
+
+// summary.json without the truth comparison: the run's duration, times, counters of the
+// pipeline and of each estimator channel, and the water current at the end.
+io::Json run_summary(const Options& o, const eval::Pipeline& p, double wall,
+                     const eval::ThreadedRunTimes& times, double out_cpu_s, std::uint64_t n) {
+  const filter::Counters& c = p.ekf().counters();
+  const eval::PipelineStats& st = p.stats();
+  const double duration = ns_to_s(st.last_t_ns - st.first_t_ns);
+  io::Json j;
+  j["recording"] = o.recording;
+  j["duration_s"] = duration;
+  j["wall_time_s"] = wall;
+  j["realtime_factor"] = wall > 0 ? duration / wall : 0.0;
+  j["cpu_time_s"] = io::Json{{"decoding", times.decoder_cpu_s},
+                             {"estimators", times.estimator_cpu_s},
+                             {"output", out_cpu_s}};
+  j["epochs"] = n;
+  j["initialised"] = p.ekf().initialised();
+  j["final_mode"] = static_cast<int>(p.ekf().mode());
+  j["imu_samples"] = st.imu_samples;
+  j["imu_samples_invalid"] = st.imu_samples_invalid;
+  j["gnss_epochs"] = st.gnss_epochs;
+  j["encoder_lines"] = st.encoder_lines;
+  j["encoder_lines_bad"] = st.encoder_lines_bad;
+  j["stim300_datagrams"] = p.stim300_driver().framer_stats().frames_accepted;
+  j["stim300_crc_failures"] = p.stim300_driver().framer_stats().crc_failures;
+  j["gnss_outages"] = c.outages;
+  j["gnss_outage_time_s"] = c.outage_time_s;
+  j["gnss_no_fix"] = c.gnss_no_fix;
+  j["predict_steps"] = c.predict_steps;
+  j["imu_gaps"] = c.imu_gaps;
+  j["replays"] = c.replays;
+  j["replayed_epochs"] = c.replayed_epochs;
+  j["covariance_repairs"] = c.covariance_repairs;
+  {
+    // The water current at the end (north, east in {n}) and its sigma.
+    using S = filter::StateID;
+    const filter::StateVector& x = p.ekf().x();
+    const filter::StateCov& P = p.ekf().P();
+    j["water_current_n_m_per_s"] = io::Json::array({x(S::kCurrent), x(S::kCurrent + 1)});
+    j["water_current_sigma_m_per_s"] = io::Json::array(
+        {std::sqrt(P(S::kCurrent, S::kCurrent)), std::sqrt(P(S::kCurrent + 1, S::kCurrent + 1))});
+  }
+  j["updates"] = io::Json{{"imu", channel_json(c.imu)},
+                          {"inclinometer", channel_json(c.inclinometer)},
+                          {"gnss_position", channel_json(c.gnss_position)},
+                          {"gnss_heading", channel_json(c.gnss_heading)},
+                          {"gnss_velocity", channel_json(c.gnss_velocity)},
+                          {"thruster", channel_json(c.thruster)}};
+  return j;
+}
+
+// The errors against the truth (summary.json): per column the RMSE and the 95th percentile.
+void add_truth_errors(io::Json& j, const Errors& err) {
+  j["truth_epochs"] = err.size();
+  // Each column once: the RMSE, then the percentile (which reorders it); the keys in the
+  // order the summary has always had.
+  const Errors::Col ekf_cols[4] = {Errors::kRoll, Errors::kPitch, Errors::kHead, Errors::kHor};
+  const char* p95_keys[4] = {"roll_error_p95_deg", "pitch_error_p95_deg", "heading_error_p95_deg",
+                             "horizontal_error_p95_m"};
+  const char* rmse_keys[4] = {"roll_error_rmse_deg", "pitch_error_rmse_deg",
+                              "heading_error_rmse_deg", "horizontal_error_rmse_m"};
+  double rms[4];
+  for (int k = 0; k < 4; ++k) {
+    std::vector<double> v = err.column(ekf_cols[k]);
+    rms[k] = rmse(v);
+    j[p95_keys[k]] = percentile(std::move(v), 0.95);
+  }
+  for (int k = 0; k < 4; ++k)
+    j[rmse_keys[k]] = rms[k];
+  j["complementary_roll_error_p95_deg"] = percentile(err.column(Errors::kCfRoll), 0.95);
+  j["complementary_pitch_error_p95_deg"] = percentile(err.column(Errors::kCfPitch), 0.95);
+  j["complementary_heading_error_p95_deg"] = percentile(err.column(Errors::kCfHead), 0.95);
+}
+
 int run(const Options& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   eval::PipelineOptions po;
@@ -182,37 +280,14 @@ int run(const Options& o) {
   std::vector<std::optional<eval::PipelineDevice>> input; // per recorded device
   for (const io::RecordingDevice& d : rec.manifest().devices)
     input.push_back(eval::pipeline_device_for_protocol(d.protocol));
-  const io::Json& sim = rec.manifest().simulation;
-  std::string truth_path;
-  if (sim.is_object() && sim.contains("truth_file") && sim["truth_file"].is_string())
-    truth_path = rec.dir() + "/" + sim["truth_file"].get<std::string>();
   // The truth is in the simulation's {n}; the estimates are about the GNSS driver's reference
   // (the first fix unless a base station is configured): compare in the simulation's frame.
+  const io::SimulationTruth sim_truth = io::simulation_truth(rec);
+  const std::string& truth_path = sim_truth.truth_path;
   std::optional<geo::LocalNed> sim_origin;
-  if (!truth_path.empty() && sim.contains("origin_lat_deg") && sim.contains("origin_lon_deg") &&
-      sim.contains("origin_h_ellipsoid_m"))
-    sim_origin.emplace(geo::GeodeticPoint{sim["origin_lat_deg"].get<double>(),
-                                          sim["origin_lon_deg"].get<double>(),
-                                          sim["origin_h_ellipsoid_m"].get<double>()});
-
-  std::vector<std::string> cols = {"t_s"};
-  const char* eta_names[6] = {"x_n_m", "y_n_m", "z_n_m", "phi_rad", "theta_rad", "psi_rad"};
-  const char* nu_names[6] = {"u_m_per_s",   "v_m_per_s",   "w_m_per_s",
-                             "p_rad_per_s", "q_rad_per_s", "r_rad_per_s"};
-  for (auto n : eta_names)
-    cols.push_back(n);
-  for (auto n : nu_names)
-    cols.push_back(n);
-  for (auto n : eta_names)
-    cols.push_back(std::string("sigma_") + n);
-  for (auto n : nu_names)
-    cols.push_back(std::string("sigma_") + n);
-  for (auto n :
-       {"mode", "time_since_fix_s", "nis_imu", "nis_inclinometer", "nis_gnss_position",
-        "nis_gnss_heading", "nis_gnss_velocity", "cf_phi_rad", "cf_theta_rad", "cf_psi_rad"})
-    cols.push_back(n);
-  if (cols.size() != kRow || cols[kColCf] != "cf_phi_rad")
-    throw Error("asvnav filter: estimates.csv layout out of step with its columns");
+  if (sim_truth.origin)
+    sim_origin.emplace(*sim_truth.origin);
+  const std::vector<std::string> cols = estimate_columns();
 
   // The output thread: once the first rows are queued, reads the truth (before writing
   // anything, so a bad truth file stops the run with no output), writes config.used.yaml, then
@@ -384,71 +459,10 @@ int run(const Options& o) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  const filter::Counters& c = p.ekf().counters();
-  const eval::PipelineStats& st = p.stats();
-  const double duration = ns_to_s(st.last_t_ns - st.first_t_ns);
-  io::Json j;
-  j["recording"] = o.recording;
-  j["duration_s"] = duration;
-  j["wall_time_s"] = wall;
-  j["realtime_factor"] = wall > 0 ? duration / wall : 0.0;
-  j["cpu_time_s"] = io::Json{{"decoding", times.decoder_cpu_s},
-                             {"estimators", times.estimator_cpu_s},
-                             {"output", out_cpu_s}};
-  j["epochs"] = n;
-  j["initialised"] = p.ekf().initialised();
-  j["final_mode"] = static_cast<int>(p.ekf().mode());
-  j["imu_samples"] = st.imu_samples;
-  j["imu_samples_invalid"] = st.imu_samples_invalid;
-  j["gnss_epochs"] = st.gnss_epochs;
-  j["encoder_lines"] = st.encoder_lines;
-  j["encoder_lines_bad"] = st.encoder_lines_bad;
-  j["stim300_datagrams"] = p.stim300_driver().framer_stats().frames_accepted;
-  j["stim300_crc_failures"] = p.stim300_driver().framer_stats().crc_failures;
-  j["gnss_outages"] = c.outages;
-  j["gnss_outage_time_s"] = c.outage_time_s;
-  j["gnss_no_fix"] = c.gnss_no_fix;
-  j["predict_steps"] = c.predict_steps;
-  j["imu_gaps"] = c.imu_gaps;
-  j["replays"] = c.replays;
-  j["replayed_epochs"] = c.replayed_epochs;
-  j["covariance_repairs"] = c.covariance_repairs;
-  {
-    // The water current at the end (north, east in {n}) and its sigma.
-    using S = filter::StateID;
-    const filter::StateVector& x = p.ekf().x();
-    const filter::StateCov& P = p.ekf().P();
-    j["water_current_n_m_per_s"] = io::Json::array({x(S::kCurrent), x(S::kCurrent + 1)});
-    j["water_current_sigma_m_per_s"] = io::Json::array(
-        {std::sqrt(P(S::kCurrent, S::kCurrent)), std::sqrt(P(S::kCurrent + 1, S::kCurrent + 1))});
-  }
-  j["updates"] = io::Json{{"imu", channel_json(c.imu)},
-                          {"inclinometer", channel_json(c.inclinometer)},
-                          {"gnss_position", channel_json(c.gnss_position)},
-                          {"gnss_heading", channel_json(c.gnss_heading)},
-                          {"gnss_velocity", channel_json(c.gnss_velocity)},
-                          {"thruster", channel_json(c.thruster)}};
-  if (have_truth) {
-    j["truth_epochs"] = err.size();
-    // Each column once: the RMSE, then the percentile (which reorders it); the keys in the
-    // order the summary has always had.
-    const Errors::Col ekf_cols[4] = {Errors::kRoll, Errors::kPitch, Errors::kHead, Errors::kHor};
-    const char* p95_keys[4] = {"roll_error_p95_deg", "pitch_error_p95_deg", "heading_error_p95_deg",
-                               "horizontal_error_p95_m"};
-    const char* rmse_keys[4] = {"roll_error_rmse_deg", "pitch_error_rmse_deg",
-                                "heading_error_rmse_deg", "horizontal_error_rmse_m"};
-    double rms[4];
-    for (int k = 0; k < 4; ++k) {
-      std::vector<double> v = err.column(ekf_cols[k]);
-      rms[k] = rmse(v);
-      j[p95_keys[k]] = percentile(std::move(v), 0.95);
-    }
-    for (int k = 0; k < 4; ++k)
-      j[rmse_keys[k]] = rms[k];
-    j["complementary_roll_error_p95_deg"] = percentile(err.column(Errors::kCfRoll), 0.95);
-    j["complementary_pitch_error_p95_deg"] = percentile(err.column(Errors::kCfPitch), 0.95);
-    j["complementary_heading_error_p95_deg"] = percentile(err.column(Errors::kCfHead), 0.95);
-  }
+  io::Json j = run_summary(o, p, wall, times, out_cpu_s, n);
+  if (have_truth)
+    add_truth_errors(j, err);
+  const double duration = j["duration_s"].get<double>();
   io::write_json(o.out + "/summary.json", j);
   std::printf("asvnav filter: %.1f s of data in %.3f s (%.0fx real time), %llu epochs\n", duration,
               wall, wall > 0 ? duration / wall : 0.0, static_cast<unsigned long long>(n));

@@ -312,3 +312,30 @@ TEST(Recording, ForEachChunkOfARecordingDeviceOrAPlainFile) {
   EXPECT_NE(error_of(dir, "encoders").find("has no encoders device"), std::string::npos);
   EXPECT_NE(error_of(dir + "/absent", "gnss").find("does not exist"), std::string::npos);
 }
+
+TEST(Recording, SimulationTruthFromTheManifest) {
+  const std::string dir = tmpdir("simtruth");
+  RecordingManifest m = two_devices();
+  m.simulation = {{"truth_file", "../truth.csv"},
+                  {"origin_lat_deg", 57.0},
+                  {"origin_lon_deg", 9.9},
+                  {"origin_h_ellipsoid_m", 42.5}};
+  RecordingWriter(dir, m).close();
+  const SimulationTruth t = simulation_truth(RecordingReader(dir));
+  EXPECT_EQ(t.truth_path, dir + "/../truth.csv");
+  ASSERT_TRUE(t.origin);
+  EXPECT_DOUBLE_EQ(t.origin->lat_deg, 57.0);
+  EXPECT_DOUBLE_EQ(t.origin->lon_deg, 9.9);
+  EXPECT_DOUBLE_EQ(t.origin->h_m, 42.5);
+
+  // Without a truth file there is nothing to compare with, origin or not.
+  const std::string dir2 = tmpdir("simtruth2");
+  m.simulation.erase("truth_file");
+  RecordingWriter(dir2, m).close();
+  const SimulationTruth t2 = simulation_truth(RecordingReader(dir2));
+  EXPECT_TRUE(t2.truth_path.empty());
+  EXPECT_FALSE(t2.origin);
+  const std::string dir3 = tmpdir("simtruth3");
+  RecordingWriter(dir3, two_devices()).close(); // no simulation entry
+  EXPECT_TRUE(simulation_truth(RecordingReader(dir3)).truth_path.empty());
+}

@@ -388,4 +388,18 @@ void for_each_chunk(const std::string& path, const std::string& device,
   }
 }
 
+SimulationTruth simulation_truth(const RecordingReader& rec) {
+  SimulationTruth t;
+  const Json& sim = rec.manifest().simulation;
+  if (!sim.is_object() || !sim.contains("truth_file") || !sim["truth_file"].is_string())
+    return t;
+  t.truth_path = rec.dir() + "/" + sim["truth_file"].get<std::string>();
+  if (sim.contains("origin_lat_deg") && sim.contains("origin_lon_deg") &&
+      sim.contains("origin_h_ellipsoid_m"))
+    t.origin =
+        geo::GeodeticPoint{sim["origin_lat_deg"].get<double>(), sim["origin_lon_deg"].get<double>(),
+                           sim["origin_h_ellipsoid_m"].get<double>()};
+  return t;
+}
+
 } // namespace asvnav::io

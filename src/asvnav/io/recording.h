@@ -21,6 +21,7 @@
 
 #include "asvnav/core/error.h"
 #include "asvnav/core/time.h"
+#include "asvnav/geo/local_ned.h"
 #include "asvnav/io/output.h"
 
 namespace asvnav::io {
@@ -184,5 +185,15 @@ private:
   RecordingManifest manifest_;
   std::vector<In> in_;
 };
+
+/// The truth of a simulated recording as its manifest's "simulation" entry names it (`asvnav
+/// simulate --raw` writes it): the truth file ("truth_file", relative to the folder) and the
+/// origin of the simulation's {n} ("origin_lat_deg", "origin_lon_deg",
+/// "origin_h_ellipsoid_m"; only with a truth file).
+struct SimulationTruth {
+  std::string truth_path; ///< folder + "/" + truth_file; empty when the manifest names none
+  std::optional<geo::GeodeticPoint> origin;
+};
+SimulationTruth simulation_truth(const RecordingReader& rec);
 
 } // namespace asvnav::io
