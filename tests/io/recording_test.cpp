@@ -8,6 +8,7 @@
 
 #include "asvnav/core/error.h"
 #include "asvnav/core/random.h"
+#include "asvnav/io/output.h"
 
 using namespace asvnav;
 using namespace asvnav::io;
@@ -227,4 +228,114 @@ TEST(Recording, WriterRejectsBackwardsTimeAndDuplicates) {
   m.devices[1].name = "stim300";
   EXPECT_THROW(RecordingWriter(dir, m), Error);
   fs::remove_all(dir);
+}
+
+TEST(Recording, SampleRateRoundTripsAndIsOptional) {
+  const std::string dir = tmpdir("rate");
+  RecordingManifest m = two_devices();
+  m.devices[0].sample_rate_hz = 2000.0;
+  RecordingWriter(dir, m).close();
+  const RecordingReader r(dir);
+  EXPECT_DOUBLE_EQ(r.manifest().devices[0].sample_rate_hz, 2000.0);
+  EXPECT_DOUBLE_EQ(r.manifest().devices[1].sample_rate_hz, 0.0); // not recorded
+  EXPECT_NE(io::read_text(dir + "/manifest.json").find("\"sample_rate_hz\""), std::string::npos);
+
+  // A negative rate in a hand-edited manifest names the file and the device.
+  std::string text = io::read_text(dir + "/manifest.json");
+  const auto at = text.find("2000");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 4, "-5");
+  io::write_text(dir + "/manifest.json", text);
+  try {
+    RecordingReader bad(dir);
+    FAIL() << "negative sample_rate_hz accepted";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("manifest.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'stim300': sample_rate_hz"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Recording, Stim300DatagramFromTheDeviceProtocol) {
+  EXPECT_EQ(stim300_protocol(0x93), "stim300-0x93");
+  EXPECT_EQ(stim300_protocol(0xA7), "stim300-0xA7");
+  RecordingDevice d;
+  d.protocol = "stim300-0x93";
+  EXPECT_EQ(stim300_datagram(d), std::uint8_t{0x93});
+  d.protocol = "stim300-0xA7";
+  EXPECT_EQ(stim300_datagram(d), std::uint8_t{0xA7});
+  for (int id : {0x00, 0x90, 0x93, 0xA7, 0xFF}) {
+    d.protocol = stim300_protocol(static_cast<std::uint8_t>(id));
+    EXPECT_EQ(stim300_datagram(d), static_cast<std::uint8_t>(id)) << d.protocol;
+  }
+  for (const char* p : {"stim300", "stim300-0x", "stim300-0xZZ", "nmea0183", "gnss-0x93", ""}) {
+    d.protocol = p;
+    EXPECT_FALSE(stim300_datagram(d)) << p;
+  }
+}
+
+TEST(Recording, ForEachChunkOfARecordingDeviceOrAPlainFile) {
+  const std::string dir = tmpdir("each");
+  const Written w = write_random(dir, 11, 50);
+  std::vector<std::uint8_t> got;
+  std::vector<TimeNs> times;
+  for_each_chunk(dir, "gnss", [&](std::span<const std::uint8_t> b, TimeNs t) {
+    got.insert(got.end(), b.begin(), b.end());
+    times.push_back(t);
+  });
+  std::vector<std::uint8_t> want;
+  for (const auto& c : w.chunks[1])
+    want.insert(want.end(), c.begin(), c.end());
+  ASSERT_FALSE(want.empty());
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(times, w.times[1]);
+
+  // A plain file: its bytes, receive time 0.
+  got.clear();
+  times.clear();
+  for_each_chunk(dir + "/gnss.nmea", "gnss", [&](std::span<const std::uint8_t> b, TimeNs t) {
+    got.insert(got.end(), b.begin(), b.end());
+    times.push_back(t);
+  });
+  EXPECT_EQ(got, want);
+  for (TimeNs t : times)
+    EXPECT_EQ(t, 0);
+
+  auto error_of = [](const std::string& path, const std::string& device) {
+    try {
+      for_each_chunk(path, device, [](std::span<const std::uint8_t>, TimeNs) {});
+    } catch (const FileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of(dir, "encoders").find("has no encoders device"), std::string::npos);
+  EXPECT_NE(error_of(dir + "/absent", "gnss").find("does not exist"), std::string::npos);
+}
+
+TEST(Recording, SimulationTruthFromTheManifest) {
+  const std::string dir = tmpdir("simtruth");
+  RecordingManifest m = two_devices();
+  m.simulation = {{"truth_file", "../truth.csv"},
+                  {"origin_lat_deg", 57.0},
+                  {"origin_lon_deg", 9.9},
+                  {"origin_h_ellipsoid_m", 42.5}};
+  RecordingWriter(dir, m).close();
+  const SimulationTruth t = simulation_truth(RecordingReader(dir));
+  EXPECT_EQ(t.truth_path, dir + "/../truth.csv");
+  ASSERT_TRUE(t.origin);
+  EXPECT_DOUBLE_EQ(t.origin->lat_deg, 57.0);
+  EXPECT_DOUBLE_EQ(t.origin->lon_deg, 9.9);
+  EXPECT_DOUBLE_EQ(t.origin->h_m, 42.5);
+
+  // Without a truth file there is nothing to compare with, origin or not.
+  const std::string dir2 = tmpdir("simtruth2");
+  m.simulation.erase("truth_file");
+  RecordingWriter(dir2, m).close();
+  const SimulationTruth t2 = simulation_truth(RecordingReader(dir2));
+  EXPECT_TRUE(t2.truth_path.empty());
+  EXPECT_FALSE(t2.origin);
+  const std::string dir3 = tmpdir("simtruth3");
+  RecordingWriter(dir3, two_devices()).close(); // no simulation entry
+  EXPECT_TRUE(simulation_truth(RecordingReader(dir3)).truth_path.empty());
 }

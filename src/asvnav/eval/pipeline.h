@@ -13,6 +13,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -28,6 +29,11 @@ namespace asvnav::eval {
 
 /// Device indices; the order of sim::RawDevice and of simulated recordings.
 enum class PipelineDevice : std::size_t { kStim300 = 0, kGnss = 1, kEncoders = 2 };
+
+/// The pipeline input that reads a byte stream of this protocol (a recording device's, see
+/// io/recording.h): "stim300..." -> kStim300, "nmea..." -> kGnss, "asvnav-enc..." -> kEncoders;
+/// nullopt for any other stream (the pipeline does not read it).
+std::optional<PipelineDevice> pipeline_device_for_protocol(std::string_view protocol);
 
 /// One chunk of one device's bytes with its host receive time.
 struct DeviceChunk {
@@ -248,7 +254,6 @@ ThreadedRunTimes run_threaded(Pipeline& p, const std::function<bool(DeviceChunk&
 filter::ImuMeasurement to_measurement(const sensors::ImuSample& s);
 filter::InclinometerMeasurement to_measurement(const sensors::InclinometerSample& s);
 filter::GnssMeasurement to_measurement(const sensors::GnssSample& s);
-filter::FixQuality to_filter_quality(sensors::FixQuality q);
 
 /// Convenience for in-memory runs: runs the pipeline over chunks (stable-sorted by receive time
 /// first) and returns every epoch (every `decimation`-th one).

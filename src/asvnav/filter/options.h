@@ -210,10 +210,6 @@ template <class Options> struct OptionKey {
   const char* doc;            ///< what the key means, with its unit and thesis equation
 };
 
-/// The names of FixQuality values in configuration files, indexed by the enum's value.
-inline constexpr std::array<const char*, 5> kFixQualityNames = {"none", "autonomous", "dgps",
-                                                                "rtk_float", "rtk_fixed"};
-
 /// The keys of EkfOptions (section `ekf`), grouped by their parent mapping.
 std::span<const OptionKey<EkfOptions>> ekf_option_keys();
 /// The keys of ComplementaryOptions (section `complementary`); its Ts_s and lever arm are the

@@ -41,15 +41,13 @@ void read_option_value(YamlMap& m, const std::string& name, const filter::Option
             check(m, name, x, range);
           *p = Vector3d(v[0], v[1], v[2]) * to_si;
         } else {
-          static_assert(std::is_same_v<T, filter::FixQuality>);
+          static_assert(std::is_same_v<T, FixQuality>);
           std::vector<std::string> allowed;
-          for (std::size_t i = 0; i < filter::kFixQualityNames.size(); ++i)
+          for (std::size_t i = 0; i < kFixQualityCount; ++i)
             if (range.contains(static_cast<double>(i)))
-              allowed.emplace_back(filter::kFixQualityNames[i]);
+              allowed.emplace_back(fix_quality_name(static_cast<FixQuality>(i)));
           const std::string s = m.get_choice(name, allowed, allowed.front());
-          for (std::size_t i = 0; i < filter::kFixQualityNames.size(); ++i)
-            if (s == filter::kFixQualityNames[i])
-              *p = static_cast<filter::FixQuality>(i);
+          *p = *fix_quality_from_name(s); // one of `allowed`
         }
       },
       ref);
@@ -73,8 +71,8 @@ std::string option_value_text(const filter::OptionRef& ref, double to_si) {
           }
           return t;
         } else {
-          static_assert(std::is_same_v<T, filter::FixQuality>);
-          return filter::kFixQualityNames[static_cast<std::size_t>(*p)];
+          static_assert(std::is_same_v<T, FixQuality>);
+          return fix_quality_name(*p);
         }
       },
       ref);

@@ -12,13 +12,16 @@
 //                       scenario, seed and truth file.
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "asvnav/core/error.h"
 #include "asvnav/core/time.h"
+#include "asvnav/geo/local_ned.h"
 #include "asvnav/io/output.h"
 
 namespace asvnav::io {
@@ -31,6 +34,8 @@ struct RecordingDevice {
   std::string file;     ///< data file name inside the folder, e.g. "stim300.bin"
   std::string protocol; ///< "stim300" (+ datagram, e.g. "stim300-0x93"), "nmea0183", "asvnav-enc"
   int baud_rate = 0;    ///< 0 = not a serial port
+  double sample_rate_hz =
+      0.0;                  ///< nominal sample rate (manifest key sample_rate_hz); 0 = not recorded
   std::uint64_t bytes = 0;  ///< filled by the writer
   std::uint64_t chunks = 0; ///< filled by the writer
 };
@@ -46,6 +51,19 @@ struct RecordingManifest {
   /// simulated recordings; written as "simulation" when not null.
   Json simulation;
 };
+
+/// The protocol of a STIM300 device sending datagram `id`: "stim300-0x93" for 0x93.
+std::string stim300_protocol(std::uint8_t id);
+/// The STIM300 datagram a device's protocol names (the inverse of stim300_protocol);
+/// nullopt when it names none ("stim300", "nmea0183", ...).
+std::optional<std::uint8_t> stim300_datagram(const RecordingDevice& d);
+
+/// Calls fn(bytes, t_ns) for every chunk of `path`: a recording folder's device `device` (its
+/// chunks as received, with their receive times, read through RecordingReader) or a plain file
+/// of that device's bytes (64 KiB chunks, receive time 0). Throws FileError naming `path` if it
+/// does not exist or cannot be read, or if the recording has no such device.
+void for_each_chunk(const std::string& path, const std::string& device,
+                    const std::function<void(std::span<const std::uint8_t>, TimeNs)>& fn);
 
 /// Writes a recording folder. Every write() appends the bytes and one index record.
 class RecordingWriter {
@@ -167,5 +185,15 @@ private:
   RecordingManifest manifest_;
   std::vector<In> in_;
 };
+
+/// The truth of a simulated recording as its manifest's "simulation" entry names it (`asvnav
+/// simulate --raw` writes it): the truth file ("truth_file", relative to the folder) and the
+/// origin of the simulation's {n} ("origin_lat_deg", "origin_lon_deg",
+/// "origin_h_ellipsoid_m"; only with a truth file).
+struct SimulationTruth {
+  std::string truth_path; ///< folder + "/" + truth_file; empty when the manifest names none
+  std::optional<geo::GeodeticPoint> origin;
+};
+SimulationTruth simulation_truth(const RecordingReader& rec);
 
 } // namespace asvnav::io

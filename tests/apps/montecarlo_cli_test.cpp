@@ -5,7 +5,6 @@
 #include <boost/math/distributions/chi_squared.hpp>
 #include <nlohmann/json.hpp>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -14,27 +13,26 @@
 #include <string>
 #include <vector>
 
+#include "cli_util.h"
+
 namespace {
 
-const std::string kBin = ASVNAV_BIN;
-const std::string kScenario = std::string(ASVNAV_TEST_DATA_DIR) + "/montecarlo-30s.yaml";
+const std::string kScenario = asvnav::testing::data("montecarlo-30s.yaml");
 
+// The shared helpers (cli_util.h) for `asvnav montecarlo ARGS`: exit status, stdout to a file,
+// stderr to a file when one is named.
 int run(const std::string& args, const std::string& stdout_file = "/dev/null",
-        const std::string& stderr_file = "/dev/null") {
-  const std::string cmd = kBin + " montecarlo " + args + " >" + stdout_file + " 2>" + stderr_file;
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+        const std::string& stderr_file = "") {
+  const asvnav::testing::RunResult r = asvnav::testing::run("montecarlo " + args, stdout_file);
+  if (!stderr_file.empty())
+    std::ofstream(stderr_file) << r.err;
+  return r.rc;
 }
-
 nlohmann::json load(const std::string& path) {
-  std::ifstream f(path);
-  return nlohmann::json::parse(f);
+  return asvnav::testing::load_json(path);
 }
-
 std::string tmp(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("asvnav_mc_" + name);
-  std::filesystem::remove_all(d);
-  return d.string();
+  return asvnav::testing::tmp_path("mc_" + name);
 }
 
 } // namespace
