@@ -8,11 +8,11 @@
 
 namespace asvnav::eval {
 
-/// Survey geometry of thesis 1.3-1.4: water depth and the total swath angle of the echo
+/// Survey geometry of thesis eq. 1.1-1.3: water depth and the total swath angle of the echo
 /// sounder. The outer beam points swath/2 off the vertical.
 struct SurveyGeometry {
   double depth_m = 24.0;                 ///< Limfjord maximum (thesis 1.4)
-  double swath_angle_rad = deg2rad(120); ///< total swath angle S_w
+  double swath_angle_rad = deg2rad(120); ///< total swath angle S_w (assumed: DESIGN.md)
 };
 
 /// The terms of eq. 1.3 [m].
