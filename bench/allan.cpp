@@ -1,4 +1,4 @@
-// Allan deviation throughput (issue 6 scale target: 24 h at 2 kHz = 172.8 M samples per
+// Allan deviation throughput (docs/performance.md; target: 24 h at 2 kHz = 172.8 M samples per
 // channel, 9 STIM300 channels, <= 2 min and <= 2 GB on 2 cores).
 //
 // The 24 h case streams generated data: each worker generates its channel (white noise plus a

@@ -1,5 +1,5 @@
-// EKF step costs (issue 4, item 9): one predict + IMU update (the 200 Hz step), one GNSS
-// update (position + heading + velocity), and the prediction alone. Target: <= 5 us per step.
+// EKF step costs (docs/performance.md): one predict + IMU update (the 200 Hz step), one GNSS
+// update (position + heading + velocity), and the prediction alone. Target: < 10 us per step.
 #include <benchmark/benchmark.h>
 
 #include "asvnav/core/random.h"

@@ -1,4 +1,4 @@
-// Throughput of the byte codecs (issue 3, section 7): STIM300 framing + decoding in MB/s
+// Throughput of the byte codecs (docs/performance.md): STIM300 framing + decoding in MB/s
 // (target >= 400 MB/s on one core: a 24 h, 2 kHz log of 6.6 GB in < 20 s) and NMEA assembly +
 // parsing in sentences/s (target >= 1 M/s). Run: make bench, or
 //   build/release/bench/bench_protocol --benchmark_repetitions=5 --benchmark_report_aggregates_only

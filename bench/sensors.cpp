@@ -1,5 +1,5 @@
-// Driver-side processing throughput: 2 kHz -> 200 Hz averaging (target >= 50 M samples/s,
-// issue 3 section 7), plus the whole STIM300 driver (framing, decoding, averaging,
+// Driver-side processing throughput: 2 kHz -> 200 Hz averaging (target >= 50 M samples/s;
+// docs/performance.md), plus the whole STIM300 driver (framing, decoding, averaging,
 // compensation) and GNSS epoch assembly for reference. Run: build/release/bench/bench_sensors
 // --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>

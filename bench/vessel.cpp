@@ -1,4 +1,4 @@
-// Vessel model and truth simulator speed (issue 2, section 6). Target: the 120 s reference
+// Vessel model and truth simulator speed (docs/performance.md). Target: the 120 s reference
 // scenario at 2 kHz with truth.csv at 200 Hz in <= 0.24 s (500 x real time) on one core.
 #include <benchmark/benchmark.h>
 

@@ -1,5 +1,5 @@
 // `asvnav allan`: Allan deviation of a text file or of every STIM300 channel of a recording,
-// with confidence intervals and IEEE Std 952 noise coefficients (thesis app. D; issue 6).
+// with confidence intervals and IEEE Std 952 noise coefficients (thesis app. D).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

@@ -44,7 +44,7 @@ struct Options {
 };
 
 // Truth rows (t, eta) from truth.csv (columns t_s, x_n_m, ..., psi_rad first): the table's own
-// columns, not copies (a first touch of memory is slow on a virtual machine).
+// columns, not copies (copies would first-touch as much fresh memory again).
 struct Truth {
   std::optional<io::NumericTable> tab;
   std::size_t rows() const { return tab ? tab->rows() : 0; }
@@ -143,9 +143,9 @@ struct RowBlock {
 // Layout of one estimates.csv row (and of the rows handed to the output thread).
 constexpr std::size_t kColT = 0, kColEta = 1, kColCf = 32, kRow = 35;
 
-// The errors against the truth, epoch after epoch, kCols values each. One block of memory
-// (1.3 MB for 120 s) in huge pages (core/huge_pages.h): seven separate columns were about 330
-// page faults on the output thread.
+// The errors against the truth, epoch after epoch, kCols values each: one block of memory in
+// huge pages (core/huge_pages.h) rather than seven separate columns, so that its first touch
+// costs few page faults on the output thread.
 struct Errors {
   enum Col : std::size_t { kRoll, kPitch, kHead, kHor, kCfRoll, kCfPitch, kCfHead, kCols };
   core::HugePageVector<double> rows;
@@ -225,20 +225,18 @@ int run(const Options& o) {
   // anything, so a bad truth file stops the run with no output), writes config.used.yaml, then
   // formats estimates.csv and compares with the truth while the pipeline runs on this thread.
   const double t0 = ns_to_s(rec.manifest().start_host_ns);
-  // 32 blocks (8192 epochs, 41 s of data): the estimators run on while the truth is read (about
-  // 10 ms of CPU for 120 s of truth, up to twice that in wall time when it shares a core; 8
-  // blocks held them up for part of that).
+  // 32 blocks (8192 epochs, 41 s of data): the estimators run on while the output thread reads
+  // the truth.
   // The output thread, faster than the estimators, waits for 4 blocks before it resumes: one
   // wake-up (a system call and an interrupt on the estimators' side) per 4 blocks, not per block,
-  // and at the end at most 3 blocks (about 1 ms of formatting) left after the estimators stop
-  // (with 8 blocks, up to 2.5 ms).
+  // and at the end at most 3 blocks of formatting left after the estimators stop.
   constexpr std::size_t kQueueBlocks = 32, kBlockRows = 256, kBlockValues = kBlockRows * kRow;
   core::BoundedQueue<RowBlock> queue(kQueueBlocks, 4);
-  // The blocks' memory: one pool in huge pages (core/huge_pages.h; 2.4 MB, in 4 KiB pages about
-  // 280 page faults on the estimators' thread, 2.7 ms of its time). At most the 32 queued, one
-  // at the output thread and the one being filled are in circulation. Blocks the output thread
-  // is done with come back through `spent` and are reused before a fresh one is taken, so that
-  // without huge pages no more of the pool is touched than before.
+  // The blocks' memory: one pool in huge pages (core/huge_pages.h), so that filling fresh
+  // blocks costs few page faults on the estimators' thread. At most the 32 queued, one at the
+  // output thread and the one being filled are in circulation. Blocks the output thread is done
+  // with come back through `spent` and are reused before a fresh one is taken, so that without
+  // huge pages only as much of the pool is touched as is in circulation.
   constexpr std::size_t kPoolBlocks = kQueueBlocks + 2;
   core::HugePageArray<double> pool(kPoolBlocks * kBlockValues);
   std::size_t fresh_blocks = 0;
@@ -257,14 +255,13 @@ int run(const Options& o) {
     try {
       // The recording's index first, while the decoding thread starts: a corrupt record stops
       // the run before any file is written (and the decoding thread checks each block of
-      // records again before it reads a chunk through one). Checked on open, the 3.8 MB index
-      // of a 120 s recording held up the start of decoding: the reader took 2.4-3.2 ms to open,
-      // now 0.7-0.9 ms.
+      // records again before it reads a chunk through one). Checked here rather than on open, the
+      // index of a long recording does not hold up the start of decoding.
       rec.check_index();
       // Then the first rows: the decoding thread and the estimators are then under way, before
       // this thread takes a core for reading the truth (the estimators wait for nothing: the
-      // queue holds 8192 epochs). Started at once, it held up the start of decoding by up to
-      // 5 ms, a time slice of the scheduler's, in about half the runs.
+      // queue holds 8192 epochs). Started at once, it could take the core the decoding thread
+      // needs to start, for up to a time slice of the scheduler's.
       RowBlock b;
       bool have = queue.pop(b);
       const Truth truth = truth_path.empty() ? Truth{} : read_truth(truth_path);
@@ -336,8 +333,7 @@ int run(const Options& o) {
     block.gnss_ref = p.gnss_reference();
     if (out_alive)
       out_alive = queue.push(std::move(block));
-    // After an abort push() has not taken the block, and it is refilled: the rows are no longer
-    // wanted.
+    // After an abort push() has not taken the block, and it is refilled: nobody wants its rows.
     if (out_alive && !spent.try_pop(block))
       block = fresh_block();
     block.n = 0;

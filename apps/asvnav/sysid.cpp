@@ -1,4 +1,4 @@
-// `asvnav sysid`: hydrodynamic coefficients from one decay test (thesis app. B; issue 6).
+// `asvnav sysid`: hydrodynamic coefficients from one decay test (thesis app. B).
 // Input: a CSV with a time column (t_s) and the decaying quantity: surge velocity [m/s] for
 // surge, sway velocity [m/s], yaw rate, or roll / pitch angle / heave displacement (any unit:
 // d and B do not depend on the amplitude's unit). Output: fit.csv, summary.json with standard

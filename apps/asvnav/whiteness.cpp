@@ -1,4 +1,4 @@
-// `asvnav whiteness FILE`: is a noise sequence white and normal? (thesis app. E; issue 6).
+// `asvnav whiteness FILE`: is a noise sequence white and normal? (thesis app. E).
 // Autocorrelation with the white-noise bound, Ljung-Box / Box-Pierce, Jarque-Bera, skewness,
 // kurtosis, histogram and normal probability plot; at the raw rate and after decimation or
 // block averaging.
@@ -135,7 +135,7 @@ int run(const WhitenessArgs& a) {
     io::Json rj = report_json(w);
     rj["sample_interval_s"] = se.dt_s;
     variants[se.name] = rj;
-    if (se.name == "raw") { // the issue's top-level keys describe the raw series
+    if (se.name == "raw") { // summary.json's top-level keys describe the raw series
       for (auto it = rj.begin(); it != rj.end(); ++it)
         s[it.key()] = it.value();
     }

@@ -3,7 +3,7 @@
 // while `cap` blocks are queued, so memory stays bounded when the consumer falls behind. A
 // producer that found the queue full resumes once the consumer has taken it down to half: one
 // wake-up per half queue instead of one per block (a wake-up is a system call and an
-// inter-processor interrupt, several microseconds on a virtual machine). Likewise a consumer
+// inter-processor interrupt). Likewise a consumer
 // that found it empty resumes once `wake_at` blocks are queued (1 unless given), or at close()
 // or abort(): for a consumer faster than its producer, one wake-up per `wake_at` blocks.
 // close() ends the stream from the producer's side (pop() drains what is queued, then returns

@@ -19,8 +19,8 @@ namespace asvnav::eval {
 
 namespace {
 
-// Stage times use the steady clock (a vDSO read, tens of ns); the thread CPU clock is a
-// system call (about 1 us here) and is read only twice per run, for the run's total.
+// Stage times use the steady clock (a vDSO read); the thread CPU clock is a system call and
+// is read only twice per run, for the run's total.
 double clock_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }

@@ -373,10 +373,9 @@ ThreadedRunTimes run_threaded(Pipeline& p, const std::function<bool(DeviceChunk&
   ThreadedRunTimes times;
   const double cpu0 = thread_cpu_time_s();
   // About 0.3 s of data per block at 200 Hz; at most 32 blocks wait. The decoder, faster than
-  // the estimators, sleeps on a full queue and resumes at half of it: 16 blocks, about 5 ms of
-  // the estimators' work. With 16 and a resumption at 8 (2.5 ms), the estimators ran dry for
-  // about 1 ms every 3 ms whenever the output thread shared the decoder's core, because a woken
-  // thread may wait out the running one's time slice (3 ms) before it gets the core.
+  // the estimators, sleeps on a full queue and resumes at half of it, so the estimators keep
+  // 16 blocks of work while a woken decoder waits for a core (a woken thread may have to wait
+  // out the running one's time slice when the output thread shares the decoder's core).
   constexpr std::size_t kBlockEvents = 64;
   core::BoundedQueue<EventBlock> queue(32);
   std::exception_ptr decoder_error;

@@ -38,11 +38,11 @@ struct EkfOptions {
   double accel_disturbance_m_s2 = 0.002;
   double ang_accel_disturbance_rad_s2 = 0.005;
   // The model's acceleration error e is not white (docs/filter.md, "Why model-error and equilibrium
-  // states"): along the reference-disturbed truth it has 0.93 rad/s^2 rms in roll and pitch (wave
-  // torques, smooth at the 200 Hz step); in surge and sway it was 0.04-0.07 m/s^2, correlated over
-  // 15-17 s, until the current states took the drag of the current out of it. e is a first-order
-  // Gauss-Markov state per axis with stationary sigma and time constant; its per-step change stays
-  // below the IMU noise, so the IMU innovation is nearly the same whether the water is calm or not.
+  // states"): in waves it has about 1 rad/s^2 rms in roll and pitch (wave torques, smooth at the
+  // 200 Hz step), and in surge and sway what the current states leave varies over tens of
+  // seconds. e is a first-order Gauss-Markov state per axis with stationary sigma and time
+  // constant; its per-step change stays below the IMU noise, so the IMU innovation is nearly
+  // the same whether the water is calm or not.
   double model_error_accel_sigma_m_s2 = 0.03; ///< surge, sway
   double model_error_heave_sigma_m_s2 = 0.01;
   double model_error_accel_time_s = 20.0; ///< surge, sway, heave

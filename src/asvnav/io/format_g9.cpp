@@ -65,7 +65,7 @@ std::to_chars_result to_chars_g9(char* first, char* last, double v) {
   const char c0 = static_cast<char>('0' + d0);
   // Written straight into [first, first + 18) by stores of fixed size, digits 2..9 as one
   // 8-byte word (shifted in a register where the point goes in): bytes past the text's end are
-  // scratch. (A scratch buffer copied out at the end cost a failed store-to-load forwarding.)
+  // scratch. (A scratch buffer copied out at the end would stall on store-to-load forwarding.)
   char* p = first;
   if (v < 0)
     *p++ = '-';

@@ -1,8 +1,7 @@
 #pragma once
 // A double as printf's %.9g writes it (9 significant digits, trailing zeros dropped), the form
-// of every number in asvnav's CSV files. The text is exactly std::to_chars(general, 9)'s; on
-// estimates.csv's 0.84 M numbers it is about three times faster (docs/filter.md, Performance):
-// formatting them was most of the pipeline's output thread.
+// of every number in asvnav's CSV files. The text is exactly std::to_chars(general, 9)'s; it is
+// faster, because formatting estimates.csv's numbers is most of the pipeline's output thread.
 #include <charconv>
 
 namespace asvnav::io {

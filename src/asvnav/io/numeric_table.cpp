@@ -42,7 +42,7 @@ void split(std::string_view line, std::vector<std::string_view>& out) {
 #if defined(__SSE2__)
   // Commas only (every CSV asvnav writes), 16 characters at a time: the commas' bit mask gives
   // the fields, and a ';' or tab anywhere sends the line to the general loops below (a memchr
-  // call per field: the 120 s truth file of 22 columns in 10.8 instead of 9.6 ms).
+  // call per field).
   {
     const __m128i comma = _mm_set1_epi8(','), semi = _mm_set1_epi8(';'), tab = _mm_set1_epi8('\t');
     bool other = false;
@@ -72,7 +72,7 @@ void split(std::string_view line, std::vector<std::string_view>& out) {
   for (std::size_t k = 0; k < n && !any_sep_char; ++k)
     any_sep_char = is_sep(s[k]);
   if (any_sep_char && !std::memchr(s, ';', n) && !std::memchr(s, '\t', n)) {
-    // Commas only (every CSV asvnav writes): memchr finds them faster than a loop.
+    // Commas only (every CSV asvnav writes): memchr finds each one.
     for (const char* c = s; (c = static_cast<const char*>(std::memchr(c, ',', n - (c - s)))); ++c)
       flush(static_cast<std::size_t>(c - s), true);
   } else if (any_sep_char) {
@@ -109,10 +109,8 @@ NumericTable NumericTable::read(const std::string& path, const std::vector<std::
 }
 
 NumericTable NumericTable::read(const std::string& path, const std::vector<std::string>* only) {
-  // In blocks of 128 KiB, one buffer for the whole file: a first touch of fresh memory costs
-  // about 2.4 ms per MB on the virtual machine of docs/filter.md ("Performance"), which for a
-  // 6.4 MB truth file read whole was most of reading it, and a 1 MiB buffer still cost a fifth
-  // of reading it (13.5 -> 10.6 ms; a buffer of 32-64 KiB does no better than 128 KiB).
+  // In blocks of 128 KiB, one buffer for the whole file: reading a file whole would first touch
+  // as much fresh memory as the file is large, and a block of this size stays in the cache.
   const FilePtr file(open_or_throw(path, "rb"));
   std::FILE* f = file.get();
   std::error_code ec;

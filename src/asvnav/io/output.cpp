@@ -34,8 +34,7 @@ std::string read_text(const std::string& path) {
   std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f)
     throw FileError("cannot open '" + path + "'");
-  // One read of the known size (a stringstream copy grows its buffer step by step: 5 % of
-  // `asvnav filter` on a 120 s recording went to reading the 3.8 MB index that way).
+  // One read of the known size (a stringstream copy would grow its buffer step by step).
   const std::streamoff size = f.tellg();
   if (size < 0)
     throw FileError("cannot read '" + path + "'");

@@ -128,14 +128,13 @@ public:
   /// constructor would throw. Reads the index files through its own streams and touches no
   /// cursor: it may run on another thread while next() reads the chunks (`asvnav filter` runs
   /// it on its output thread, before it writes anything, so that decoding need not wait for
-  /// the 3.8 MB index of a 120 s recording).
+  /// the check of a long recording's index).
   void check_index() const;
 
 private:
   /// One device. The index is validated in full on open (or by check_index()) but not kept: it
   /// is read again, and checked again, in blocks as the chunks are read (the index of a 2 kHz
-  /// device has 16 bytes per datagram, and holding it cost `asvnav filter` a tenth of its run,
-  /// mostly in page faults).
+  /// device has 16 bytes per datagram; holding it whole would touch that much fresh memory).
   struct In {
     FilePtr data, idx;
     std::uint64_t size = 0;
@@ -144,8 +143,8 @@ private:
     /// Records buf_first .. buf_first + buf.size() - 1 of the index.
     std::vector<std::pair<std::uint64_t, TimeNs>> buf;
     std::size_t buf_first = 0;
-    /// Where the stream stands (chunks are contiguous, so reading in order needs no seek:
-    /// a seek per chunk was a system call per STIM300 datagram).
+    /// Where the stream stands (chunks are contiguous, so reading in order needs no seek,
+    /// which would be a system call per STIM300 datagram).
     std::uint64_t file_pos = std::uint64_t(-1);
   };
   /// Record i < n of the device's index; record i + 1 is then in the buffer too (if i + 1 < n).
