@@ -26,4 +26,4 @@ struct Registrar {
   }
 };
 
-}  // namespace asvnav::app
+} // namespace asvnav::app

@@ -3,11 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
-#include <cctype>
-#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,20 +34,24 @@ struct RefSet {
 // The number after the first "key = " in `line` (what the regex key\s*=\s*number matched;
 // parsed by hand because GCC 12 under -fsanitize warns falsely inside <regex>).
 double num(const std::string& line, const std::string& key_pattern) {
-  std::string key;  // callers pass regex-escaped keys such as "skew\\(biased\\)"
+  std::string key; // callers pass regex-escaped keys such as "skew\\(biased\\)"
   for (char c : key_pattern)
-    if (c != '\\') key += c;
-  for (std::size_t pos = line.find(key); pos != std::string::npos;
-       pos = line.find(key, pos + 1)) {
+    if (c != '\\')
+      key += c;
+  for (std::size_t pos = line.find(key); pos != std::string::npos; pos = line.find(key, pos + 1)) {
     std::size_t i = pos + key.size();
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    if (i >= line.size() || line[i] != '=') continue;
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])))
+      ++i;
+    if (i >= line.size() || line[i] != '=')
+      continue;
     ++i;
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])))
+      ++i;
     const char* begin = line.c_str() + i;
     char* end = nullptr;
     const double v = std::strtod(begin, &end);
-    if (end != begin) return v;
+    if (end != begin)
+      return v;
   }
   ADD_FAILURE() << "no " << key << " in " << line;
   return NAN;

@@ -16,7 +16,7 @@ namespace {
 Vector3d random_euler(RandomStream& rng, double max_pitch = 1.5) {
   return {rng.uniform(-kPi, kPi), rng.uniform(-max_pitch, max_pitch), rng.uniform(-kPi, kPi)};
 }
-}  // namespace
+} // namespace
 
 TEST(Rotation, ElementaryMatchesClosedForm) {
   RandomStream rng(1);
@@ -71,14 +71,16 @@ TEST(Rotation, TnbMatchesNumericalEulerDerivative) {
     auto expm = [](const Vector3d& w) {
       const double a = w.norm();
       const Matrix3d S = skew(w);
-      if (a < 1e-12) return Matrix3d(Matrix3d::Identity() + S);
+      if (a < 1e-12)
+        return Matrix3d(Matrix3d::Identity() + S);
       return Matrix3d(Matrix3d::Identity() + std::sin(a) / a * S +
                       (1 - std::cos(a)) / (a * a) * S * S);
     };
     const Vector3d ep = euler_from_R(R * expm(omega_b * h));
     const Vector3d em = euler_from_R(R * expm(-omega_b * h));
     Vector3d num;
-    for (int j = 0; j < 3; ++j) num(j) = wrap_angle(ep(j) - em(j)) / (2 * h);
+    for (int j = 0; j < 3; ++j)
+      num(j) = wrap_angle(ep(j) - em(j)) / (2 * h);
     const Vector3d ana = T_nb(e(0), e(1)) * omega_b;
     EXPECT_LT((num - ana).norm(), 1e-6) << "k=" << k;
     R = R * expm(omega_b * 0.1);

@@ -36,4 +36,4 @@ public:
   using Error::Error;
 };
 
-}  // namespace asvnav
+} // namespace asvnav

@@ -19,7 +19,9 @@ RandomStream::RandomStream(std::uint64_t seed, std::uint64_t index) {
   }
 }
 
-static inline std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+static inline std::uint64_t rotl(std::uint64_t x, int k) {
+  return (x << k) | (x >> (64 - k));
+}
 
 std::uint64_t RandomStream::next_u64() {
   const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
@@ -33,7 +35,9 @@ std::uint64_t RandomStream::next_u64() {
   return result;
 }
 
-double RandomStream::uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+double RandomStream::uniform() {
+  return static_cast<double>(next_u64() >> 11) * 0x1.0p-53;
+}
 
 double RandomStream::normal() {
   if (has_spare_) {
@@ -52,6 +56,8 @@ double RandomStream::normal() {
   return u * m;
 }
 
-RandomStream RandomStream::fork(std::uint64_t tag) { return RandomStream(next_u64(), tag); }
+RandomStream RandomStream::fork(std::uint64_t tag) {
+  return RandomStream(next_u64(), tag);
+}
 
-}  // namespace asvnav::core
+} // namespace asvnav::core

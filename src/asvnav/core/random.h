@@ -34,4 +34,4 @@ private:
   double spare_ = 0.0;
 };
 
-}  // namespace asvnav::core
+} // namespace asvnav::core

@@ -10,8 +10,12 @@ using TimeNs = std::int64_t;
 
 inline constexpr TimeNs kNsPerS = 1'000'000'000;
 
-constexpr double ns_to_s(TimeNs t_ns) { return static_cast<double>(t_ns) * 1e-9; }
-inline TimeNs s_to_ns(double t_s) { return static_cast<TimeNs>(std::llround(t_s * 1e9)); }
+constexpr double ns_to_s(TimeNs t_ns) {
+  return static_cast<double>(t_ns) * 1e-9;
+}
+inline TimeNs s_to_ns(double t_s) {
+  return static_cast<TimeNs>(std::llround(t_s * 1e9));
+}
 
 /// CPU time consumed so far by the calling thread [s].
 inline double thread_cpu_time_s() {
@@ -20,4 +24,4 @@ inline double thread_cpu_time_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-}  // namespace asvnav
+} // namespace asvnav

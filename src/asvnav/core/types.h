@@ -10,4 +10,4 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix3d = Eigen::Matrix3d;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
-}  // namespace asvnav
+} // namespace asvnav

@@ -42,4 +42,4 @@ YAML::Node study_options_to_yaml(const eval::StudyOptions& opt) {
   return n;
 }
 
-}  // namespace asvnav::io
+} // namespace asvnav::io

@@ -18,4 +18,4 @@ void read_study_options(YamlMap& m, eval::StudyOptions& opt);
 /// The options as YAML in the file schema, for config.used.yaml.
 YAML::Node study_options_to_yaml(const eval::StudyOptions& opt);
 
-}  // namespace asvnav::io
+} // namespace asvnav::io
