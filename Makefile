@@ -3,7 +3,8 @@ JOBS ?= $(shell nproc)
 BIN := build/release/bin/asvnav
 OUT ?= out
 
-.PHONY: all deps build build-asan build-fuzz run test test-release test-asan bench fuzz format clean
+.PHONY: all deps build build-asan build-fuzz run test test-release test-asan bench fuzz format \
+	format-check lint clean
 
 all: build
 
@@ -40,8 +41,22 @@ build-fuzz: deps
 fuzz: build-fuzz
 	@scripts/run-fuzz build/fuzz/fuzz $${FUZZ_SECONDS:-60}
 
+FORMAT_FILES = find src apps tests bench fuzz \( -name '*.cpp' -o -name '*.h' \) -print0
+
 format: deps
-	@find src apps tests bench fuzz -name '*.cpp' -o -name '*.h' | xargs clang-format -i
+	@$(FORMAT_FILES) | xargs -0 clang-format -i
+
+# Fails, listing the places, if any file differs from what `make format` would make of it.
+format-check: deps
+	@$(FORMAT_FILES) | xargs -0 clang-format --dry-run -Werror
+
+# The format check, then clang-tidy (.clang-tidy) over src/ and apps/. clang-tidy reads the
+# compile commands of build/lint, a configuration without precompiled headers (clang cannot
+# read GCC's); it is configured only, never built.
+lint: format-check
+	@cmake -S . -B build/lint -DCMAKE_BUILD_TYPE=Release -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON \
+	  -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
+	@run-clang-tidy -quiet -p build/lint -j $(JOBS) '$(CURDIR)/(src|apps)/'
 
 clean:
 	rm -rf build
