@@ -336,6 +336,7 @@ int run(const Options& o) {
     // After an abort push() has not taken the block, and it is refilled: nobody wants its rows.
     if (out_alive && !spent.try_pop(block))
       block = fresh_block();
+    // NOLINTNEXTLINE(bugprone-use-after-move): RowBlock is trivially copyable; push() copied it.
     block.n = 0;
     block.gnss_ref.reset();
   };
