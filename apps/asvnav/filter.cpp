@@ -43,7 +43,7 @@ struct Options {
 };
 
 // Truth rows (t, eta) from truth.csv (columns t_s, x_n_m, ..., psi_rad first): the table's own
-// columns, not copies (a first touch of memory is slow on a virtual machine).
+// columns, not copies (copies would first-touch as much fresh memory again).
 struct Truth {
   std::optional<io::NumericTable> tab;
   std::size_t rows() const { return tab ? tab->rows() : 0; }
@@ -291,13 +291,11 @@ int run(const Options& o) {
   // anything, so a bad truth file stops the run with no output), writes config.used.yaml, then
   // formats estimates.csv and compares with the truth while the pipeline runs on this thread.
   const double t0 = ns_to_s(rec.manifest().start_host_ns);
-  // 32 blocks (8192 epochs, 41 s of data): the estimators run on while the truth is read (about
-  // 10 ms of CPU for 120 s of truth, up to twice that in wall time when it shares a core; 8
-  // blocks held them up for part of that).
+  // 32 blocks (8192 epochs, 41 s of data): the estimators run on while the output thread reads
+  // the truth.
   // The output thread, faster than the estimators, waits for 4 blocks before it resumes: one
   // wake-up (a system call and an interrupt on the estimators' side) per 4 blocks, not per block,
-  // and at the end at most 3 blocks (about 1 ms of formatting) left after the estimators stop
-  // (with 8 blocks, up to 2.5 ms).
+  // and at the end at most 3 blocks of formatting left after the estimators stop.
   constexpr std::size_t kQueueBlocks = 32, kBlockRows = 256, kBlockValues = kBlockRows * kRow;
   core::BoundedQueue<RowBlock> queue(kQueueBlocks, 4);
   // The blocks' memory: one pool. At most the 32 queued, one at the output thread and the one
@@ -321,14 +319,13 @@ int run(const Options& o) {
     try {
       // The recording's index first, while the decoding thread starts: a corrupt record stops
       // the run before any file is written (and the decoding thread checks each block of
-      // records again before it reads a chunk through one). Checked on open, the 3.8 MB index
-      // of a 120 s recording held up the start of decoding: the reader took 2.4-3.2 ms to open,
-      // now 0.7-0.9 ms.
+      // records again before it reads a chunk through one). Checked here rather than on open, the
+      // index of a long recording does not hold up the start of decoding.
       rec.check_index();
       // Then the first rows: the decoding thread and the estimators are then under way, before
       // this thread takes a core for reading the truth (the estimators wait for nothing: the
-      // queue holds 8192 epochs). Started at once, it held up the start of decoding by up to
-      // 5 ms, a time slice of the scheduler's, in about half the runs.
+      // queue holds 8192 epochs). Started at once, it could take the core the decoding thread
+      // needs to start, for up to a time slice of the scheduler's.
       RowBlock b;
       bool have = queue.pop(b);
       const Truth truth = truth_path.empty() ? Truth{} : read_truth(truth_path);
@@ -400,10 +397,10 @@ int run(const Options& o) {
     block.gnss_ref = p.gnss_reference();
     if (out_alive)
       out_alive = queue.push(std::move(block));
-    // After an abort push() has not taken the block, and it is refilled: the rows are no longer
-    // wanted.
+    // After an abort push() has not taken the block, and it is refilled: nobody wants its rows.
     if (out_alive && !spent.try_pop(block))
       block = fresh_block();
+    // NOLINTNEXTLINE(bugprone-use-after-move): RowBlock is trivially copyable; push() copied it.
     block.n = 0;
     block.gnss_ref.reset();
   };
