@@ -178,9 +178,13 @@ Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const Me
       ++counters_.covariance_repairs;
       return UpdateResult::kNumerical;
     }
-  StateCov KVt;
-  KVt.noalias() = K * V.transpose();
-  P_ -= KVt + KVt.transpose();
+  // K V^T + V K^T = [K V] [V K]^T: one product, of which only the lower triangle is formed
+  // (P is symmetric), then mirrored so that P stays exactly symmetric.
+  Eigen::Matrix<double, kStateDim, 2 * M> KV, VK;
+  KV << K, V;
+  VK << V, K;
+  P_.template triangularView<Eigen::Lower>() -= KV * VK.transpose();
+  P_.template triangularView<Eigen::StrictlyUpper>() = P_.transpose();
   x_ += dx;
   x_(S::kYaw) = core::wrap_angle(x_(S::kYaw));
   return UpdateResult::kAccepted;

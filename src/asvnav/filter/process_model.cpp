@@ -115,6 +115,37 @@ void ProcessModel::step(const StateVector& x, const vessel::ThrusterInput& u, St
   F->bottomRightCorner<a, a>() = transition_aux<a>(Eigen::Matrix<double, a, a>::Identity());
 }
 
+StateCov ProcessModel::F_times(const vessel::ModelJacobian& Fm, const CurrentJacobian& Fc,
+                              const StateCov& X) const {
+  constexpr int m = kModelStates, a = kAuxStates;
+  const double Ts = model_.Ts();
+  StateCov Y;
+  // eta_k = eta + Ts J(eta) nu (eq. 5.6 row 1, at the midpoint velocity): the position from the
+  // attitude, the velocity and (midpoint) the acceleration; the attitude from itself, the rate
+  // and (midpoint) the angular acceleration.
+  Y.middleRows<3>(S::kPos) = X.middleRows<3>(S::kPos) +
+                             Fm.block<3, 3>(S::kPos, S::kAtt) * X.middleRows<3>(S::kAtt) +
+                             Fm.block<3, 3>(S::kPos, S::kVel) * X.middleRows<3>(S::kVel) +
+                             Fm.block<3, 3>(S::kPos, S::kAcc) * X.middleRows<3>(S::kAcc);
+  Y.middleRows<3>(S::kAtt) = Fm.block<3, 3>(S::kAtt, S::kAtt) * X.middleRows<3>(S::kAtt) +
+                             Fm.block<3, 3>(S::kAtt, S::kRate) * X.middleRows<3>(S::kRate) +
+                             Fm.block<3, 3>(S::kAtt, S::kAngAcc) * X.middleRows<3>(S::kAngAcc);
+  // nu_k = nu + Ts nu_dot (row 2).
+  Y.middleRows<6>(S::kVel) = X.middleRows<6>(S::kVel) + Ts * X.middleRows<6>(S::kAcc);
+  // nu_dot_k (row 3): damping, restoring and Coriolis terms of the heave displacement, the
+  // attitude, the velocity and the rate, plus the model error, the heave equilibrium and the
+  // current (G_aux).
+  constexpr int kFrom = S::kPos + 2; // down position, attitude, velocity, rate: 10 states
+  Y.middleRows<6>(S::kAcc) = Fm.block<6, 10>(S::kAcc, kFrom) * X.middleRows<10>(kFrom) +
+                             X.middleRows<kModelErrorStates>(S::kModelError);
+  Y.row(S::kAcc + 2) -= Fm(S::kAcc + 2, S::kPos + 2) * X.row(S::kHeaveRef);
+  Y.middleRows<6>(S::kAcc).noalias() += Fc * X.middleRows<kCurrentStates>(S::kCurrent);
+  // The auxiliary states' own transition.
+  Y.bottomRows<a>() = transition_aux<kStateDim>(X.bottomRows<a>());
+  static_assert(m + a == kStateDim);
+  return Y;
+}
+
 void ProcessModel::predict(StateVector& x, StateCov& P, const vessel::ThrusterInput& u) const {
   StateVector x_next;
   vessel::ModelJacobian Fm;
@@ -122,32 +153,11 @@ void ProcessModel::predict(StateVector& x, StateCov& P, const vessel::ThrusterIn
   propagate(x, u, x_next, &Fm, &Fc);
   x = x_next;
   x(S::kYaw) = core::wrap_angle(x(S::kYaw));
-
-  // F = [Fm G; 0 D] over the vessel model's states (m) and the auxiliary states (a), where G
-  // is zero but for the six nu_dot rows (G_aux) and D is the auxiliary states' own transition.
-  // With P = [Pmm Pma; Pam Paa] and the top block row of F P, [A B] = [Fm Pmm + G Pam,
-  // Fm Pma + G Paa]:
-  //   P'mm = A Fm^T + B G^T,   P'am = D B^T,   P'aa = D Paa D^T.
-  constexpr int m = kModelStates, a = kAuxStates;
-  const Eigen::Matrix<double, 6, a> G = G_aux(Fm, Fc);
-  const auto Pmm = P.topLeftCorner<m, m>();
-  const auto Pma = P.topRightCorner<m, a>();
-  const Eigen::Matrix<double, a, a> Paa = P.bottomRightCorner<a, a>();
-  Eigen::Matrix<double, m, m> A = Fm * Pmm;
-  Eigen::Matrix<double, m, a> B = Fm * Pma;
-  A.middleRows<6>(S::kAcc).noalias() += G * Pma.transpose();
-  B.middleRows<6>(S::kAcc).noalias() += G * Paa;
-  Eigen::Matrix<double, m, m> Pmm_new = A * Fm.transpose();
-  Pmm_new.middleCols<6>(S::kAcc).noalias() += B * G.transpose();
-  const Eigen::Matrix<double, a, m> Pam_new = transition_aux<m>(B.transpose());
-  const Eigen::Matrix<double, a, a> DPaa = transition_aux<a>(Paa);
-  const Eigen::Matrix<double, a, a> Paa_new = transition_aux<a>(DPaa.transpose());
-  // The diagonal blocks are symmetric up to rounding: averaged with their transposes so that P
-  // stays exactly symmetric.
-  P.topLeftCorner<m, m>() = 0.5 * (Pmm_new + Pmm_new.transpose());
-  P.bottomLeftCorner<a, m>() = Pam_new;
-  P.topRightCorner<m, a>() = Pam_new.transpose();
-  P.bottomRightCorner<a, a>() = 0.5 * (Paa_new + Paa_new.transpose());
+  // F P F^T = F (F P)^T for symmetric P; averaged with its transpose so that P stays exactly
+  // symmetric.
+  const StateCov FP_t = F_times(Fm, Fc, P).transpose();
+  const StateCov FPFt = F_times(Fm, Fc, FP_t);
+  P = 0.5 * (FPFt + FPFt.transpose());
   P.diagonal() += q_;
 }
 

@@ -37,7 +37,7 @@ public:
             StateCov* F) const;
 
   /// One prediction step in place: x <- f(x, u), P <- F P F^T + Q (thesis eq. 4.11-4.12), with
-  /// F P F^T formed block by block over F's structure (docs/filter.md, "Prediction"); P must
+  /// F P F^T = F (F P)^T formed by F's nonzero blocks (docs/filter.md, "Prediction"); P must
   /// be symmetric and stays exactly so.
   void predict(StateVector& x, StateCov& P, const vessel::ThrusterInput& u) const;
 
@@ -69,6 +69,10 @@ private:
   template <int Cols>
   Eigen::Matrix<double, kAuxStates, Cols>
   transition_aux(const Eigen::Matrix<double, kAuxStates, Cols>& X) const;
+  // F X for a full-height X, row block by row block over the blocks of F that can be nonzero
+  // (thesis eq. 5.6; tests/filter/jacobian_test.cpp checks the result against the dense F).
+  StateCov F_times(const vessel::ModelJacobian& Fm, const CurrentJacobian& Fc,
+                   const StateCov& X) const;
   vessel::DiscreteModel model_;
   StateVector q_, q_base_; ///< Q as used, and as configured
   double wave_scale_ = 1.0;
