@@ -404,3 +404,68 @@ TEST(MonteCarloPipeline, EveryEkfOutputFollowsItsPredecessorByOnePeriod) {
   ASSERT_EQ(rec.epochs, montecarlo_epochs(S));
   EXPECT_TRUE(std::isfinite(rec.ekf_err[(rec.epochs - 1) * kEkfChannels]));
 }
+
+// The residuals of thesis app. H are the EKF's innovations z - h(x_{k|k-1}) (thesis eq. 4.13):
+// in waves, a residual formed from the previous epoch's posterior instead carries the rate
+// change over one period, omega_dot * Ts (several mrad/s against a gyro noise of about
+// 0.6 mrad/s), so it would differ from the innovation at every epoch.
+TEST(MonteCarloPipeline, ResidualsAreTheEkfInnovations) {
+  MonteCarloSetup S = setup_30s();
+  S.scenario = io::load_scenario_file(
+      (std::filesystem::path(ASVNAV_SOURCE_DIR) / "config/scenarios/reference-disturbed.yaml")
+          .string());
+  S.scenario.duration_s = 8.0;
+  const RawStreams streams = montecarlo_simulate(S, 2);
+  Pipeline p(montecarlo_pipeline_options(S, streams.origin));
+  struct Residual {
+    ResidualChannel c;
+    TimeNs t;
+    std::vector<double> v;
+  };
+  std::vector<Residual> res;
+  p.set_residual_sink([&](ResidualChannel c, TimeNs t, std::span<const double> v) {
+    res.push_back({c, t, {v.begin(), v.end()}});
+  });
+  std::vector<filter::Estimate> epochs;
+  p.set_epoch_sink([&](const PipelineEpoch& e) { epochs.push_back(e.ekf); });
+  streams.for_each_chunk(
+      [&](PipelineDevice d, TimeNs t, std::span<const std::uint8_t> b) { p.feed(d, b, t); });
+  p.finish();
+  ASSERT_GT(epochs.size(), 1000u);
+
+  // Every epoch's IMU innovation is the gyro and accelerometer residual at its time, bit for
+  // bit, in the order of the epochs.
+  std::vector<const Residual*> gyro, accel;
+  std::size_t position = 0;
+  for (const Residual& r : res) {
+    if (r.c == ResidualChannel::kGyro)
+      gyro.push_back(&r);
+    if (r.c == ResidualChannel::kAccel)
+      accel.push_back(&r);
+    if (r.c == ResidualChannel::kGnssPosition)
+      position += 1;
+  }
+  std::vector<const filter::Estimate*> with_imu;
+  for (const filter::Estimate& e : epochs)
+    if (e.innovation_imu.allFinite())
+      with_imu.push_back(&e);
+  ASSERT_GT(with_imu.size(), epochs.size() / 2);
+  ASSERT_EQ(gyro.size(), with_imu.size());
+  ASSERT_EQ(accel.size(), with_imu.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < gyro.size(); ++i) {
+    const filter::Estimate& e = *with_imu[i];
+    bool same = gyro[i]->t == e.t_ns && accel[i]->t == e.t_ns;
+    for (int k = 0; k < 3; ++k)
+      same =
+          same && gyro[i]->v[k] == e.innovation_imu(k) && accel[i]->v[k] == e.innovation_imu(3 + k);
+    differ += same ? 0 : 1;
+  }
+  EXPECT_EQ(differ, 0u);
+
+  // One GNSS position residual per update the EKF made (accepted or gated), the initialising
+  // fix not counted.
+  const filter::ChannelCounters& c = p.ekf().counters().gnss_position;
+  ASSERT_GT(c.applied, 20u);
+  EXPECT_EQ(position, c.applied + c.rejected_gate - 1);
+}

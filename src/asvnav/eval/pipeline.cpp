@@ -10,7 +10,6 @@
 #include "asvnav/core/error.h"
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/time.h"
-#include "asvnav/filter/measurement_models.h"
 
 namespace asvnav::eval {
 
@@ -211,20 +210,33 @@ PipelineStats Pipeline::stats() const {
 
 void Pipeline::set_residual_sink(ResidualSink sink) {
   res_sink_ = std::move(sink);
-  // One second of 200 Hz outputs: GNSS fixes are at most the latency (tens of ms) old.
-  recent_.assign(res_sink_ ? 256 : 0, {TimeNs{0}, filter::StateVector::Zero()});
-  recent_head_ = recent_size_ = 0;
 }
 
-const filter::StateVector* Pipeline::prior_at(TimeNs t, bool strict) const {
-  // Newest first: the prior is almost always the newest output or one of the last few.
-  const std::size_t n = recent_.size();
-  for (std::size_t i = 0; i < recent_size_; ++i) {
-    const auto& [tt, x] = recent_[(recent_head_ + n - 1 - i) % n];
-    if (strict ? tt < t : tt <= t)
-      return &x;
-  }
-  return nullptr;
+namespace {
+
+// An update was made (accepted or gated) and its innovation is in the EKF's estimate.
+bool updated(filter::Status s) {
+  return s == filter::Status::kApplied || s == filter::Status::kAppliedLate ||
+         s == filter::Status::kRejectedGate;
+}
+
+template <int M>
+void emit_residual(const Pipeline::ResidualSink& sink, ResidualChannel c, TimeNs t,
+                   const Eigen::Matrix<double, M, 1>& y) {
+  if (y.allFinite())
+    sink(c, t, std::span<const double>(y.data(), M));
+}
+
+} // namespace
+
+void Pipeline::emit_gnss_residuals(const filter::Estimate& e, TimeNs t_ns, bool position,
+                                   bool heading, bool velocity) {
+  if (position)
+    emit_residual<3>(res_sink_, ResidualChannel::kGnssPosition, t_ns, e.innovation_gnss_position);
+  if (heading)
+    emit_residual<1>(res_sink_, ResidualChannel::kGnssHeading, t_ns, e.innovation_gnss_heading);
+  if (velocity)
+    emit_residual<2>(res_sink_, ResidualChannel::kGnssVelocity, t_ns, e.innovation_gnss_velocity);
 }
 
 double Pipeline::clock() const {
@@ -240,28 +252,27 @@ void Pipeline::on_imu(const sensors::ImuSample& imu, const sensors::Inclinometer
     imu_sink_(imu, incl);
   const filter::ImuMeasurement mi = to_measurement(imu);
   const filter::InclinometerMeasurement mc = to_measurement(incl);
-  if (res_sink_ && ekf_.initialised()) {
-    if (imu.valid())
-      if (const auto* x = prior_at(mi.t_ns, true)) {
-        const auto h =
-            filter::h_imu(*x, opt_.ekf.imu_lever_arm_b_m, opt_.ekf.gravity_m_s2, nullptr);
-        const double g[3] = {mi.gyro_rad_s(0) - h(0), mi.gyro_rad_s(1) - h(1),
-                             mi.gyro_rad_s(2) - h(2)};
-        const double a[3] = {mi.accel_m_s2(0) - h(3), mi.accel_m_s2(1) - h(4),
-                             mi.accel_m_s2(2) - h(5)};
-        res_sink_(ResidualChannel::kGyro, mi.t_ns, g);
-        res_sink_(ResidualChannel::kAccel, mi.t_ns, a);
-      }
-    if (incl.n_valid > 0)
-      if (const auto* x = prior_at(mc.t_ns, false)) {
-        const auto h = filter::h_inclinometer(*x, ekf_.inclinometer_model(), nullptr);
-        const double r[2] = {mc.roll_rad - h(0), mc.pitch_rad - h(1)};
-        res_sink_(ResidualChannel::kInclinometer, mc.t_ns, r);
-      }
-  }
   const double t0 = opt_.time_estimators ? clock() : 0.0;
-  ekf_.process(mi);
-  ekf_.process(mc);
+  const TimeNs t_before = ekf_.time_ns();
+  const filter::Status s_imu = ekf_.process(mi);
+  if (res_sink_ && ekf_.initialised() && ekf_.time_ns() != t_before) { // a new filter epoch
+    // The innovations of this epoch so far: the IMU's, and those of inclinometer samples and
+    // fixes that were ahead of the filter and became due at this epoch (at the epoch's time).
+    ekf_.estimate(residual_estimate_);
+    const filter::Estimate& r = residual_estimate_;
+    if (updated(s_imu)) {
+      emit_residual<3>(res_sink_, ResidualChannel::kGyro, mi.t_ns, r.innovation_imu.head<3>());
+      emit_residual<3>(res_sink_, ResidualChannel::kAccel, mi.t_ns, r.innovation_imu.tail<3>());
+    }
+    emit_residual<2>(res_sink_, ResidualChannel::kInclinometer, r.t_ns, r.innovation_inclinometer);
+    emit_gnss_residuals(r, r.t_ns, true, true, true);
+  }
+  const filter::Status s_incl = ekf_.process(mc);
+  if (res_sink_ && updated(s_incl)) {
+    ekf_.estimate(residual_estimate_);
+    emit_residual<2>(res_sink_, ResidualChannel::kInclinometer, mc.t_ns,
+                     residual_estimate_.innovation_inclinometer);
+  }
   if (opt_.run_complementary) {
     cf_.process(mi);
     cf_.process(mc);
@@ -276,14 +287,6 @@ void Pipeline::on_imu(const sensors::ImuSample& imu, const sensors::Inclinometer
   }
   if (opt_.time_estimators)
     stats_.estimator_s += clock() - t0;
-  if (res_sink_ && init) {
-    const std::size_t n = recent_.size();
-    recent_[(recent_head_ + recent_size_) % n] = {ekf_.time_ns(), ekf_.x()};
-    if (recent_size_ < n)
-      ++recent_size_;
-    else
-      recent_head_ = (recent_head_ + 1) % n;
-  }
   if (out)
     sink_(e);
 }
@@ -291,26 +294,13 @@ void Pipeline::on_imu(const sensors::ImuSample& imu, const sensors::Inclinometer
 void Pipeline::on_gnss(const sensors::GnssSample& g) {
   ++stats_.gnss_epochs;
   const filter::GnssMeasurement m = to_measurement(g);
-  if (res_sink_ && ekf_.initialised())
-    if (const auto* x = prior_at(m.t_ns, false)) {
-      const Vector3d& lever = opt_.ekf.gnss_lever_arm_b_m;
-      if (m.has_position) {
-        const Vector3d h = filter::h_gnss_position(*x, lever, nullptr);
-        const double r[3] = {m.p_n_m(0) - h(0), m.p_n_m(1) - h(1), m.p_n_m(2) - h(2)};
-        res_sink_(ResidualChannel::kGnssPosition, m.t_ns, r);
-      }
-      if (m.has_heading) {
-        const double r[1] = {core::wrap_angle(m.heading_rad - filter::h_gnss_heading(*x, nullptr))};
-        res_sink_(ResidualChannel::kGnssHeading, m.t_ns, r);
-      }
-      if (m.has_velocity) {
-        const Vector2d h = filter::h_gnss_velocity(*x, lever, nullptr);
-        const double r[2] = {m.v_n_m_s(0) - h(0), m.v_n_m_s(1) - h(1)};
-        res_sink_(ResidualChannel::kGnssVelocity, m.t_ns, r);
-      }
-    }
   const double t0 = opt_.time_estimators ? clock() : 0.0;
-  ekf_.process(m);
+  const filter::Status s = ekf_.process(m);
+  if (res_sink_ && updated(s)) { // applied now or late at its own epoch; a pending fix's
+                                 // innovation is reported by the epoch that applies it
+    ekf_.estimate(residual_estimate_);
+    emit_gnss_residuals(residual_estimate_, m.t_ns, m.has_position, m.has_heading, m.has_velocity);
+  }
   if (opt_.run_complementary)
     cf_.process(m);
   if (gnss_sink_) {

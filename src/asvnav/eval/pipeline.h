@@ -151,11 +151,11 @@ public:
   /// the fix was applied late through the buffer).
   using GnssSampleSink = std::function<void(
       const sensors::GnssSample&, const filter::GnssMeasurement&, const filter::Estimate&)>;
-  /// Residual (measurement minus its prediction) of one measurement: the prediction is h(x)
-  /// at the EKF's last epoch output before the measurement (IMU, inclinometer: the previous
-  /// epoch; GNSS: the last epoch at or before the time of validity); thesis app. H. Only once
-  /// the EKF is initialised and such an output exists; the values are in the order of
-  /// ResidualChannel's comment.
+  /// Residual of one measurement for thesis app. H: the EKF's innovation z - h(x_{k|k-1}) of
+  /// its update (thesis eq. 4.13; filter::Estimate's innovation fields), for every update the
+  /// EKF made, accepted or gated. The time is the measurement's, or, for one that was ahead of
+  /// the filter and applied when the filter reached it, that EKF epoch's (within Ts/2 of it).
+  /// The values are in the order of ResidualChannel's comment.
   using ResidualSink = std::function<void(ResidualChannel, TimeNs, std::span<const double>)>;
 
   /// Throws ConfigError for inconsistent options (e.g. an empty throttle table).
@@ -169,7 +169,6 @@ public:
   }
   void set_imu_sample_sink(ImuSampleSink sink) { imu_sink_ = std::move(sink); }
   void set_gnss_sample_sink(GnssSampleSink sink) { gnss_sink_ = std::move(sink); }
-  /// Keeps the last second of EKF outputs to form the residuals (costs a little per epoch).
   void set_residual_sink(ResidualSink sink);
 
   /// Feeds one chunk of `device` received at host time t_ns. Chunks must be fed in receive
@@ -203,8 +202,9 @@ private:
   void on_imu(const sensors::ImuSample& imu, const sensors::InclinometerSample& incl);
   void on_gnss(const sensors::GnssSample& g);
   void on_thruster(const filter::ThrusterMeasurement& m);
-  /// Last kept EKF output with t < t_ns (strict) or t <= t_ns; nullptr if none.
-  const filter::StateVector* prior_at(TimeNs t_ns, bool strict) const;
+  /// The GNSS innovations of `e` for the parts asked for, as residuals at t_ns.
+  void emit_gnss_residuals(const filter::Estimate& e, TimeNs t_ns, bool position, bool heading,
+                           bool velocity);
   double clock() const;
 
   PipelineOptions opt_;
@@ -219,10 +219,8 @@ private:
   ImuSampleSink imu_sink_;
   GnssSampleSink gnss_sink_;
   ResidualSink res_sink_;
-  // Ring of recent EKF outputs for the residuals (only with a residual sink).
-  std::vector<std::pair<TimeNs, filter::StateVector>> recent_;
-  std::size_t recent_head_ = 0, recent_size_ = 0;
-  PipelineStats stats_; ///< the estimator stage's counts
+  filter::Estimate residual_estimate_; ///< the EKF's innovations, for the residual sink
+  PipelineStats stats_;                ///< the estimator stage's counts
 };
 
 /// Runs the pipeline with the decoder on a second thread: `source` (called on that thread)
