@@ -391,6 +391,15 @@ void Ekf::clear_epoch_outputs() {
 
 void Ekf::update_mode(double dt_s) {
   const double since = ns_to_s(t_ - last_fix_t_);
+  // Settled: roll, pitch and yaw are known at least as well as the configured initial
+  // attitude sigma says (EkfOptions::init_sigma_roll_pitch_rad, init_sigma_yaw_rad), the
+  // accuracy a filter started by initialise() with initial_covariance() has. The automatic
+  // initialisation starts with the attitude error of its first measurements (try_initialise)
+  // and reports kInitialising until then.
+  const double s_rp2 = opt_.init_sigma_roll_pitch_rad * opt_.init_sigma_roll_pitch_rad;
+  const double s_y2 = opt_.init_sigma_yaw_rad * opt_.init_sigma_yaw_rad;
+  const bool settled = P_(S::kRoll, S::kRoll) <= s_rp2 && P_(S::kPitch, S::kPitch) <= s_rp2 &&
+                       P_(S::kYaw, S::kYaw) <= s_y2;
   if (since > opt_.dead_reckoning_after_s) {
     if (mode_ != Mode::kDeadReckoning) {
       mode_ = Mode::kDeadReckoning;
@@ -398,7 +407,7 @@ void Ekf::update_mode(double dt_s) {
     }
     counters_.outage_time_s += dt_s;
   } else {
-    mode_ = Mode::kAided;
+    mode_ = settled ? Mode::kAided : Mode::kInitialising;
   }
 }
 
@@ -620,6 +629,9 @@ bool Ekf::try_initialise(const GnssMeasurement& m) {
   const bool heading = m.has_heading;
   if (opt_.init_requires_heading && !heading)
     return false;
+  // The first estimate straight from the measurements: roll and pitch as the inclinometer reads
+  // them, yaw from the heading, the horizontal velocity of the fix (vertical zero), the rate
+  // from the gyro, the CG from the antenna position; acceleration and angular acceleration zero.
   StateVector x0 = StateVector::Zero();
   x0(S::kRoll) = last_incl_.roll_rad;
   x0(S::kPitch) = last_incl_.pitch_rad;
@@ -635,21 +647,97 @@ bool Ekf::try_initialise(const GnssMeasurement& m) {
     x0.segment<3>(S::kRate) = last_imu_.gyro_rad_s - opt_.initial_gyro_bias_rad_s;
   x0.segment<3>(S::kGyroBias) = opt_.initial_gyro_bias_rad_s;
   x0.segment<3>(S::kAccelBias) = opt_.initial_accel_bias_m_s2;
-  StateCov P0 = initial_covariance();
-  const auto& tab = opt_.gnss_position_noise[static_cast<int>(m.quality)];
-  for (int i = 0; i < 3; ++i) {
-    const double s = std::max(opt_.init_sigma_pos_m, i < 2 ? tab.horizontal_m : tab.vertical_m);
-    P0(S::kPos + i, S::kPos + i) = s * s;
-  }
-  if (!heading)
-    P0(S::kYaw, S::kYaw) = kPi * kPi;
-  // The vessel floats near its equilibrium draught when it starts: the CG's down coordinate in
-  // the GNSS driver's {n} (first fix or base station) starts the heave equilibrium state.
   x0(S::kHeaveRef) = x0(S::kPos + 2);
-  P0(S::kHeaveRef, S::kHeaveRef) += P0(S::kPos + 2, S::kPos + 2) - P0(S::kHeaveRef, S::kPos + 2);
+  // Its covariance follows from the errors of those measurements: start from the configured
+  // prior with roll, pitch, yaw and the position unknown, and apply the first inclinometer
+  // sample and the fix as Kalman updates (thesis eq. 4.13-4.17). The inclinometer reads the
+  // direction of the specific force, so its update leaves roll and pitch as uncertain as the
+  // non-gravitational part over g (acceleration, angular acceleration times the lever arm,
+  // omega x v: their prior sigmas) and correlated with those states; the velocity update
+  // includes the antenna's lever-arm velocity and leaves the vertical velocity at its prior.
+  // The updates also correct x0 for what it ignored (e.g. omega x lever in the fix velocity).
+  constexpr double kUnknownAngleRad = 1.0;    // roll, pitch: far beyond any floating attitude
+  constexpr double kUnknownPositionM = 100.0; // far beyond any fix's error
+  StateCov P0 = initial_covariance();
+  P0(S::kRoll, S::kRoll) = P0(S::kPitch, S::kPitch) = kUnknownAngleRad * kUnknownAngleRad;
+  P0(S::kYaw, S::kYaw) = kPi * kPi;
+  for (int i = 0; i < 3; ++i)
+    P0(S::kPos + i, S::kPos + i) = kUnknownPositionM * kUnknownPositionM;
+  // The equilibrium is the CG's down position at the start, less the heave displacement there.
+  const double s_hr = opt_.init_sigma_heave_reference_m;
+  P0(S::kHeaveRef, S::kHeaveRef) = P0(S::kPos + 2, S::kPos + 2) + s_hr * s_hr;
   P0(S::kHeaveRef, S::kPos + 2) = P0(S::kPos + 2, S::kHeaveRef) = P0(S::kPos + 2, S::kPos + 2);
-  initialise(t0, x0, P0);
+  // The fix is dt older than the start (its epoch completes late); over dt the antenna moves
+  // with the acceleration the prior allows: a + omega_dot x l + omega x (omega x l) (the last
+  // with the gyro's rate), so the fix's R grows by that motion (position: 1/2 a dt^2
+  // horizontally, the unobserved vertical velocity times dt vertically; velocity: a dt;
+  // heading: the yaw rate times dt).
+  const double dt = std::max(0.0, ns_to_s(t0 - m.t_ns));
+  const double l = opt_.gnss_lever_arm_b_m.norm(), w = x0.segment<3>(S::kRate).norm();
+  const double s_a2 = opt_.init_sigma_accel_m_s2 * opt_.init_sigma_accel_m_s2 +
+                      std::pow(opt_.init_sigma_ang_accel_rad_s2 * l, 2) + std::pow(w * w * l, 2);
+  const double r_pos_h = 0.25 * std::pow(dt, 4) * s_a2;
+  const double r_pos_d =
+      r_pos_h + dt * dt * (std::pow(opt_.init_sigma_vel_m_s, 2) + std::pow(w * l, 2));
+  const double r_vel = dt * dt * s_a2;
+  const double r_head = std::pow(x0(S::kRate + 2) * dt, 2);
+  const StateVector x_keep = x_;
+  const StateCov P_keep = P_;
+  x_ = x0;
+  P_ = P0;
+  double nis = 0.0;
+  bool ok = true;
+  {
+    MeasJacobian<2> H;
+    const Vector2d h = h_inclinometer(x_, incl_model_, &H);
+    const Vector2d y(core::wrap_angle(last_incl_.roll_rad - h(0)), last_incl_.pitch_rad - h(1));
+    const double s2 = opt_.inclinometer_noise_rad * opt_.inclinometer_noise_rad;
+    const Eigen::Matrix2d Rm = Eigen::Vector2d::Constant(s2).asDiagonal();
+    ok = ok && try_update<2>(y, H, Rm, 0.0, true, nis) == UpdateResult::kAccepted;
+  }
+  if (heading) {
+    const double sh = (std::isfinite(m.sigma_heading_rad) && m.sigma_heading_rad > 0.0)
+                          ? m.sigma_heading_rad
+                          : opt_.gnss_heading_noise_rad;
+    MeasJacobian<1> H;
+    Eigen::Matrix<double, 1, 1> y, Rm;
+    y(0) = core::wrap_angle(m.heading_rad - h_gnss_heading(x_, &H));
+    Rm(0) = sh * sh + r_head;
+    ok = ok && try_update<1>(y, H, Rm, 0.0, true, nis) == UpdateResult::kAccepted;
+  }
+  {
+    const auto& tab = opt_.gnss_position_noise[static_cast<int>(m.quality)];
+    auto pick = [&](double gst, double table) {
+      return (std::isfinite(gst) && gst > 0.0) ? std::max(gst, opt_.gnss_min_sigma_m) : table;
+    };
+    const Vector3d sig(pick(m.sigma_north_m, tab.horizontal_m),
+                       pick(m.sigma_east_m, tab.horizontal_m),
+                       pick(m.sigma_down_m, tab.vertical_m));
+    const Vector3d r = sig.array().square().matrix() + Vector3d(r_pos_h, r_pos_h, r_pos_d);
+    const Eigen::Matrix3d Rm = r.asDiagonal();
+    MeasJacobian<3> H;
+    const Vector3d y = m.p_n_m - h_gnss_position(x_, opt_.gnss_lever_arm_b_m, &H);
+    ok = ok && try_update<3>(y, H, Rm, 0.0, true, nis) == UpdateResult::kAccepted;
+  }
+  if (m.has_velocity) {
+    MeasJacobian<2> H;
+    const Vector2d y = m.v_n_m_s - h_gnss_velocity(x_, opt_.gnss_lever_arm_b_m, &H);
+    const double sv = (std::isfinite(m.sigma_velocity_m_s) && m.sigma_velocity_m_s > 0.0)
+                          ? m.sigma_velocity_m_s
+                          : opt_.gnss_velocity_noise_m_s;
+    const Eigen::Matrix2d Rm = Eigen::Vector2d::Constant(sv * sv + r_vel).asDiagonal();
+    ok = ok && try_update<2>(y, H, Rm, 0.0, true, nis) == UpdateResult::kAccepted;
+  }
+  if (!ok) {
+    x_ = x_keep;
+    P_ = P_keep;
+    return false;
+  }
+  const StateVector x_init = x_;
+  const StateCov P_init = P_;
+  initialise(t0, x_init, P_init);
   last_fix_t_ = m.t_ns;
+  update_mode(0.0); // initialising until the attitude has settled
   if (m.has_position)
     ++counters_.gnss_position.applied;
   if (heading)

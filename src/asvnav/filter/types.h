@@ -76,6 +76,9 @@ enum class Mode : std::uint8_t {
   kUninitialised = 0,
   kAided = 1,         ///< GNSS position fixes are arriving
   kDeadReckoning = 2, ///< no accepted position fix for Options::dead_reckoning_after_s
+  /// Started from the first measurements; the attitude is not yet known to the configured
+  /// initial sigma (Ekf::update_mode states the criterion).
+  kInitialising = 3,
 };
 
 /// Counters for one measurement channel.
