@@ -314,17 +314,13 @@ TEST(MonteCarloCli, LeverArmConfiguredTwiceExitsWithTwo) {
   const std::string stim = out + ".in/stim300.yaml", filt = out + ".in/filter.yaml";
   std::ofstream(stim) << "driver:\n  lever_arm_m: [0.2, 0.0, -0.1]\n";
   std::ofstream(filt) << "ekf:\n  geometry:\n    imu_lever_arm_b_m: [0.2, 0.0, -0.1]\n";
-  const std::string err = out + ".stderr";
-  const std::string cmd = kBin + " montecarlo --scenario " + kScenario + " --runs 1 --stim300 " +
-                          stim + " --filter " + filt + " --out " + out + " >/dev/null 2>" + err;
-  const int rc = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(rc));
-  EXPECT_EQ(WEXITSTATUS(rc), 2);
-  std::ifstream f(err);
-  const std::string msg((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const asvnav::testing::RunResult r = asvnav::testing::run(
+      "montecarlo --scenario " + kScenario + " --runs 1 --stim300 " + stim + " --filter " + filt +
+      " --out " + out);
+  EXPECT_EQ(r.rc, 2);
+  const std::string& msg = r.err;
   EXPECT_NE(msg.find("'driver.lever_arm_m'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("'ekf.geometry.imu_lever_arm_b_m'"), std::string::npos) << msg;
   std::filesystem::remove_all(out);
   std::filesystem::remove_all(out + ".in");
-  std::filesystem::remove(err);
 }
