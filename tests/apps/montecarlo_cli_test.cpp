@@ -314,9 +314,9 @@ TEST(MonteCarloCli, LeverArmConfiguredTwiceExitsWithTwo) {
   const std::string stim = out + ".in/stim300.yaml", filt = out + ".in/filter.yaml";
   std::ofstream(stim) << "driver:\n  lever_arm_m: [0.2, 0.0, -0.1]\n";
   std::ofstream(filt) << "ekf:\n  geometry:\n    imu_lever_arm_b_m: [0.2, 0.0, -0.1]\n";
-  const asvnav::testing::RunResult r = asvnav::testing::run(
-      "montecarlo --scenario " + kScenario + " --runs 1 --stim300 " + stim + " --filter " + filt +
-      " --out " + out);
+  const asvnav::testing::RunResult r =
+      asvnav::testing::run("montecarlo --scenario " + kScenario + " --runs 1 --stim300 " + stim +
+                           " --filter " + filt + " --out " + out);
   EXPECT_EQ(r.rc, 2);
   const std::string& msg = r.err;
   EXPECT_NE(msg.find("'driver.lever_arm_m'"), std::string::npos) << msg;

@@ -116,7 +116,7 @@ void ProcessModel::step(const StateVector& x, const vessel::ThrusterInput& u, St
 }
 
 StateCov ProcessModel::F_times(const vessel::ModelJacobian& Fm, const CurrentJacobian& Fc,
-                              const StateCov& X) const {
+                               const StateCov& X) const {
   constexpr int m = kModelStates, a = kAuxStates;
   const double Ts = model_.Ts();
   StateCov Y;
