@@ -160,13 +160,14 @@ Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const Me
   const Eigen::LLT<MatMM> llt(S);
   if (llt.info() != Eigen::Success || !S.allFinite())
     return UpdateResult::kNumerical;
-  nis = y.dot(llt.solve(y)); // y^T S^-1 y
+  const MatMM S_inv = llt.solve(MatMM::Identity()); // S^-1 from the Cholesky factor
+  nis = y.dot(S_inv * y);
   if (!std::isfinite(nis))
     return UpdateResult::kNumerical;
   if (!force && nis > gate)
     return UpdateResult::kGated;
-  const MatNM K = llt.solve(PHt.transpose()).transpose(); // gain K = P H^T S^-1 (eq. 4.15)
-  const StateVector dx = K * y;                           // eq. 4.16
+  const MatNM K = PHt * S_inv;  // gain K = P H^T S^-1 (eq. 4.15)
+  const StateVector dx = K * y; // eq. 4.16
   // Joseph form of eq. 4.17, (I - K H) P (I - K H)^T + K R K^T, expanded with U = P H^T:
   // P - K U^T - U K^T + K S K^T = P - (K V^T + V K^T) with V = U - K S / 2. Exact for any gain
   // and symmetric by construction.
