@@ -275,6 +275,31 @@ bool Ekf::gnss_fix_usable(const GnssMeasurement& m) const {
          static_cast<int>(m.quality) >= static_cast<int>(opt_.gnss_min_quality);
 }
 
+Vector3d Ekf::gnss_position_variance(const GnssMeasurement& m) const {
+  // The receiver's GST sigmas when it sends them (bounded below), else the fix quality's.
+  const auto& tab = opt_.gnss_position_noise[static_cast<int>(m.quality)];
+  auto pick = [&](double gst, double table) {
+    return (std::isfinite(gst) && gst > 0.0) ? std::max(gst, opt_.gnss_min_sigma_m) : table;
+  };
+  const Vector3d sig(pick(m.sigma_north_m, tab.horizontal_m),
+                     pick(m.sigma_east_m, tab.horizontal_m), pick(m.sigma_down_m, tab.vertical_m));
+  return sig.array().square();
+}
+
+double Ekf::gnss_heading_variance(const GnssMeasurement& m) const {
+  const double s = (std::isfinite(m.sigma_heading_rad) && m.sigma_heading_rad > 0.0)
+                       ? m.sigma_heading_rad
+                       : opt_.gnss_heading_noise_rad;
+  return s * s;
+}
+
+double Ekf::gnss_velocity_variance(const GnssMeasurement& m) const {
+  const double s = (std::isfinite(m.sigma_velocity_m_s) && m.sigma_velocity_m_s > 0.0)
+                       ? m.sigma_velocity_m_s
+                       : opt_.gnss_velocity_noise_m_s;
+  return s * s;
+}
+
 Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
   // Parts were validated in process(); absent parts are the R -> infinity of eq. 5.24.
   Status best = Status::kRejectedInvalid;
@@ -283,14 +308,7 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
       best = s;
   };
   if (m.has_position) {
-    const auto& tab = opt_.gnss_position_noise[static_cast<int>(m.quality)];
-    auto pick = [&](double gst, double table) {
-      return (std::isfinite(gst) && gst > 0.0) ? std::max(gst, opt_.gnss_min_sigma_m) : table;
-    };
-    const Vector3d sig(pick(m.sigma_north_m, tab.horizontal_m),
-                       pick(m.sigma_east_m, tab.horizontal_m),
-                       pick(m.sigma_down_m, tab.vertical_m));
-    const Eigen::Matrix3d R = sig.array().square().matrix().asDiagonal();
+    const Eigen::Matrix3d R = gnss_position_variance(m).asDiagonal();
     MeasJacobian<3> H;
     const Vector3d y = m.p_n_m - h_gnss_position(x_, opt_.gnss_lever_arm_b_m, &H);
     const Status s = gated_update<3, kGnssPositionBlock>(
@@ -307,13 +325,10 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
     merge(s);
   }
   if (m.has_heading) {
-    const double sh = (std::isfinite(m.sigma_heading_rad) && m.sigma_heading_rad > 0.0)
-                          ? m.sigma_heading_rad
-                          : opt_.gnss_heading_noise_rad;
     MeasJacobian<1> H;
     Eigen::Matrix<double, 1, 1> y, R;
     y(0) = core::wrap_angle(m.heading_rad - h_gnss_heading(x_, &H));
-    R(0) = sh * sh;
+    R(0) = gnss_heading_variance(m);
     merge(gated_update<1, kGnssHeadingBlock>(
         y, H, R, gate_head_, counters_.gnss_heading, ch_head_, first, out_.nis_gnss_heading,
         out_.innovation_gnss_heading,
@@ -322,10 +337,7 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
   if (m.has_velocity) {
     MeasJacobian<2> H;
     const Vector2d y = m.v_n_m_s - h_gnss_velocity(x_, opt_.gnss_lever_arm_b_m, &H);
-    const double sv = (std::isfinite(m.sigma_velocity_m_s) && m.sigma_velocity_m_s > 0.0)
-                          ? m.sigma_velocity_m_s
-                          : opt_.gnss_velocity_noise_m_s;
-    const Eigen::Matrix2d R = Eigen::Vector2d::Constant(sv * sv).asDiagonal();
+    const Eigen::Matrix2d R = Eigen::Vector2d::Constant(gnss_velocity_variance(m)).asDiagonal();
     merge(gated_update<2, kGnssVelocityBlock>(
         y, H, R, gate_vel_, counters_.gnss_velocity, ch_vel_, first, out_.nis_gnss_velocity,
         out_.innovation_gnss_velocity, [this](const Vector2d& yy) {
@@ -704,25 +716,15 @@ bool Ekf::try_initialise(const GnssMeasurement& m) {
          try_update<2, kInclinometerBlock>(y, H, Rm, 0.0, true, nis) == UpdateResult::kAccepted;
   }
   if (heading) {
-    const double sh = (std::isfinite(m.sigma_heading_rad) && m.sigma_heading_rad > 0.0)
-                          ? m.sigma_heading_rad
-                          : opt_.gnss_heading_noise_rad;
     MeasJacobian<1> H;
     Eigen::Matrix<double, 1, 1> y, Rm;
     y(0) = core::wrap_angle(m.heading_rad - h_gnss_heading(x_, &H));
-    Rm(0) = sh * sh + r_head;
+    Rm(0) = gnss_heading_variance(m) + r_head;
     ok =
         ok && try_update<1, kGnssHeadingBlock>(y, H, Rm, 0.0, true, nis) == UpdateResult::kAccepted;
   }
   {
-    const auto& tab = opt_.gnss_position_noise[static_cast<int>(m.quality)];
-    auto pick = [&](double gst, double table) {
-      return (std::isfinite(gst) && gst > 0.0) ? std::max(gst, opt_.gnss_min_sigma_m) : table;
-    };
-    const Vector3d sig(pick(m.sigma_north_m, tab.horizontal_m),
-                       pick(m.sigma_east_m, tab.horizontal_m),
-                       pick(m.sigma_down_m, tab.vertical_m));
-    const Vector3d r = sig.array().square().matrix() + Vector3d(r_pos_h, r_pos_h, r_pos_d);
+    const Vector3d r = gnss_position_variance(m) + Vector3d(r_pos_h, r_pos_h, r_pos_d);
     const Eigen::Matrix3d Rm = r.asDiagonal();
     MeasJacobian<3> H;
     const Vector3d y = m.p_n_m - h_gnss_position(x_, opt_.gnss_lever_arm_b_m, &H);
@@ -732,10 +734,8 @@ bool Ekf::try_initialise(const GnssMeasurement& m) {
   if (m.has_velocity) {
     MeasJacobian<2> H;
     const Vector2d y = m.v_n_m_s - h_gnss_velocity(x_, opt_.gnss_lever_arm_b_m, &H);
-    const double sv = (std::isfinite(m.sigma_velocity_m_s) && m.sigma_velocity_m_s > 0.0)
-                          ? m.sigma_velocity_m_s
-                          : opt_.gnss_velocity_noise_m_s;
-    const Eigen::Matrix2d Rm = Eigen::Vector2d::Constant(sv * sv + r_vel).asDiagonal();
+    const Eigen::Matrix2d Rm =
+        Eigen::Vector2d::Constant(gnss_velocity_variance(m) + r_vel).asDiagonal();
     ok = ok &&
          try_update<2, kGnssVelocityBlock>(y, H, Rm, 0.0, true, nis) == UpdateResult::kAccepted;
   }

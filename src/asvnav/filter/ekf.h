@@ -103,6 +103,10 @@ private:
   Status apply_imu(const ImuMeasurement& m, bool first);
   Status apply_incl(const InclinometerMeasurement& m, bool first);
   Status apply_gnss(const GnssMeasurement& m, bool first);
+  // R of each GNSS part: the receiver's sigmas where it sends them, else the configured ones.
+  Vector3d gnss_position_variance(const GnssMeasurement& m) const;
+  double gnss_heading_variance(const GnssMeasurement& m) const;
+  double gnss_velocity_variance(const GnssMeasurement& m) const;
   Status route_incl(const InclinometerMeasurement& m);
   Status route_gnss(const GnssMeasurement& m);
   void apply_due_pending();
