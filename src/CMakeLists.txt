@@ -8,13 +8,8 @@ function(asvnav_module name)
     target_include_directories(asvnav_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_options(asvnav_${name} PRIVATE ${ASVNAV_WARNINGS})
     target_link_libraries(asvnav_${name} PUBLIC ${M_DEPS})
-    # Eigen is parsed once for the modules (CI build time): core's precompiled header serves
-    # the others, which have the same compile flags; io has its own (below).
-    if(TARGET asvnav_core AND NOT name STREQUAL "io")
-      target_precompile_headers(asvnav_${name} REUSE_FROM asvnav_core)
-    else()
-      target_precompile_headers(asvnav_${name} PRIVATE <Eigen/Dense>)
-    endif()
+    # Eigen is parsed once per module, not once per file (CI build time).
+    target_precompile_headers(asvnav_${name} PRIVATE <Eigen/Dense>)
   else()
     add_library(asvnav_${name} INTERFACE)
     target_include_directories(asvnav_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

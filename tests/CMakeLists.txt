@@ -10,13 +10,7 @@ foreach(dir ${test_dirs})
       add_executable(test_${mod} ${srcs})
       target_compile_options(test_${mod} PRIVATE ${ASVNAV_WARNINGS})
       target_link_libraries(test_${mod} PRIVATE asvnav_all GTest::gtest GTest::gtest_main)
-      # One precompiled header for all test programs (same flags): the first one's.
-      if(NOT first_test)
-        set(first_test test_${mod})
-        target_precompile_headers(test_${mod} PRIVATE <gtest/gtest.h> <Eigen/Dense>)
-      else()
-        target_precompile_headers(test_${mod} REUSE_FROM ${first_test})
-      endif()
+      target_precompile_headers(test_${mod} PRIVATE <gtest/gtest.h> <Eigen/Dense>)
       target_compile_definitions(test_${mod} PRIVATE
         ASVNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
         ASVNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
