@@ -524,22 +524,19 @@ TEST(Ekf, LateReplayMatchesOnTimeExactlyWhileTheWaveNoiseAdapts) {
   EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
 }
 
-// The buffer keeps the prior covariance at every 4th epoch only, and a replay starts from the
-// newest of those at or before the late fix's epoch. A fix at an epoch between two such
-// checkpoints, and one at the oldest epoch the buffer still takes (its checkpoint is older than
-// that), replay to exactly the on-time result; one epoch older is too late.
-TEST(Ekf, LateReplayFromTheCheckpointBeforeTheFixMatchesOnTimeExactly) {
+// A fix 15 epochs late and one at the oldest epoch the buffer still takes (100 epochs late)
+// replay to exactly the on-time result; one epoch older is too late.
+TEST(Ekf, LateReplayMatchesOnTimeExactlyUpToTheBufferLength) {
   EkfOptions o = test::matched_options();
   o.buffer_s = 0.5; // 101 epochs open to late measurements
   test::SimConfig c;
   c.duration_s = 3.0;
   c.seed = 13;
-  c.gnss_period_s = 1.005; // fixes at epochs 0, 201, ... (201 = 4 * 50 + 1)
+  c.gnss_period_s = 1.005; // fixes at epochs 0, 201, ...
   const auto sim = test::simulate(o, c);
   std::size_t kg = 1;
   while (!sim[kg].has_gnss)
     ++kg;
-  ASSERT_NE(kg % 4, 0u) << kg;
   for (std::size_t delay : {15u, 100u}) {
     SCOPED_TRACE(delay);
     Ekf on_time = start_filter(o, sim[0], 13), late = start_filter(o, sim[0], 13);
