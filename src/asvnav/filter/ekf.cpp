@@ -763,19 +763,10 @@ Estimate Ekf::estimate() const {
 }
 
 void Ekf::estimate(Estimate& e) const {
+  e = out_; // this epoch's NIS and innovations
   e.t_ns = t_;
   e.mode = initialised_ ? mode_ : Mode::kUninitialised;
   e.x = x_;
-  e.nis_imu = out_.nis_imu;
-  e.nis_inclinometer = out_.nis_inclinometer;
-  e.nis_gnss_position = out_.nis_gnss_position;
-  e.nis_gnss_heading = out_.nis_gnss_heading;
-  e.nis_gnss_velocity = out_.nis_gnss_velocity;
-  e.innovation_imu = out_.innovation_imu;
-  e.innovation_inclinometer = out_.innovation_inclinometer;
-  e.innovation_gnss_position = out_.innovation_gnss_position;
-  e.innovation_gnss_heading = out_.innovation_gnss_heading;
-  e.innovation_gnss_velocity = out_.innovation_gnss_velocity;
   if (initialised_) {
     e.sigma = P_.diagonal().cwiseMax(0.0).cwiseSqrt();
     e.time_since_fix_s = ns_to_s(t_ - last_fix_t_);
