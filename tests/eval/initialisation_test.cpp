@@ -16,6 +16,7 @@
 #include "asvnav/io/filter_config.h"
 #include "asvnav/io/scenario_config.h"
 #include "asvnav/io/sensor_config.h"
+#include "default_setup.h"
 
 using namespace asvnav;
 using namespace asvnav::eval;
@@ -24,22 +25,10 @@ namespace {
 
 // `asvnav montecarlo`'s setup for the disturbed reference scenario, shortened.
 MonteCarloSetup disturbed_setup(double duration_s) {
-  MonteCarloSetup s;
-  s.scenario = io::load_scenario_file(
+  MonteCarloSetup s = asvnav::testing::default_setup(
       (std::filesystem::path(ASVNAV_SOURCE_DIR) / "config/scenarios/reference-disturbed.yaml")
           .string());
   s.scenario.duration_s = duration_s;
-  const auto stim = io::default_stim300_config();
-  const auto gnss = io::default_gnss_config();
-  s.sensors.stim300 = stim.emulator;
-  s.sensors.gnss = gnss.emulator;
-  s.stim300_driver = stim.driver;
-  s.gnss_driver = gnss.driver;
-  const io::FilterConfig fc = io::filter_defaults_from_sensors(stim, gnss);
-  s.ekf = fc.ekf;
-  s.complementary = fc.complementary;
-  s.fusion_delay_s = fc.fusion_delay_s;
-  s.seed = s.scenario.seed;
   return s;
 }
 

@@ -21,6 +21,7 @@
 #include "asvnav/io/recording.h"
 #include "asvnav/io/scenario_config.h"
 #include "asvnav/io/sensor_config.h"
+#include "default_setup.h"
 
 using namespace asvnav;
 using namespace asvnav::eval;
@@ -28,18 +29,8 @@ using namespace asvnav::eval;
 namespace {
 
 MonteCarloSetup setup_30s() {
-  MonteCarloSetup s;
-  s.scenario = io::load_scenario_file(
+  MonteCarloSetup s = asvnav::testing::default_setup(
       (std::filesystem::path(ASVNAV_TEST_DATA_DIR) / "montecarlo-30s.yaml").string());
-  const auto stim = io::default_stim300_config();
-  const auto gnss = io::default_gnss_config();
-  s.sensors.stim300 = stim.emulator;
-  s.sensors.gnss = gnss.emulator;
-  s.stim300_driver = stim.driver;
-  s.gnss_driver = gnss.driver;
-  const io::FilterConfig fc = io::filter_defaults_from_sensors(stim, gnss); // as the CLI does
-  s.ekf = fc.ekf;
-  s.complementary = fc.complementary;
   s.scenario.duration_s = 15.0; // long enough for several hundred GNSS epochs of residuals
   s.seed = 5;
   return s;

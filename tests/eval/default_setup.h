@@ -1,0 +1,30 @@
+#pragma once
+// The Monte Carlo setup `asvnav montecarlo` builds from a scenario file and the built-in sensor
+// files (sensor models, drivers, and the filter options derived from the sensors), for tests.
+#include <string>
+
+#include "asvnav/eval/mc_run.h"
+#include "asvnav/io/filter_config.h"
+#include "asvnav/io/scenario_config.h"
+#include "asvnav/io/sensor_config.h"
+
+namespace asvnav::testing {
+
+inline eval::MonteCarloSetup default_setup(const std::string& scenario_path) {
+  eval::MonteCarloSetup s;
+  s.scenario = io::load_scenario_file(scenario_path);
+  const auto stim = io::default_stim300_config();
+  const auto gnss = io::default_gnss_config();
+  s.sensors.stim300 = stim.emulator;
+  s.sensors.gnss = gnss.emulator;
+  s.stim300_driver = stim.driver;
+  s.gnss_driver = gnss.driver;
+  const io::FilterConfig fc = io::filter_defaults_from_sensors(stim, gnss); // as the CLI does
+  s.ekf = fc.ekf;
+  s.complementary = fc.complementary;
+  s.fusion_delay_s = fc.fusion_delay_s;
+  s.seed = s.scenario.seed;
+  return s;
+}
+
+} // namespace asvnav::testing
