@@ -273,10 +273,9 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
         p.valid = pipe.ekf().initialised();
         p.x = e.x.head<24>();
         p.sigma = e.sigma.head<24>();
-        const auto& P = pipe.ekf().P();
-        p.P_block[kNeesPosition] = P.block<3, 3>(0, 0);
-        p.P_block[kNeesAttitude] = P.block<3, 3>(3, 3);
-        p.P_block[kNeesVelocity] = P.block<3, 3>(6, 6);
+        p.P_block[kNeesPosition] = e.P_pos;
+        p.P_block[kNeesAttitude] = e.P_att;
+        p.P_block[kNeesVelocity] = e.P_vel;
         p.nis = {e.nis_imu, e.nis_inclinometer, e.nis_gnss_position, e.nis_gnss_heading,
                  e.nis_gnss_velocity};
         if (pipe.complementary().initialised()) {

@@ -109,6 +109,10 @@ struct Estimate {
   Mode mode = Mode::kUninitialised;
   StateVector x = StateVector::Zero();
   StateVector sigma = StateVector::Constant(kNaN); ///< sqrt(diag(P)); NaN when not known
+  /// Covariances of the position, attitude and velocity blocks of x (StateID::kPos, kAtt,
+  /// kVel, in x's parametrisation), for the NEES; NaN when not known.
+  Matrix3d P_pos = Matrix3d::Constant(kNaN), P_att = Matrix3d::Constant(kNaN),
+           P_vel = Matrix3d::Constant(kNaN);
   double time_since_fix_s = kNaN;
   /// NIS of the last update of each channel at this epoch; NaN if none at this epoch.
   double nis_imu = kNaN, nis_inclinometer = kNaN, nis_gnss_position = kNaN, nis_gnss_heading = kNaN,
