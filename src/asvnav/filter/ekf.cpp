@@ -1,13 +1,13 @@
 #include "asvnav/filter/ekf.h"
 
-#include <boost/math/distributions/chi_squared.hpp>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 
 #include "asvnav/core/rotation.h"
+#include "asvnav/filter/gating.h"
+#include "asvnav/filter/gnss_noise.h"
 #include "asvnav/filter/measurement_models.h"
 
 namespace asvnav::filter {
@@ -15,11 +15,6 @@ namespace asvnav::filter {
 using S = StateID;
 
 namespace {
-
-double chi2_quantile(double dof, double p) {
-  boost::math::chi_squared_distribution<double> d(dof);
-  return boost::math::quantile(d, p);
-}
 
 bool finite3(const Vector3d& v) {
   return v.allFinite();
@@ -38,11 +33,11 @@ Ekf::Ekf(const vessel::VesselParams& params, const Options& opt)
   incl_model_.delay_s = opt_.inclinometer_delay_s;
   x_.setZero();
   P_ = initial_covariance();
-  gate_imu_ = chi2_quantile(6, opt_.gate_probability_imu);
-  gate_incl_ = chi2_quantile(2, opt_.gate_probability_inclinometer);
-  gate_pos_ = chi2_quantile(3, opt_.gate_probability_gnss);
-  gate_head_ = chi2_quantile(1, opt_.gate_probability_gnss);
-  gate_vel_ = chi2_quantile(2, opt_.gate_probability_gnss);
+  gate_imu_ = chi2_gate(6, opt_.gate_probability_imu);
+  gate_incl_ = chi2_gate(2, opt_.gate_probability_inclinometer);
+  gate_pos_ = chi2_gate(3, opt_.gate_probability_gnss);
+  gate_head_ = chi2_gate(1, opt_.gate_probability_gnss);
+  gate_vel_ = chi2_gate(2, opt_.gate_probability_gnss);
   ring_.resize(static_cast<std::size_t>(std::max(2.0, std::ceil(opt_.buffer_s / opt_.Ts_s) + 1)));
   pending_incl_.reserve(8);
   pending_gnss_.reserve(8);
@@ -270,36 +265,6 @@ Status Ekf::apply_incl(const InclinometerMeasurement& m, bool first) {
       });
 }
 
-bool Ekf::gnss_fix_usable(const GnssMeasurement& m) const {
-  return m.quality != FixQuality::kNone &&
-         static_cast<int>(m.quality) >= static_cast<int>(opt_.gnss_min_quality);
-}
-
-Vector3d Ekf::gnss_position_variance(const GnssMeasurement& m) const {
-  // The receiver's GST sigmas when it sends them (bounded below), else the fix quality's.
-  const auto& tab = opt_.gnss_position_noise[static_cast<int>(m.quality)];
-  auto pick = [&](double gst, double table) {
-    return (std::isfinite(gst) && gst > 0.0) ? std::max(gst, opt_.gnss_min_sigma_m) : table;
-  };
-  const Vector3d sig(pick(m.sigma_north_m, tab.horizontal_m),
-                     pick(m.sigma_east_m, tab.horizontal_m), pick(m.sigma_down_m, tab.vertical_m));
-  return sig.array().square();
-}
-
-double Ekf::gnss_heading_variance(const GnssMeasurement& m) const {
-  const double s = (std::isfinite(m.sigma_heading_rad) && m.sigma_heading_rad > 0.0)
-                       ? m.sigma_heading_rad
-                       : opt_.gnss_heading_noise_rad;
-  return s * s;
-}
-
-double Ekf::gnss_velocity_variance(const GnssMeasurement& m) const {
-  const double s = (std::isfinite(m.sigma_velocity_m_s) && m.sigma_velocity_m_s > 0.0)
-                       ? m.sigma_velocity_m_s
-                       : opt_.gnss_velocity_noise_m_s;
-  return s * s;
-}
-
 Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
   // Parts were validated in process(); absent parts are the R -> infinity of eq. 5.24.
   Status best = Status::kRejectedInvalid;
@@ -308,7 +273,7 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
       best = s;
   };
   if (m.has_position) {
-    const Eigen::Matrix3d R = gnss_position_variance(m).asDiagonal();
+    const Eigen::Matrix3d R = gnss_position_variance(m, opt_).asDiagonal();
     MeasJacobian<3> H;
     const Vector3d y = m.p_n_m - h_gnss_position(x_, opt_.gnss_lever_arm_b_m, &H);
     const Status s = gated_update<3, kGnssPositionBlock>(
@@ -328,7 +293,7 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
     MeasJacobian<1> H;
     Eigen::Matrix<double, 1, 1> y, R;
     y(0) = core::wrap_angle(m.heading_rad - h_gnss_heading(x_, &H));
-    R(0) = gnss_heading_variance(m);
+    R(0) = gnss_heading_variance(m, opt_);
     merge(gated_update<1, kGnssHeadingBlock>(
         y, H, R, gate_head_, counters_.gnss_heading, ch_head_, first, out_.nis_gnss_heading,
         out_.innovation_gnss_heading,
@@ -337,7 +302,8 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
   if (m.has_velocity) {
     MeasJacobian<2> H;
     const Vector2d y = m.v_n_m_s - h_gnss_velocity(x_, opt_.gnss_lever_arm_b_m, &H);
-    const Eigen::Matrix2d R = Eigen::Vector2d::Constant(gnss_velocity_variance(m)).asDiagonal();
+    const Eigen::Matrix2d R =
+        Eigen::Vector2d::Constant(gnss_velocity_variance(m, opt_)).asDiagonal();
     merge(gated_update<2, kGnssVelocityBlock>(
         y, H, R, gate_vel_, counters_.gnss_velocity, ch_vel_, first, out_.nis_gnss_velocity,
         out_.innovation_gnss_velocity, [this](const Vector2d& yy) {
@@ -496,22 +462,7 @@ Status Ekf::process(const GnssMeasurement& m) {
   last_gnss_t_ = m.t_ns;
   have_gnss_t_ = true;
   // Validate each part once, here; invalid parts are dropped and counted.
-  GnssMeasurement v = m;
-  const bool fix = gnss_fix_usable(m);
-  if (!fix)
-    ++counters_.gnss_no_fix;
-  if (v.has_position && (!fix || !finite3(v.p_n_m))) {
-    v.has_position = false;
-    ++counters_.gnss_position.rejected_invalid;
-  }
-  if (v.has_heading && !(std::isfinite(v.heading_rad) && std::abs(v.heading_rad) <= 4.0 * kPi)) {
-    v.has_heading = false;
-    ++counters_.gnss_heading.rejected_invalid;
-  }
-  if (v.has_velocity && (!fix || !v.v_n_m_s.allFinite())) {
-    v.has_velocity = false;
-    ++counters_.gnss_velocity.rejected_invalid;
-  }
+  const GnssMeasurement v = usable_gnss_parts(m, opt_, counters_);
   if (!v.has_position && !v.has_heading && !v.has_velocity)
     return Status::kRejectedInvalid;
   if (!initialised_) {
@@ -719,12 +670,12 @@ bool Ekf::try_initialise(const GnssMeasurement& m) {
     MeasJacobian<1> H;
     Eigen::Matrix<double, 1, 1> y, Rm;
     y(0) = core::wrap_angle(m.heading_rad - h_gnss_heading(x_, &H));
-    Rm(0) = gnss_heading_variance(m) + r_head;
+    Rm(0) = gnss_heading_variance(m, opt_) + r_head;
     ok =
         ok && try_update<1, kGnssHeadingBlock>(y, H, Rm, 0.0, true, nis) == UpdateResult::kAccepted;
   }
   {
-    const Vector3d r = gnss_position_variance(m) + Vector3d(r_pos_h, r_pos_h, r_pos_d);
+    const Vector3d r = gnss_position_variance(m, opt_) + Vector3d(r_pos_h, r_pos_h, r_pos_d);
     const Eigen::Matrix3d Rm = r.asDiagonal();
     MeasJacobian<3> H;
     const Vector3d y = m.p_n_m - h_gnss_position(x_, opt_.gnss_lever_arm_b_m, &H);
@@ -735,7 +686,7 @@ bool Ekf::try_initialise(const GnssMeasurement& m) {
     MeasJacobian<2> H;
     const Vector2d y = m.v_n_m_s - h_gnss_velocity(x_, opt_.gnss_lever_arm_b_m, &H);
     const Eigen::Matrix2d Rm =
-        Eigen::Vector2d::Constant(gnss_velocity_variance(m) + r_vel).asDiagonal();
+        Eigen::Vector2d::Constant(gnss_velocity_variance(m, opt_) + r_vel).asDiagonal();
     ok = ok &&
          try_update<2, kGnssVelocityBlock>(y, H, Rm, 0.0, true, nis) == UpdateResult::kAccepted;
   }

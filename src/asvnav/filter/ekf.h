@@ -103,10 +103,6 @@ private:
   Status apply_imu(const ImuMeasurement& m, bool first);
   Status apply_incl(const InclinometerMeasurement& m, bool first);
   Status apply_gnss(const GnssMeasurement& m, bool first);
-  // R of each GNSS part: the receiver's sigmas where it sends them, else the configured ones.
-  Vector3d gnss_position_variance(const GnssMeasurement& m) const;
-  double gnss_heading_variance(const GnssMeasurement& m) const;
-  double gnss_velocity_variance(const GnssMeasurement& m) const;
   Status route_incl(const InclinometerMeasurement& m);
   Status route_gnss(const GnssMeasurement& m);
   void apply_due_pending();
@@ -117,7 +113,6 @@ private:
   // Runs the buffer again from epoch i, whose newest measurement is the late one.
   void replay_from(int i);
   bool try_initialise(const GnssMeasurement& m);
-  bool gnss_fix_usable(const GnssMeasurement& m) const;
   void update_mode(double dt_s);
   // One step of the sea-state estimate from the current (posterior) state over dt_s, and the
   // process noise it sets for the next prediction (EkfOptions::adaptive_wave_noise).

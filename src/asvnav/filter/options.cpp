@@ -79,6 +79,9 @@ template <std::size_t Q, double GnssQualityNoise::*M> OptionRef gnss_noise(EkfOp
 template <auto M> OptionRef cf(ComplementaryOptions& o) {
   return &(o.*M);
 }
+template <auto M> OptionRef ins(InsOptions& o) {
+  return &(o.*M);
+}
 
 using K = OptionKey<EkfOptions>;
 using E = EkfOptions;
@@ -277,6 +280,17 @@ const OptionKey<C> kComplementaryKeys[] = {
      "subtracted from the gyro (calibration) [deg/h]"},
 };
 
+using I = InsOptions;
+const OptionKey<I> kInsKeys[] = {
+    {"use_inclinometer", "use_inclinometer", ins<&I::use_inclinometer>, kSi, kAny,
+     "use the inclinometer's roll and pitch"},
+    {"inclinometer_interval_s", "inclinometer_interval_s", ins<&I::inclinometer_interval_s>, kSi,
+     closed(0.0, 60.0), "the inclinometer at most once per this interval [s]"},
+    {"inclinometer_acceleration_sigma_m_s2", "inclinometer_acceleration_sigma_m_s2",
+     ins<&I::inclinometer_acceleration_sigma_m_s2>, kSi, closed(0.0, 10.0),
+     "specific force the inclinometer model leaves out, 1 sigma [m/s^2]"},
+};
+
 // Why the value of key k in o is not allowed; empty if it is. Every component of a vector.
 template <class Options> std::string key_error(const OptionKey<Options>& k, Options& o) {
   return std::visit(
@@ -304,12 +318,23 @@ std::span<const OptionKey<EkfOptions>> ekf_option_keys() {
 std::span<const OptionKey<ComplementaryOptions>> complementary_option_keys() {
   return kComplementaryKeys;
 }
+std::span<const OptionKey<InsOptions>> ins_option_keys() {
+  return kInsKeys;
+}
 
 void validate(const EkfOptions& options) {
   EkfOptions o = options; // the table's references are to a mutable object
   for (const K& k : kEkfKeys)
     if (const std::string e = key_error(k, o); !e.empty())
       throw ConfigError(std::string("EKF options: key 'ekf.") + k.path + "' (" + k.member +
+                        "): " + e);
+}
+
+void validate(const InsOptions& options) {
+  InsOptions o = options;
+  for (const OptionKey<I>& k : kInsKeys)
+    if (const std::string e = key_error(k, o); !e.empty())
+      throw ConfigError(std::string("INS options: key 'ins.") + k.path + "' (" + k.member +
                         "): " + e);
 }
 

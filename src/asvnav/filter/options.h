@@ -181,6 +181,21 @@ struct ComplementaryOptions {
   Vector3d gnss_lever_arm_b_m = Vector3d::Zero();
 };
 
+/// The strapdown INS (filter/ins.h). What it shares with the EKF, the sensors' noise (IMU
+/// noise densities from the per-sample sigmas, bias random walks, inclinometer and GNSS noise),
+/// gravity, Earth rate, lever arms, gates, timing and initial sigmas, it takes from the
+/// EkfOptions it is built with, so both estimators run on one sensor model; these are its own.
+struct InsOptions {
+  /// The inclinometer is used at most once per this interval [s]: its unmodelled
+  /// accelerations (waves, surge) are correlated over seconds, not white at 200 Hz.
+  double inclinometer_interval_s = 0.2;
+  /// 1-sigma specific force the inclinometer model leaves out (surge and wave accelerations)
+  /// [m/s^2]; it adds (sigma / g)^2 to the inclinometer's variance.
+  double inclinometer_acceleration_sigma_m_s2 = 0.3;
+  /// Use the inclinometer at all.
+  bool use_inclinometer = true;
+};
+
 // ---- Configuration keys -------------------------------------------------------------------
 
 /// The member a configuration key sets (a pointer into one options object).
@@ -218,5 +233,9 @@ std::span<const OptionKey<EkfOptions>> ekf_option_keys();
 /// The keys of ComplementaryOptions (section `complementary`); its Ts_s and lever arm are the
 /// EKF's (set by the loader, no keys of their own).
 std::span<const OptionKey<ComplementaryOptions>> complementary_option_keys();
+/// The keys of InsOptions (section `ins`).
+std::span<const OptionKey<InsOptions>> ins_option_keys();
+/// As validate(EkfOptions), for the INS's own options (key 'ins.*').
+void validate(const InsOptions& o);
 
 } // namespace asvnav::filter

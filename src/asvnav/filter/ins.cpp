@@ -1,0 +1,567 @@
+#include "asvnav/filter/ins.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "asvnav/core/rotation.h"
+#include "asvnav/filter/gating.h"
+#include "asvnav/filter/gnss_noise.h"
+
+namespace asvnav::filter {
+
+using E = InsErrorID;
+using S = StateID;
+
+Ins::Ins(const EkfOptions& shared, const InsOptions& opt)
+    : sh_((validate(shared), shared)), opt_((validate(opt), opt)) {
+  // The per-sample sigmas of the 200 Hz means are densities over sqrt(Ts) (io/filter_config).
+  q_g_ = sh_.gyro_noise_rad_s * std::sqrt(sh_.Ts_s);
+  q_a_ = sh_.accel_noise_m_s2 * std::sqrt(sh_.Ts_s);
+  g_n_ = Vector3d(0.0, 0.0, sh_.gravity_m_s2);
+  P_ = initial_covariance();
+  gate_incl_ = chi2_gate(2, sh_.gate_probability_inclinometer);
+  gate_pos_ = chi2_gate(3, sh_.gate_probability_gnss);
+  gate_head_ = chi2_gate(1, sh_.gate_probability_gnss);
+  gate_vel_ = chi2_gate(2, sh_.gate_probability_gnss);
+  ring_.resize(static_cast<std::size_t>(std::max(2.0, std::ceil(sh_.buffer_s / sh_.Ts_s) + 1)));
+  pending_incl_.reserve(8);
+  pending_gnss_.reserve(8);
+}
+
+InsCov Ins::initial_covariance() const {
+  InsErrorVector s;
+  s.segment<3>(E::kPos).setConstant(sh_.init_sigma_pos_m);
+  s.segment<3>(E::kVel).setConstant(sh_.init_sigma_vel_m_s);
+  // Body-frame attitude errors of a level vessel: about roll, pitch and yaw.
+  s.segment<2>(E::kAtt).setConstant(sh_.init_sigma_roll_pitch_rad);
+  s(E::kAtt + 2) = sh_.init_sigma_yaw_rad;
+  s.segment<3>(E::kGyroBias).setConstant(sh_.init_sigma_gyro_bias_rad_s);
+  s.segment<3>(E::kAccelBias).setConstant(sh_.init_sigma_accel_bias_m_s2);
+  return s.array().square().matrix().asDiagonal();
+}
+
+void Ins::initialise(TimeNs t_ns, const InsState& x0, const InsCov& P0) {
+  x_ = x0;
+  x_.q_nb.normalize();
+  P_ = 0.5 * (P0 + P0.transpose());
+  t_ = t_ns;
+  initialised_ = true;
+  mode_ = Mode::kAided;
+  last_fix_t_ = t_ns;
+  size_ = 0;
+  head_ = 0;
+  pending_incl_.clear();
+  pending_gnss_.clear();
+  Epoch& e = push_epoch();
+  e.t = t_;
+  e.x_prior = x_;
+  e.P_prior = P_;
+  e.imu = last_imu_;
+  e.imu.t_ns = t_ns;
+  e.dt = 0.0;
+}
+
+Ins::Epoch& Ins::push_epoch() {
+  const std::size_t cap = ring_.size();
+  if (size_ < cap)
+    ++size_;
+  else
+    head_ = (head_ + 1) % cap;
+  Epoch& e = epoch(static_cast<int>(size_) - 1);
+  e.has_incl = false;
+  e.n_gnss = 0;
+  return e;
+}
+
+int Ins::find_epoch(TimeNs t) const {
+  const TimeNs half = s_to_ns(sh_.Ts_s) / 2;
+  for (std::size_t k = size_; k-- > 0;) {
+    const Epoch& e = ring_[(head_ + k) % ring_.size()];
+    if (t >= e.t - half)
+      return static_cast<int>(k);
+  }
+  return -1;
+}
+
+template <int M>
+Ins::UpdateResult Ins::try_update(const Eigen::Matrix<double, M, 1>& y, const InsJacobian<M>& H,
+                                  const Eigen::Matrix<double, M, M>& R, double gate, bool force,
+                                  double& nis) {
+  using MatNM = Eigen::Matrix<double, kInsErrorDim, M>;
+  using MatMM = Eigen::Matrix<double, M, M>;
+  const MatNM PHt = P_ * H.transpose();
+  const MatMM Sm = H * PHt + R;
+  const Eigen::LLT<MatMM> llt(Sm);
+  if (llt.info() != Eigen::Success)
+    return UpdateResult::kNumerical;
+  nis = y.dot(llt.solve(y));
+  if (!std::isfinite(nis))
+    return UpdateResult::kNumerical;
+  if (!force && nis > gate)
+    return UpdateResult::kGated;
+  const MatNM K = llt.solve(PHt.transpose()).transpose(); // P H^T S^-1
+  const InsErrorVector dx = K * y;
+  const InsCov IKH = InsCov::Identity() - K * H;
+  InsCov P = IKH * P_ * IKH.transpose() + K * R * K.transpose(); // Joseph form
+  InsState x = x_;
+  const InsCov G = ins_inject(x, dx);
+  P = G * P * G.transpose();
+  P = 0.5 * (P + P.transpose());
+  if (!P.allFinite() || !x.p_n.allFinite() || !x.v_n.allFinite())
+    return UpdateResult::kNumerical;
+  x_ = x;
+  P_ = P;
+  return UpdateResult::kAccepted;
+}
+
+template <int M, class Inflate>
+Status Ins::gated_update(const Eigen::Matrix<double, M, 1>& y, const InsJacobian<M>& H,
+                         const Eigen::Matrix<double, M, M>& R, double gate, ChannelCounters& cnt,
+                         ChannelState& ch, bool first, double& nis_out,
+                         Eigen::Matrix<double, M, 1>& innovation_out, Inflate inflate) {
+  double nis = kNaN;
+  UpdateResult r = try_update<M>(y, H, R, gate, false, nis);
+  if (r == UpdateResult::kNumerical) {
+    if (first)
+      ++cnt.rejected_invalid;
+    return Status::kRejectedInvalid;
+  }
+  if (first) {
+    nis_out = nis;
+    innovation_out = y;
+  }
+  if (r == UpdateResult::kGated) {
+    if (!first)
+      return Status::kRejectedGate;
+    ++ch.consecutive_rejections;
+    if (ch.consecutive_rejections <= sh_.reacquire_after) {
+      ++cnt.rejected_gate;
+      return Status::kRejectedGate;
+    }
+    // Re-acquisition, as in the EKF: widen the observed states by the innovation and accept.
+    const InsCov P_before = P_;
+    inflate(y);
+    r = try_update<M>(y, H, R, gate, true, nis);
+    if (r != UpdateResult::kAccepted) {
+      P_ = P_before;
+      ++cnt.rejected_invalid;
+      return Status::kRejectedInvalid;
+    }
+    ++cnt.reacquisitions;
+  }
+  if (first) {
+    ch.consecutive_rejections = 0;
+    ++cnt.applied;
+    if (late_)
+      ++cnt.applied_late;
+  }
+  return Status::kApplied;
+}
+
+void Ins::propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double dt) {
+  // The 200 Hz samples are means centred on their time stamps: the mean of two neighbours is
+  // the interval's mean rate and specific force to second order.
+  const Vector3d w = 0.5 * (prev.gyro_rad_s + m.gyro_rad_s);
+  const Vector3d f = 0.5 * (prev.accel_m_s2 + m.accel_m_s2);
+  const InsCov Phi = ins_transition(x_, w, f, dt, sh_.earth_rate_n_rad_s);
+  ins_mechanise(x_, w, f, dt, g_n_, sh_.earth_rate_n_rad_s);
+  P_ = Phi * P_ * Phi.transpose() + ins_process_noise(q_g_, q_a_, sh_.gyro_bias_rw_rad_s_per_sqrt_s,
+                                                      sh_.accel_bias_rw_m_s2_per_sqrt_s, dt);
+  P_ = 0.5 * (P_ + P_.transpose());
+  ++counters_.predict_steps;
+}
+
+Status Ins::process(const ImuMeasurement& m) {
+  ++counters_.imu.received;
+  if (!m.gyro_rad_s.allFinite() || !m.accel_m_s2.allFinite()) {
+    ++counters_.imu.rejected_invalid;
+    return Status::kRejectedInvalid;
+  }
+  const TimeNs last = initialised_ ? t_ : last_imu_.t_ns;
+  if ((initialised_ || have_imu_) && m.t_ns <= last) {
+    ++counters_.imu.rejected_time;
+    return Status::kRejectedTime;
+  }
+  if (!initialised_) {
+    last_imu_ = m;
+    have_imu_ = true;
+    return Status::kNotInitialised;
+  }
+  const double dt_full = ns_to_s(m.t_ns - t_);
+  if (dt_full > 1.5 * sh_.Ts_s)
+    ++counters_.imu_gaps;
+  const double dt = std::min(dt_full, std::max(sh_.Ts_s, sh_.max_prediction_gap_s));
+  propagate(last_imu_, m, dt);
+  t_ = m.t_ns;
+  clear_epoch_outputs();
+  Epoch& e = push_epoch();
+  e.t = t_;
+  e.x_prior = x_;
+  e.P_prior = P_;
+  e.imu = m;
+  e.dt = dt;
+  last_imu_ = m;
+  ++counters_.imu.applied;
+  apply_due_pending();
+  update_mode(dt_full);
+  return Status::kApplied;
+}
+
+void Ins::clear_epoch_outputs() {
+  out_.nis_imu = out_.nis_inclinometer = out_.nis_gnss_position = out_.nis_gnss_heading =
+      out_.nis_gnss_velocity = kNaN;
+  out_.innovation_imu.setConstant(kNaN);
+  out_.innovation_inclinometer.setConstant(kNaN);
+  out_.innovation_gnss_position.setConstant(kNaN);
+  out_.innovation_gnss_heading.setConstant(kNaN);
+  out_.innovation_gnss_velocity.setConstant(kNaN);
+}
+
+void Ins::update_mode(double dt_s) {
+  const double since = ns_to_s(t_ - last_fix_t_);
+  const double s_rp2 = sh_.init_sigma_roll_pitch_rad * sh_.init_sigma_roll_pitch_rad;
+  const double s_y2 = sh_.init_sigma_yaw_rad * sh_.init_sigma_yaw_rad;
+  const int a = E::kAtt;
+  const bool settled = P_(a, a) <= s_rp2 && P_(a + 1, a + 1) <= s_rp2 && P_(a + 2, a + 2) <= s_y2;
+  if (since > sh_.dead_reckoning_after_s) {
+    if (mode_ != Mode::kDeadReckoning) {
+      mode_ = Mode::kDeadReckoning;
+      ++counters_.outages;
+    }
+    counters_.outage_time_s += dt_s;
+  } else {
+    mode_ = settled ? Mode::kAided : Mode::kInitialising;
+  }
+}
+
+Status Ins::process(const InclinometerMeasurement& m) {
+  ++counters_.inclinometer.received;
+  if (!std::isfinite(m.roll_rad) || !std::isfinite(m.pitch_rad) ||
+      std::abs(m.roll_rad) > 0.5 * kPi || std::abs(m.pitch_rad) > 0.5 * kPi) {
+    ++counters_.inclinometer.rejected_invalid;
+    return Status::kRejectedInvalid;
+  }
+  if (have_incl_ && m.t_ns <= last_incl_.t_ns) {
+    ++counters_.inclinometer.rejected_time;
+    return Status::kRejectedTime;
+  }
+  last_incl_ = m;
+  have_incl_ = true;
+  if (!initialised_)
+    return Status::kNotInitialised;
+  if (!opt_.use_inclinometer)
+    return Status::kIgnored;
+  const TimeNs half = s_to_ns(sh_.Ts_s) / 2;
+  if (have_incl_used_ && m.t_ns - last_incl_used_t_ < s_to_ns(opt_.inclinometer_interval_s) - half)
+    return Status::kIgnored;
+  last_incl_used_t_ = m.t_ns;
+  have_incl_used_ = true;
+  return route_incl(m);
+}
+
+Status Ins::apply_incl(const InclinometerMeasurement& m, const ImuMeasurement& imu, bool first) {
+  InsJacobian<2> H;
+  const Vector2d h = ins_h_inclinometer(x_, imu.gyro_rad_s, sh_.gravity_m_s2, &H);
+  const Vector2d y(core::wrap_angle(m.roll_rad - h(0)), m.pitch_rad - h(1));
+  const double s_a = opt_.inclinometer_acceleration_sigma_m_s2 / sh_.gravity_m_s2;
+  const double r = sh_.inclinometer_noise_rad * sh_.inclinometer_noise_rad + s_a * s_a;
+  const Eigen::Matrix2d R = Eigen::Vector2d::Constant(r).asDiagonal();
+  return gated_update<2>(y, H, R, gate_incl_, counters_.inclinometer, ch_incl_, first,
+                         out_.nis_inclinometer, out_.innovation_inclinometer,
+                         [this](const Vector2d& yy) {
+                           for (int i = 0; i < 2; ++i)
+                             P_(E::kAtt + i, E::kAtt + i) += yy(i) * yy(i);
+                         });
+}
+
+Status Ins::route_incl(const InclinometerMeasurement& m) {
+  const TimeNs half = s_to_ns(sh_.Ts_s) / 2;
+  if (m.t_ns > t_ + half) {
+    if (pending_incl_.size() >= 8) {
+      pending_incl_.erase(pending_incl_.begin());
+      ++counters_.inclinometer.rejected_too_late;
+    }
+    pending_incl_.push_back(m);
+    return Status::kPending;
+  }
+  const int i = find_epoch(m.t_ns);
+  if (i < 0) {
+    ++counters_.inclinometer.rejected_too_late;
+    return Status::kRejectedTooLate;
+  }
+  Epoch& e = epoch(i);
+  if (e.has_incl) {
+    ++counters_.inclinometer.rejected_time;
+    return Status::kRejectedTime;
+  }
+  e.has_incl = true;
+  e.incl = m;
+  if (static_cast<std::size_t>(i) + 1 == size_)
+    return apply_incl(m, e.imu, true);
+  late_ = true;
+  replay_from(i, true);
+  late_ = false;
+  return last_late_status_ == Status::kApplied ? Status::kAppliedLate : last_late_status_;
+}
+
+Status Ins::apply_gnss(const GnssMeasurement& m, const Epoch& e, bool first) {
+  Status best = Status::kRejectedInvalid;
+  auto merge = [&best](Status s) {
+    if (s == Status::kApplied || best == Status::kRejectedInvalid)
+      best = s;
+  };
+  const Vector3d lever = sh_.gnss_lever_arm_b_m - sh_.imu_lever_arm_b_m; // antenna from the IMU
+  if (m.has_position) {
+    const Eigen::Matrix3d R = gnss_position_variance(m, sh_).asDiagonal();
+    InsJacobian<3> H;
+    // The fix's time of validity is within Ts/2 of the epoch: the antenna moves meanwhile.
+    const Vector3d h = ins_h_position(x_, lever, &H) + x_.v_n * ns_to_s(m.t_ns - e.t);
+    const Vector3d y = m.p_n_m - h;
+    const Status s = gated_update<3>(y, H, R, gate_pos_, counters_.gnss_position, ch_pos_, first,
+                                     out_.nis_gnss_position, out_.innovation_gnss_position,
+                                     [this](const Vector3d& yy) {
+                                       for (int i = 0; i < 3; ++i)
+                                         P_(E::kPos + i, E::kPos + i) += yy(i) * yy(i);
+                                     });
+    if (s == Status::kApplied) {
+      last_fix_t_ = std::max(last_fix_t_, m.t_ns);
+      if (ns_to_s(t_ - last_fix_t_) <= sh_.dead_reckoning_after_s)
+        mode_ = Mode::kAided;
+    }
+    merge(s);
+  }
+  if (m.has_heading) {
+    InsJacobian<1> H;
+    Eigen::Matrix<double, 1, 1> y, R;
+    y(0) = core::wrap_angle(m.heading_rad - ins_h_heading(x_, &H));
+    R(0) = gnss_heading_variance(m, sh_);
+    merge(gated_update<1>(y, H, R, gate_head_, counters_.gnss_heading, ch_head_, first,
+                          out_.nis_gnss_heading, out_.innovation_gnss_heading,
+                          [this](const Eigen::Matrix<double, 1, 1>& yy) {
+                            // A yaw error about {n}'s down axis, seen in {b}.
+                            const Vector3d d = x_.R_nb().transpose().col(2);
+                            P_.block<3, 3>(E::kAtt, E::kAtt) += yy(0) * yy(0) * d * d.transpose();
+                          }));
+  }
+  if (m.has_velocity) {
+    InsJacobian<2> H;
+    const Vector2d y = m.v_n_m_s - ins_h_velocity(x_, lever, e.imu.gyro_rad_s, &H);
+    const Eigen::Matrix2d R =
+        Eigen::Vector2d::Constant(gnss_velocity_variance(m, sh_)).asDiagonal();
+    merge(gated_update<2>(y, H, R, gate_vel_, counters_.gnss_velocity, ch_vel_, first,
+                          out_.nis_gnss_velocity, out_.innovation_gnss_velocity,
+                          [this](const Vector2d& yy) {
+                            for (int i = 0; i < 3; ++i)
+                              P_(E::kVel + i, E::kVel + i) += yy.squaredNorm();
+                          }));
+  }
+  return best;
+}
+
+Status Ins::process(const GnssMeasurement& m) {
+  auto count_all = [&](auto member) {
+    if (m.has_position)
+      ++(counters_.gnss_position.*member);
+    if (m.has_heading)
+      ++(counters_.gnss_heading.*member);
+    if (m.has_velocity)
+      ++(counters_.gnss_velocity.*member);
+  };
+  count_all(&ChannelCounters::received);
+  if (have_gnss_t_ && m.t_ns <= last_gnss_t_) {
+    count_all(&ChannelCounters::rejected_time);
+    return Status::kRejectedTime;
+  }
+  last_gnss_t_ = m.t_ns;
+  have_gnss_t_ = true;
+  const GnssMeasurement v = usable_gnss_parts(m, sh_, counters_);
+  if (!v.has_position && !v.has_heading && !v.has_velocity)
+    return Status::kRejectedInvalid;
+  if (!initialised_)
+    return try_initialise(v) ? Status::kApplied : Status::kNotInitialised;
+  return route_gnss(v);
+}
+
+Status Ins::route_gnss(const GnssMeasurement& m) {
+  const TimeNs half = s_to_ns(sh_.Ts_s) / 2;
+  if (m.t_ns > t_ + half) {
+    if (pending_gnss_.size() >= 8) {
+      pending_gnss_.erase(pending_gnss_.begin());
+      ++counters_.gnss_position.rejected_too_late;
+    }
+    pending_gnss_.push_back(m);
+    return Status::kPending;
+  }
+  const int i = find_epoch(m.t_ns);
+  Epoch* e = i >= 0 ? &epoch(i) : nullptr;
+  if (!e || e->n_gnss >= static_cast<int>(e->gnss.size())) {
+    if (m.has_position)
+      ++counters_.gnss_position.rejected_too_late;
+    if (m.has_heading)
+      ++counters_.gnss_heading.rejected_too_late;
+    if (m.has_velocity)
+      ++counters_.gnss_velocity.rejected_too_late;
+    return Status::kRejectedTooLate;
+  }
+  e->gnss[static_cast<std::size_t>(e->n_gnss++)] = m;
+  if (static_cast<std::size_t>(i) + 1 == size_)
+    return apply_gnss(m, *e, true);
+  late_ = true;
+  replay_from(i, false);
+  late_ = false;
+  return last_late_status_ == Status::kApplied ? Status::kAppliedLate : last_late_status_;
+}
+
+void Ins::replay_from(int i, bool late_is_incl) {
+  // Epoch i's newest measurement is the late one; everything else is applied again silently on
+  // the way back to the present, as the on-time run applied it.
+  ++counters_.replays;
+  counters_.replayed_epochs += size_ - static_cast<std::size_t>(i);
+  const Estimate out_keep = out_;
+  last_late_status_ = Status::kRejectedInvalid;
+  const std::uint64_t steps = counters_.predict_steps;
+  for (int j = i; j < static_cast<int>(size_); ++j) {
+    Epoch& e = epoch(j);
+    if (j == i) {
+      x_ = e.x_prior;
+      P_ = e.P_prior;
+    } else {
+      propagate(epoch(j - 1).imu, e.imu, e.dt);
+      e.x_prior = x_;
+      e.P_prior = P_;
+    }
+    const bool here = j == i;
+    if (e.has_incl) {
+      const bool first = here && late_is_incl;
+      const Status s = apply_incl(e.incl, e.imu, first);
+      if (first)
+        last_late_status_ = s;
+    }
+    for (int g = 0; g < e.n_gnss; ++g) {
+      const bool first = here && !late_is_incl && g + 1 == e.n_gnss;
+      const Status s = apply_gnss(e.gnss[static_cast<std::size_t>(g)], e, first);
+      if (first)
+        last_late_status_ = s;
+    }
+  }
+  counters_.predict_steps = steps; // the replay's steps are counted in replayed_epochs
+  Estimate keep = out_keep;
+  if (late_is_incl) {
+    keep.nis_inclinometer = out_.nis_inclinometer;
+    keep.innovation_inclinometer = out_.innovation_inclinometer;
+  } else {
+    keep.nis_gnss_position = out_.nis_gnss_position;
+    keep.nis_gnss_heading = out_.nis_gnss_heading;
+    keep.nis_gnss_velocity = out_.nis_gnss_velocity;
+    keep.innovation_gnss_position = out_.innovation_gnss_position;
+    keep.innovation_gnss_heading = out_.innovation_gnss_heading;
+    keep.innovation_gnss_velocity = out_.innovation_gnss_velocity;
+  }
+  out_ = keep;
+}
+
+void Ins::apply_due_pending() {
+  const TimeNs half = s_to_ns(sh_.Ts_s) / 2;
+  while (!pending_incl_.empty() && pending_incl_.front().t_ns <= t_ + half) {
+    const InclinometerMeasurement m = pending_incl_.front();
+    pending_incl_.erase(pending_incl_.begin());
+    route_incl(m);
+  }
+  while (!pending_gnss_.empty() && pending_gnss_.front().t_ns <= t_ + half) {
+    const GnssMeasurement m = pending_gnss_.front();
+    pending_gnss_.erase(pending_gnss_.begin());
+    route_gnss(m);
+  }
+}
+
+Status Ins::process(const ThrusterMeasurement& m) {
+  (void)m;
+  ++counters_.thruster.received;
+  return Status::kIgnored;
+}
+
+bool Ins::try_initialise(const GnssMeasurement& m) {
+  if (!m.has_position || !have_incl_ || !have_imu_)
+    return false;
+  if (sh_.init_requires_heading && !m.has_heading)
+    return false;
+  // Roll and pitch as the inclinometer reads them, yaw from the heading, the horizontal
+  // velocity of the fix, the IMU from the antenna, moved to the last IMU sample's time.
+  InsState x0;
+  const double yaw = m.has_heading ? m.heading_rad : 0.0;
+  const Matrix3d R = core::R_nb(last_incl_.roll_rad, last_incl_.pitch_rad, yaw);
+  x0.q_nb = Eigen::Quaterniond(R);
+  if (m.has_velocity)
+    x0.v_n.head<2>() = m.v_n_m_s;
+  x0.p_n = m.p_n_m - R * (sh_.gnss_lever_arm_b_m - sh_.imu_lever_arm_b_m) +
+           x0.v_n * ns_to_s(last_imu_.t_ns - m.t_ns);
+  x0.b_g = sh_.initial_gyro_bias_rad_s;
+  x0.b_a = sh_.initial_accel_bias_m_s2;
+  initialise(last_imu_.t_ns, x0, initial_covariance());
+  ++counters_.gnss_position.applied;
+  return true;
+}
+
+Estimate Ins::estimate() const {
+  Estimate e;
+  estimate(e);
+  return e;
+}
+
+void Ins::estimate(Estimate& e) const {
+  e = out_;
+  e.t_ns = t_;
+  e.mode = initialised_ ? mode_ : Mode::kUninitialised;
+  e.x.setZero();
+  e.sigma.setConstant(kNaN);
+  e.P_pos.setConstant(kNaN);
+  e.P_att.setConstant(kNaN);
+  e.P_vel.setConstant(kNaN);
+  e.time_since_fix_s = kNaN;
+  if (!initialised_)
+    return;
+  const Matrix3d R = x_.R_nb();
+  const Vector3d l = sh_.imu_lever_arm_b_m; // the IMU from the CG
+  // The body rate of {b} relative to {n}, and the IMU's body velocity and acceleration.
+  const Vector3d w = last_imu_.gyro_rad_s - x_.b_g - R.transpose() * sh_.earth_rate_n_rad_s;
+  const Vector3d v_b = R.transpose() * x_.v_n;
+  const Vector3d a_n = R * (last_imu_.accel_m_s2 - x_.b_a) + g_n_;
+  const Vector3d att = core::euler_from_R(R);
+  e.x.segment<3>(S::kPos) = x_.p_n - R * l;
+  e.x.segment<3>(S::kAtt) = att;
+  e.x.segment<3>(S::kVel) = v_b - w.cross(l);
+  e.x.segment<3>(S::kRate) = w;
+  e.x.segment<3>(S::kAcc) = R.transpose() * a_n - w.cross(v_b); // d/dt of v_b
+  e.x.segment<3>(S::kGyroBias) = x_.b_g;
+  e.x.segment<3>(S::kAccelBias) = x_.b_a;
+  // Covariances in the estimate's parametrisation, to first order:
+  //   CG position: dp + R [l x] dtheta;  Euler angles: T_nb dtheta (the body-rate map);
+  //   body velocity: R^T dv + [(R^T v_n) x] dtheta.
+  Eigen::Matrix<double, 3, kInsErrorDim> Jp = Eigen::Matrix<double, 3, kInsErrorDim>::Zero();
+  Jp.block<3, 3>(0, E::kPos).setIdentity();
+  Jp.block<3, 3>(0, E::kAtt) = R * core::skew(l);
+  Eigen::Matrix<double, 3, kInsErrorDim> Ja = Eigen::Matrix<double, 3, kInsErrorDim>::Zero();
+  if (std::abs(att(1)) < core::kMaxPitchForT)
+    Ja.block<3, 3>(0, E::kAtt) = core::T_nb(att(0), att(1));
+  Eigen::Matrix<double, 3, kInsErrorDim> Jv = Eigen::Matrix<double, 3, kInsErrorDim>::Zero();
+  Jv.block<3, 3>(0, E::kVel) = R.transpose();
+  Jv.block<3, 3>(0, E::kAtt) = core::skew(v_b);
+  e.P_pos = Jp * P_ * Jp.transpose();
+  e.P_att = Ja * P_ * Ja.transpose();
+  e.P_vel = Jv * P_ * Jv.transpose();
+  e.sigma.segment<3>(S::kPos) = e.P_pos.diagonal().cwiseMax(0.0).cwiseSqrt();
+  e.sigma.segment<3>(S::kAtt) = e.P_att.diagonal().cwiseMax(0.0).cwiseSqrt();
+  e.sigma.segment<3>(S::kVel) = e.P_vel.diagonal().cwiseMax(0.0).cwiseSqrt();
+  // The rate's error: its bias's and one sample's noise.
+  e.sigma.segment<3>(S::kRate) =
+      (P_.diagonal().segment<3>(E::kGyroBias).array() + sh_.gyro_noise_rad_s * sh_.gyro_noise_rad_s)
+          .sqrt()
+          .matrix();
+  e.sigma.segment<3>(S::kGyroBias) =
+      P_.diagonal().segment<3>(E::kGyroBias).cwiseMax(0.0).cwiseSqrt();
+  e.sigma.segment<3>(S::kAccelBias) =
+      P_.diagonal().segment<3>(E::kAccelBias).cwiseMax(0.0).cwiseSqrt();
+  e.time_since_fix_s = ns_to_s(t_ - last_fix_t_);
+}
+
+} // namespace asvnav::filter

@@ -1,0 +1,132 @@
+#pragma once
+// A strapdown inertial navigation system with an error-state Kalman filter, beside the thesis's
+// EKF behind the same interface: the IMU drives the mechanisation (filter/ins_models.h) and
+// GNSS position, velocity and dual-antenna heading and the inclinometer's gravity vector
+// correct it through a 15-state error filter (position, velocity, attitude on SO(3), gyro and
+// accelerometer biases). Late measurements are applied at their own epoch and the epochs after
+// it run again from a buffer, as in the EKF, so the output is never held back.
+// docs/filter.md, "The strapdown INS".
+#include <array>
+#include <string_view>
+#include <vector>
+
+#include "asvnav/filter/estimator.h"
+#include "asvnav/filter/ins_models.h"
+#include "asvnav/filter/options.h"
+
+namespace asvnav::filter {
+
+class Ins final : public Estimator {
+public:
+  /// `shared`: the sensors' noise, gravity, Earth rate, lever arms, gates, timing and initial
+  /// sigmas, as the EKF has them (InsOptions says which); `opt`: the INS's own options.
+  /// Throws ConfigError for options out of range.
+  Ins(const EkfOptions& shared, const InsOptions& opt);
+  explicit Ins(const EkfOptions& shared) : Ins(shared, InsOptions{}) {}
+
+  /// Mechanises from the previous sample's time to m.t_ns with the mean of the two samples and
+  /// propagates the error covariance; then applies the measurements that became due.
+  Status process(const ImuMeasurement& m) override;
+  /// Roll and pitch as the direction of the specific force (ins_h_inclinometer), at most once
+  /// per InsOptions::inclinometer_interval_s (kIgnored in between).
+  Status process(const InclinometerMeasurement& m) override;
+  /// Position (with the antenna's lever arm), horizontal velocity and heading, each a gated
+  /// update of its own. The first fix with a heading (EkfOptions::init_requires_heading)
+  /// after an inclinometer sample starts the filter.
+  Status process(const GnssMeasurement& m) override;
+  /// Not used: kIgnored.
+  Status process(const ThrusterMeasurement& m) override;
+
+  Estimate estimate() const override;
+  /// The same into e (every field written). x holds the EKF's states that the INS knows, in
+  /// StateID order: the CG's position, the attitude as Euler angles, the CG's body velocity
+  /// and rate, the body acceleration, the biases; their sigmas and NEES blocks follow from the
+  /// error covariance. The angular acceleration and the EKF's other states are zero with NaN
+  /// sigma.
+  void estimate(Estimate& e) const;
+  const Counters& counters() const override { return counters_; }
+  bool initialised() const override { return initialised_; }
+  std::string_view name() const override { return "ins"; }
+
+  /// Starts the filter at time t with a given nominal state and error covariance.
+  void initialise(TimeNs t_ns, const InsState& x0, const InsCov& P0);
+  /// The configured initial error covariance.
+  InsCov initial_covariance() const;
+
+  const InsState& state() const { return x_; }
+  const InsCov& P() const { return P_; }
+  TimeNs time_ns() const { return t_; }
+  Mode mode() const { return mode_; }
+  const EkfOptions& shared_options() const { return sh_; }
+  const InsOptions& options() const { return opt_; }
+
+private:
+  struct ChannelState {
+    int consecutive_rejections = 0;
+  };
+  // One filter epoch: the prior at its time and what was applied there (for the replay).
+  struct Epoch {
+    TimeNs t = 0;
+    InsState x_prior;
+    InsCov P_prior;
+    ImuMeasurement imu; // the sample of this epoch
+    double dt = 0.0;    // the mechanisation step that led here [s]
+    bool has_incl = false;
+    InclinometerMeasurement incl;
+    int n_gnss = 0;
+    std::array<GnssMeasurement, 2> gnss;
+  };
+  enum class UpdateResult { kAccepted, kGated, kNumerical };
+
+  // x_ -> x_ + dx with the Kalman gain of (y, H, R) (Joseph form), then the reset; x_ and P_
+  // untouched unless accepted.
+  template <int M>
+  UpdateResult try_update(const Eigen::Matrix<double, M, 1>& y, const InsJacobian<M>& H,
+                          const Eigen::Matrix<double, M, M>& R, double gate, bool force,
+                          double& nis);
+  // Gate, count and, after EkfOptions::reacquire_after rejections, re-acquire.
+  template <int M, class Inflate>
+  Status gated_update(const Eigen::Matrix<double, M, 1>& y, const InsJacobian<M>& H,
+                      const Eigen::Matrix<double, M, M>& R, double gate, ChannelCounters& cnt,
+                      ChannelState& ch, bool first, double& nis_out,
+                      Eigen::Matrix<double, M, 1>& innovation_out, Inflate inflate);
+  void propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double dt);
+  Status apply_incl(const InclinometerMeasurement& m, const ImuMeasurement& imu, bool first);
+  Status apply_gnss(const GnssMeasurement& m, const Epoch& e, bool first);
+  Status route_incl(const InclinometerMeasurement& m);
+  Status route_gnss(const GnssMeasurement& m);
+  void apply_due_pending();
+  int find_epoch(TimeNs t) const;
+  Epoch& epoch(int i) { return ring_[(head_ + static_cast<std::size_t>(i)) % ring_.size()]; }
+  Epoch& push_epoch();
+  void replay_from(int i, bool late_is_incl);
+  bool try_initialise(const GnssMeasurement& m);
+  void update_mode(double dt_s);
+  void clear_epoch_outputs();
+
+  EkfOptions sh_;
+  InsOptions opt_;
+  double q_g_, q_a_; // white-noise densities of gyro and accelerometer
+  Vector3d g_n_;
+  bool initialised_ = false;
+  TimeNs t_ = 0;
+  InsState x_;
+  InsCov P_;
+  Mode mode_ = Mode::kUninitialised;
+  TimeNs last_fix_t_ = 0, last_gnss_t_ = 0, last_incl_used_t_ = 0;
+  bool have_imu_ = false, have_incl_ = false, have_gnss_t_ = false, have_incl_used_ = false;
+  ImuMeasurement last_imu_;
+  InclinometerMeasurement last_incl_;
+  Counters counters_;
+  ChannelState ch_incl_, ch_pos_, ch_head_, ch_vel_;
+  double gate_incl_, gate_pos_, gate_head_, gate_vel_;
+  Estimate out_; // NIS and innovations of the current epoch
+  bool late_ = false;
+  Status last_late_status_ = Status::kRejectedInvalid;
+  std::vector<Epoch> ring_;
+  std::size_t head_ = 0, size_ = 0;
+  std::vector<InclinometerMeasurement> pending_incl_;
+  std::vector<GnssMeasurement> pending_gnss_;
+};
+
+} // namespace asvnav::filter

@@ -1,0 +1,136 @@
+#include "asvnav/filter/ins_models.h"
+
+#include <cmath>
+
+#include "asvnav/core/rotation.h"
+
+namespace asvnav::filter {
+
+using E = InsErrorID;
+using core::skew;
+
+Eigen::Quaterniond quat_exp(const Vector3d& phi) {
+  const double a = phi.norm();
+  if (a < 1e-12) // second order: (1, phi / 2), normalised
+    return Eigen::Quaterniond(1.0, 0.5 * phi.x(), 0.5 * phi.y(), 0.5 * phi.z()).normalized();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(a, phi / a));
+}
+
+void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
+                   const Vector3d& g_n, const Vector3d& w_ie_n) {
+  const Vector3d w = w_ib - x.b_g;
+  const Eigen::Quaterniond q_earth = quat_exp(-w_ie_n * dt);
+  const Eigen::Quaterniond q_mid = (quat_exp(-0.5 * dt * w_ie_n) * x.q_nb * quat_exp(0.5 * dt * w));
+  const Vector3d a_n = q_mid * (f - x.b_a) + g_n - 2.0 * w_ie_n.cross(x.v_n);
+  x.q_nb = (q_earth * x.q_nb * quat_exp(w * dt)).normalized();
+  const Vector3d v_old = x.v_n;
+  x.v_n += a_n * dt;
+  x.p_n += 0.5 * (v_old + x.v_n) * dt;
+}
+
+InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
+                      const Vector3d& w_ie_n) {
+  const Matrix3d R = x.R_nb();
+  const Vector3d w = w_ib - x.b_g;
+  const Vector3d fb = f - x.b_a;
+  InsCov A = InsCov::Zero();
+  A.block<3, 3>(E::kPos, E::kVel).setIdentity();
+  A.block<3, 3>(E::kVel, E::kVel) = -2.0 * skew(w_ie_n);
+  A.block<3, 3>(E::kVel, E::kAtt) = -R * skew(fb);
+  A.block<3, 3>(E::kVel, E::kAccelBias) = -R;
+  A.block<3, 3>(E::kAtt, E::kAtt) = -skew(w);
+  A.block<3, 3>(E::kAtt, E::kGyroBias) = -Matrix3d::Identity();
+  return InsCov::Identity() + A * dt;
+}
+
+InsCov ins_process_noise(double q_g, double q_a, double q_bg, double q_ba, double dt) {
+  InsErrorVector d;
+  d.segment<3>(E::kPos).setZero();
+  d.segment<3>(E::kVel).setConstant(q_a * q_a * dt);
+  d.segment<3>(E::kAtt).setConstant(q_g * q_g * dt);
+  d.segment<3>(E::kGyroBias).setConstant(q_bg * q_bg * dt);
+  d.segment<3>(E::kAccelBias).setConstant(q_ba * q_ba * dt);
+  return d.asDiagonal();
+}
+
+InsCov ins_inject(InsState& x, const InsErrorVector& dx) {
+  x.p_n += dx.segment<3>(E::kPos);
+  x.v_n += dx.segment<3>(E::kVel);
+  const Vector3d dth = dx.segment<3>(E::kAtt);
+  x.q_nb = (x.q_nb * quat_exp(dth)).normalized();
+  x.b_g += dx.segment<3>(E::kGyroBias);
+  x.b_a += dx.segment<3>(E::kAccelBias);
+  InsCov G = InsCov::Identity();
+  G.block<3, 3>(E::kAtt, E::kAtt) -= skew(0.5 * dth);
+  return G;
+}
+
+// With R = R_hat Exp(dtheta) ~ R_hat (I + [dtheta x]):
+//   R a   ~ R_hat a - R_hat [a x] dtheta,
+//   R^T b ~ R_hat^T b + [(R_hat^T b) x] dtheta.
+
+Vector3d ins_h_position(const InsState& x, const Vector3d& l_b, InsJacobian<3>* H) {
+  const Matrix3d R = x.R_nb();
+  if (H) {
+    H->setZero();
+    H->block<3, 3>(0, E::kPos).setIdentity();
+    H->block<3, 3>(0, E::kAtt) = -R * skew(l_b);
+  }
+  return x.p_n + R * l_b;
+}
+
+Vector2d ins_h_velocity(const InsState& x, const Vector3d& l_b, const Vector3d& w_ib,
+                        InsJacobian<2>* H) {
+  const Matrix3d R = x.R_nb();
+  const Vector3d w = w_ib - x.b_g;
+  const Vector3d wl = w.cross(l_b);
+  if (H) {
+    H->setZero();
+    H->block<2, 3>(0, E::kVel).setIdentity();
+    H->block<2, 3>(0, E::kAtt) = (-R * skew(wl)).topRows<2>();
+    // d(w x l)/d(b_g) = -d(w)/d(b_g) x l = [l x]
+    H->block<2, 3>(0, E::kGyroBias) = (R * skew(l_b)).topRows<2>();
+  }
+  return (x.v_n + R * wl).head<2>();
+}
+
+double ins_h_heading(const InsState& x, InsJacobian<1>* H) {
+  const Matrix3d R = x.R_nb();
+  const double c = R(0, 0), s = R(1, 0);
+  if (H) {
+    // d(R e1) = -R [e1 x] dtheta; dpsi = (c ds - s dc) / (c^2 + s^2).
+    const Matrix3d D = -R * skew(Vector3d::UnitX());
+    H->setZero();
+    H->block<1, 3>(0, E::kAtt) = (c * D.row(1) - s * D.row(0)) / (c * c + s * s);
+  }
+  return std::atan2(s, c);
+}
+
+Vector2d ins_h_inclinometer(const InsState& x, const Vector3d& w_ib, double g, InsJacobian<2>* H) {
+  const Matrix3d R = x.R_nb();
+  const Vector3d w = w_ib - x.b_g;
+  const Vector3d v_b = R.transpose() * x.v_n;
+  const Vector3d g_b = R.transpose() * Vector3d(0.0, 0.0, g);
+  const Vector3d f = w.cross(v_b) - g_b;
+  const double fy2z2 = f.y() * f.y() + f.z() * f.z();
+  const double n = std::sqrt(fy2z2);
+  if (H) {
+    // f's Jacobian over (dv, dtheta, db_g).
+    const Matrix3d df_dv = skew(w) * R.transpose();
+    const Matrix3d df_dth = skew(w) * skew(v_b) - skew(g_b);
+    const Matrix3d df_dbg = skew(v_b);
+    // Angles' gradients over f.
+    const Eigen::RowVector3d droll(0.0, f.z() / fy2z2, -f.y() / fy2z2);
+    const double r2 = f.x() * f.x() + fy2z2;
+    const Eigen::RowVector3d dpitch(n / r2, -f.x() * f.y() / (n * r2), -f.x() * f.z() / (n * r2));
+    Eigen::Matrix<double, 2, 3> dang;
+    dang << droll, dpitch;
+    H->setZero();
+    H->block<2, 3>(0, E::kVel) = dang * df_dv;
+    H->block<2, 3>(0, E::kAtt) = dang * df_dth;
+    H->block<2, 3>(0, E::kGyroBias) = dang * df_dbg;
+  }
+  return {std::atan2(-f.y(), -f.z()), std::atan2(f.x(), n)};
+}
+
+} // namespace asvnav::filter

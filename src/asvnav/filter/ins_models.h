@@ -1,0 +1,89 @@
+#pragma once
+// The strapdown inertial navigation equations of the INS (filter/ins.h) and its error-state
+// models, each a free function so that tests check it against its formula and its Jacobian
+// against central differences. docs/filter.md, "The strapdown INS", derives them.
+//
+// Frames: {n} the local NED frame of the GNSS origin (flat Earth: its transport rate, v / R of
+// about 1e-6 of the Earth rate for a boat, is left out), {b} the body frame; the nominal
+// position and velocity are the IMU's. The error state is
+//   dx = [dp (3, {n}), dv (3, {n}), dtheta (3, {b}), db_g (3), db_a (3)],
+// with the attitude error a rotation vector on the body side: R_nb = R_hat Exp(dtheta)
+// (a "local" error, Sola 2017, sec. 7). After an update the error is moved into the nominal
+// state (inject) and the covariance transformed by the reset Jacobian.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "asvnav/core/types.h"
+
+namespace asvnav::filter {
+
+inline constexpr int kInsErrorDim = 15;
+/// Offsets into the INS error state.
+struct InsErrorID {
+  enum : int { kPos = 0, kVel = 3, kAtt = 6, kGyroBias = 9, kAccelBias = 12 };
+};
+using InsErrorVector = Eigen::Matrix<double, kInsErrorDim, 1>;
+using InsCov = Eigen::Matrix<double, kInsErrorDim, kInsErrorDim>;
+template <int M> using InsJacobian = Eigen::Matrix<double, M, kInsErrorDim>;
+
+/// The nominal state the mechanisation carries.
+struct InsState {
+  Vector3d p_n = Vector3d::Zero();                          ///< IMU position in {n} [m]
+  Vector3d v_n = Vector3d::Zero();                          ///< IMU velocity in {n} [m/s]
+  Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity(); ///< attitude, v_n = R(q_nb) v_b
+  Vector3d b_g = Vector3d::Zero();                          ///< gyro bias [rad/s]
+  Vector3d b_a = Vector3d::Zero();                          ///< accelerometer bias [m/s^2]
+  Matrix3d R_nb() const { return q_nb.toRotationMatrix(); }
+};
+
+/// Exp map of so(3): the rotation by the angle |phi| about phi / |phi|.
+Eigen::Quaterniond quat_exp(const Vector3d& phi);
+
+/// One mechanisation step of dt from the interval's mean angular rate w_ib (gyro) and specific
+/// force f (accelerometer), bias not yet removed, with gravity g_n and Earth rate w_ie_n in {n}:
+///   R <- Exp(-w_ie dt) R Exp((w_ib - b_g) dt),
+///   a_n = R_mid (f - b_a) + g_n - 2 w_ie x v_n   (R_mid: the attitude at mid-interval),
+///   v <- v + a_n dt,   p <- p + (v_old + v_new) dt / 2.
+void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
+                   const Vector3d& g_n, const Vector3d& w_ie_n);
+
+/// The error state's transition over the same step, Phi = I + A dt, with the continuous
+///   d(dp)/dt = dv,
+///   d(dv)/dt = -R [f_hat x] dtheta - R db_a - 2 [w_ie x] dv,
+///   d(dtheta)/dt = -[w_hat x] dtheta - db_g,
+/// (f_hat = f - b_a, w_hat = w_ib - b_g; the biases are random walks). `x` is the state at the
+/// start of the step.
+InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
+                      const Vector3d& w_ie_n);
+
+/// The process noise of one step of dt: white gyro and accelerometer noise of densities
+/// q_g [rad/sqrt(s)] (angle random walk) and q_a [m/s/sqrt(s)] (velocity random walk), bias
+/// random walks q_bg, q_ba (per sqrt(s)); discretised as Q = G Qc G^T dt, which does not
+/// depend on the attitude (the noise is isotropic, R R^T = I).
+InsCov ins_process_noise(double q_g, double q_a, double q_bg, double q_ba, double dt);
+
+/// Moves the error into the nominal state (p += dp, v += dv, R <- R Exp(dtheta), b += db) and
+/// returns the reset Jacobian G = diag(I, I, I - [dtheta/2 x], I, I); the covariance after the
+/// reset is G P G^T.
+InsCov ins_inject(InsState& x, const InsErrorVector& dx);
+
+/// Position of a point at lever arm l_b from the IMU in {b}: p_n + R l_b.
+Vector3d ins_h_position(const InsState& x, const Vector3d& l_b, InsJacobian<3>* H);
+
+/// Horizontal velocity (north, east) of the point at lever arm l_b: v_n + R (w x l_b) with
+/// w = w_ib - b_g the gyro's bias-corrected rate (the Earth rate's part, below 1e-4 m/s for
+/// a lever arm of a metre, is left out).
+Vector2d ins_h_velocity(const InsState& x, const Vector3d& l_b, const Vector3d& w_ib,
+                        InsJacobian<2>* H);
+
+/// Heading psi = atan2(R(1,0), R(0,0)) [rad]. Form the innovation with wrap_angle.
+double ins_h_heading(const InsState& x, InsJacobian<1>* H);
+
+/// The inclinometer's roll and pitch: the angles phi = atan2(-f_y, -f_z),
+/// theta = atan2(f_x, |f_yz|) of the specific force at the IMU, modelled as the gravity vector
+/// plus the centripetal acceleration of a vessel that moves at its velocity and turns at the
+/// gyro's rate, f = w x (R^T v_n) - R^T g_n (w = w_ib - b_g); its other accelerations (surge,
+/// waves) are noise.
+Vector2d ins_h_inclinometer(const InsState& x, const Vector3d& w_ib, double g, InsJacobian<2>* H);
+
+} // namespace asvnav::filter

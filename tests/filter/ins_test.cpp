@@ -1,0 +1,439 @@
+// The strapdown INS: its mechanisation against the closed-form motion it must reproduce, every
+// Jacobian against central differences on the error state (x [+] dx = ins_inject), and the
+// filter on a level table, with late fixes and bad input (DESIGN.md, "Tests").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "asvnav/core/error.h"
+#include "asvnav/core/random.h"
+#include "asvnav/core/rotation.h"
+#include "asvnav/core/units.h"
+#include "asvnav/filter/ins.h"
+#include "asvnav/filter/ins_models.h"
+#include "asvnav/geo/normal_gravity.h"
+
+namespace asvnav::filter {
+namespace {
+
+using E = InsErrorID;
+using S = StateID;
+
+InsState random_ins_state(core::RandomStream& rs, int i) {
+  InsState x;
+  for (int k = 0; k < 3; ++k) {
+    x.p_n(k) = rs.uniform(-50.0, 50.0);
+    x.v_n(k) = rs.uniform(-2.0, 2.0);
+    x.b_g(k) = rs.uniform(-1e-3, 1e-3);
+    x.b_a(k) = rs.uniform(-0.05, 0.05);
+  }
+  const double yaw = i % 3 == 0   ? kPi - rs.uniform(0.0, 1e-3)
+                     : i % 3 == 1 ? -kPi + rs.uniform(0.0, 1e-3)
+                                  : rs.uniform(-kPi, kPi);
+  x.q_nb = Eigen::Quaterniond(core::R_nb(rs.uniform(-deg2rad(30.0), deg2rad(30.0)),
+                                         rs.uniform(-deg2rad(30.0), deg2rad(30.0)), yaw));
+  return x;
+}
+
+Vector3d random_vec(core::RandomStream& rs, double s) {
+  return {rs.uniform(-s, s), rs.uniform(-s, s), rs.uniform(-s, s)};
+}
+
+// x1 [-] x0: the error state that takes x0 to x1.
+InsErrorVector difference(const InsState& x1, const InsState& x0) {
+  InsErrorVector d;
+  d.segment<3>(E::kPos) = x1.p_n - x0.p_n;
+  d.segment<3>(E::kVel) = x1.v_n - x0.v_n;
+  const Eigen::AngleAxisd aa(x0.q_nb.conjugate() * x1.q_nb);
+  d.segment<3>(E::kAtt) = aa.angle() * aa.axis();
+  d.segment<3>(E::kGyroBias) = x1.b_g - x0.b_g;
+  d.segment<3>(E::kAccelBias) = x1.b_a - x0.b_a;
+  return d;
+}
+
+InsState plus(const InsState& x, const InsErrorVector& dx) {
+  InsState y = x;
+  ins_inject(y, dx);
+  return y;
+}
+
+// Central differences of f over the error state at x (h = 1e-6), `angle_row` wrapped.
+template <int M>
+InsJacobian<M>
+numeric_jacobian(const std::function<Eigen::Matrix<double, M, 1>(const InsState&)>& f,
+                 const InsState& x, int angle_row = -1) {
+  InsJacobian<M> J;
+  const double h = 1e-6;
+  for (int k = 0; k < kInsErrorDim; ++k) {
+    const InsErrorVector d = InsErrorVector::Unit(k) * h;
+    Eigen::Matrix<double, M, 1> diff = f(plus(x, d)) - f(plus(x, -d));
+    if (angle_row >= 0)
+      diff(angle_row) = core::wrap_angle(diff(angle_row));
+    J.col(k) = diff / (2.0 * h);
+  }
+  return J;
+}
+
+// Tolerance as in jacobian_test.cpp: central differences with h = 1e-6 are good to ~1e-10
+// relative; 1e-6 relative to max(1, |J|) is far above that and far below a wrong term.
+template <int M> void expect_close(const InsJacobian<M>& A, const InsJacobian<M>& N, int trial) {
+  for (int r = 0; r < M; ++r)
+    for (int c = 0; c < kInsErrorDim; ++c)
+      ASSERT_NEAR(A(r, c), N(r, c), 1e-6 * std::max(1.0, std::abs(N(r, c))))
+          << "trial " << trial << " row " << r << " col " << c;
+}
+
+constexpr int kTrials = 60;
+const Vector3d kLever(0.4, -0.6, -1.2);
+
+TEST(InsJacobians, Position) {
+  core::RandomStream rs(41);
+  for (int i = 0; i < kTrials; ++i) {
+    const InsState x = random_ins_state(rs, i);
+    InsJacobian<3> H;
+    ins_h_position(x, kLever, &H);
+    expect_close<3>(H,
+                    numeric_jacobian<3>(
+                        [](const InsState& s) { return ins_h_position(s, kLever, nullptr); }, x),
+                    i);
+  }
+}
+
+TEST(InsJacobians, Velocity) {
+  core::RandomStream rs(42);
+  for (int i = 0; i < kTrials; ++i) {
+    const InsState x = random_ins_state(rs, i);
+    const Vector3d w = random_vec(rs, 0.5);
+    InsJacobian<2> H;
+    ins_h_velocity(x, kLever, w, &H);
+    expect_close<2>(
+        H,
+        numeric_jacobian<2>(
+            [&](const InsState& s) { return ins_h_velocity(s, kLever, w, nullptr); }, x),
+        i);
+  }
+}
+
+TEST(InsJacobians, Heading) {
+  core::RandomStream rs(43);
+  for (int i = 0; i < kTrials; ++i) {
+    const InsState x = random_ins_state(rs, i);
+    InsJacobian<1> H;
+    ins_h_heading(x, &H);
+    expect_close<1>(H,
+                    numeric_jacobian<1>(
+                        [](const InsState& s) {
+                          return Eigen::Matrix<double, 1, 1>(ins_h_heading(s, nullptr));
+                        },
+                        x, 0),
+                    i);
+  }
+}
+
+TEST(InsJacobians, Inclinometer) {
+  core::RandomStream rs(44);
+  for (int i = 0; i < kTrials; ++i) {
+    const InsState x = random_ins_state(rs, i);
+    const Vector3d w = random_vec(rs, 0.5);
+    InsJacobian<2> H;
+    ins_h_inclinometer(x, w, 9.81, &H);
+    expect_close<2>(
+        H,
+        numeric_jacobian<2>(
+            [&](const InsState& s) { return ins_h_inclinometer(s, w, 9.81, nullptr); }, x, 0),
+        i);
+  }
+}
+
+TEST(InsModels, HeadingAndInclinometerReadTheEulerAnglesAtRest) {
+  InsState x;
+  x.q_nb = Eigen::Quaterniond(core::R_nb(0.1, -0.2, 2.5));
+  EXPECT_NEAR(ins_h_heading(x, nullptr), 2.5, 1e-12);
+  const Vector2d rp = ins_h_inclinometer(x, Vector3d::Zero(), 9.81, nullptr);
+  EXPECT_NEAR(rp(0), 0.1, 1e-12);
+  EXPECT_NEAR(rp(1), -0.2, 1e-12);
+}
+
+// The error transition against central differences of one mechanisation step. Phi = I + A dt
+// leaves out the higher terms of exp(A dt): their size is at most (|A| dt)^2 / 2 (|A| bounded
+// by the sum of its blocks' norms), so that is the tolerance; at dt = 1 ms it is ~1e-4, and a
+// wrong sign in any block (entries of |f| dt ~ 1e-2, |w| dt ~ 1e-3) is far outside it.
+TEST(InsJacobians, TransitionMatchesTheMechanisation) {
+  core::RandomStream rs(45);
+  const double dt = 1e-3;
+  const Vector3d g_n(0, 0, 9.81), w_ie = geo::earth_rate_ned_rad_s(57.0);
+  for (int i = 0; i < kTrials; ++i) {
+    const InsState x = random_ins_state(rs, i);
+    const Vector3d w = random_vec(rs, 1.0), f = random_vec(rs, 3.0) + Vector3d(0, 0, -9.81);
+    const InsCov Phi = ins_transition(x, w, f, dt, w_ie);
+    InsState x1 = x;
+    ins_mechanise(x1, w, f, dt, g_n, w_ie);
+    const InsJacobian<kInsErrorDim> N = numeric_jacobian<kInsErrorDim>(
+        [&](const InsState& s) {
+          InsState s1 = s;
+          ins_mechanise(s1, w, f, dt, g_n, w_ie);
+          return difference(s1, x1);
+        },
+        x);
+    const double normA = 1.0 + 2.0 * w_ie.norm() + f.norm() + 1.0 + w.norm() + 1.0;
+    const double tol = 0.5 * normA * normA * dt * dt + 1e-8;
+    for (int r = 0; r < kInsErrorDim; ++r)
+      for (int c = 0; c < kInsErrorDim; ++c)
+        ASSERT_NEAR(Phi(r, c), N(r, c), tol) << "trial " << i << " row " << r << " col " << c;
+  }
+}
+
+// The reset Jacobian: the covariance of the error about the new nominal state is G P G^T to
+// first order; check G against the difference of x [+] (dx + e) and (x [+] dx) [+] G e.
+TEST(InsJacobians, ResetJacobian) {
+  core::RandomStream rs(46);
+  for (int i = 0; i < kTrials; ++i) {
+    const InsState x = random_ins_state(rs, i);
+    InsErrorVector dx;
+    for (int k = 0; k < kInsErrorDim; ++k)
+      dx(k) = rs.uniform(-0.05, 0.05);
+    InsState xr = x;
+    const InsCov G = ins_inject(xr, dx);
+    const InsJacobian<kInsErrorDim> N = numeric_jacobian<kInsErrorDim>(
+        [&](const InsState& s) { return difference(s, xr); }, plus(x, dx));
+    // N maps a perturbation about x [+] dx (to the right) onto the error about xr; it equals
+    // the identity here, and G differs from it by the reset's first-order term, which
+    // vanishes with dx: |G - I| = |dtheta| / 2.
+    for (int r = 0; r < kInsErrorDim; ++r)
+      for (int c = 0; c < kInsErrorDim; ++c)
+        ASSERT_NEAR(N(r, c), r == c ? 1.0 : 0.0, 1e-6) << "trial " << i;
+    // The reset of an error e about the old nominal x: (x [+] (dx + e)) [-] xr = G e + O(e^2).
+    const InsJacobian<kInsErrorDim> Nr =
+        numeric_jacobian<kInsErrorDim>([&](const InsState& s) { return difference(s, xr); }, x);
+    // Nr is d/de of (x [+] e) [-] xr at e = 0; at e = dx it is G. Differences at dx:
+    InsJacobian<kInsErrorDim> Ndx;
+    for (int k = 0; k < kInsErrorDim; ++k) {
+      const InsErrorVector d = InsErrorVector::Unit(k) * 1e-6;
+      Ndx.col(k) = (difference(plus(x, dx + d), xr) - difference(plus(x, dx - d), xr)) / 2e-6;
+    }
+    (void)Nr;
+    // G is that derivative to first order in dtheta: the terms left out are O(|dtheta|^2).
+    const double th = dx.segment<3>(E::kAtt).norm();
+    for (int r = 0; r < kInsErrorDim; ++r)
+      for (int c = 0; c < kInsErrorDim; ++c)
+        ASSERT_NEAR(G(r, c), Ndx(r, c), th * th + 1e-8) << "trial " << i << " " << r << "," << c;
+  }
+}
+
+TEST(InsModels, AnInsAtRestOnTheRotatingEarthStaysWhereItIs) {
+  // A level IMU at rest: the gyro reads the Earth's rate in {b}, the accelerometer minus
+  // gravity. The mechanisation must hold position, velocity and attitude.
+  const double lat = 57.05;
+  const Vector3d w_ie = geo::earth_rate_ned_rad_s(lat);
+  const Vector3d g_n(0, 0, 9.8167);
+  InsState x;
+  x.q_nb = Eigen::Quaterniond(core::R_nb(0.02, -0.01, 1.0));
+  const Matrix3d R = x.R_nb();
+  const Vector3d w_b = R.transpose() * w_ie, f_b = -R.transpose() * g_n;
+  for (int k = 0; k < 200 * 600; ++k) // 10 minutes at 200 Hz
+    ins_mechanise(x, w_b, f_b, 0.005, g_n, w_ie);
+  EXPECT_LT(x.p_n.norm(), 1e-6);
+  EXPECT_LT(x.v_n.norm(), 1e-8);
+  EXPECT_LT(Eigen::AngleAxisd(x.q_nb.conjugate() * Eigen::Quaterniond(R)).angle(), 1e-9);
+}
+
+TEST(InsModels, AConstantTurnAtConstantSpeedIsACircle) {
+  // Flat Earth without rotation: a vessel at speed V turning at r: after a full turn it is back
+  // where it started, with its velocity (the accelerometer reads the centripetal r V sideways).
+  const double V = 1.5, r = 0.1, dt = 0.005;
+  const Vector3d g_n(0, 0, 9.81);
+  InsState x;
+  x.v_n = Vector3d(V, 0, 0);
+  const Vector3d w(0, 0, r), f(0, r * V, -9.81);
+  const int n = static_cast<int>(std::lround(2.0 * kPi / r / dt));
+  for (int k = 0; k < n; ++k)
+    ins_mechanise(x, w, f, dt, g_n, Vector3d::Zero());
+  // The steps' count rounds the turn's period 2 pi / r by up to dt / 2: up to V dt / 2 apart.
+  EXPECT_LT(x.p_n.norm(), V * dt);
+  EXPECT_LT((x.v_n - Vector3d(V, 0, 0)).norm(), r * V * dt);
+}
+
+// ---- The filter ----------------------------------------------------------------------------
+
+EkfOptions table_options() {
+  EkfOptions o;
+  o.gravity_m_s2 = 9.8167;
+  o.earth_rate_n_rad_s = geo::earth_rate_ned_rad_s(57.05);
+  o.gnss_lever_arm_b_m = Vector3d(0.3, 0.2, -1.0);
+  o.init_sigma_gyro_bias_rad_s = deg_per_h_to_rad_per_s(10.0);
+  o.init_sigma_accel_bias_m_s2 = mg_to_m_per_s2(0.5);
+  return o;
+}
+
+struct Truth {
+  Vector3d p_cg = Vector3d(3.0, -2.0, 0.0);
+  Vector3d euler = Vector3d(deg2rad(2.0), deg2rad(-1.0), deg2rad(40.0));
+  Vector3d b_g, b_a;
+};
+
+// A level table: IMU samples at 200 Hz, inclinometer with them, GNSS at 5 Hz; the fix is
+// delivered `gnss_delay_s` after its time of validity. Returns the filter after T seconds.
+void run_table(Ins& ins, const EkfOptions& o, const Truth& tr, std::uint64_t seed, double T,
+               double gnss_delay_s) {
+  core::RandomStream rs(seed);
+  const Matrix3d R = core::R_nb(tr.euler);
+  const Vector3d g_n(0, 0, o.gravity_m_s2);
+  const TimeNs Ts = s_to_ns(o.Ts_s);
+  const int n = static_cast<int>(T / o.Ts_s);
+  std::vector<GnssMeasurement> queue;
+  for (int k = 1; k <= n; ++k) {
+    const TimeNs t = k * Ts;
+    ImuMeasurement m;
+    m.t_ns = t;
+    for (int i = 0; i < 3; ++i) {
+      m.gyro_rad_s(i) = rs.normal(0.0, o.gyro_noise_rad_s);
+      m.accel_m_s2(i) = rs.normal(0.0, o.accel_noise_m_s2);
+    }
+    m.gyro_rad_s += R.transpose() * o.earth_rate_n_rad_s + tr.b_g;
+    m.accel_m_s2 += -R.transpose() * g_n + tr.b_a;
+    ins.process(m);
+    InclinometerMeasurement c;
+    c.t_ns = t;
+    c.roll_rad = tr.euler(0) + rs.normal(0.0, o.inclinometer_noise_rad);
+    c.pitch_rad = tr.euler(1) + rs.normal(0.0, o.inclinometer_noise_rad);
+    ins.process(c);
+    if (k % 40 == 0) {
+      GnssMeasurement g;
+      g.t_ns = t;
+      g.quality = FixQuality::kRtkFixed;
+      g.has_position = g.has_heading = g.has_velocity = true;
+      const auto& q = o.gnss_position_noise[static_cast<int>(FixQuality::kRtkFixed)];
+      g.p_n_m = tr.p_cg + R * o.gnss_lever_arm_b_m +
+                Vector3d(rs.normal(0.0, q.horizontal_m), rs.normal(0.0, q.horizontal_m),
+                         rs.normal(0.0, q.vertical_m));
+      g.heading_rad = tr.euler(2) + rs.normal(0.0, o.gnss_heading_noise_rad);
+      g.v_n_m_s = Vector2d(rs.normal(0.0, o.gnss_velocity_noise_m_s),
+                           rs.normal(0.0, o.gnss_velocity_noise_m_s));
+      queue.push_back(g);
+    }
+    // The first fix starts the filter on time, so that runs with other delays start alike.
+    while (!queue.empty() &&
+           (!ins.initialised() || queue.front().t_ns + s_to_ns(gnss_delay_s) <= t)) {
+      ins.process(queue.front());
+      queue.erase(queue.begin());
+    }
+  }
+  for (const GnssMeasurement& g : queue) // the fixes still in flight arrive
+    ins.process(g);
+}
+
+// Roll, pitch and the gyro biases converge on a level table, and their errors are inside the
+// filter's sigmas: over 8 seeds, the 5 normalised errors each (40) exceed 3 sigma with
+// probability 0.0027 each if the filter is consistent; P(2 or more of 40) = 0.5 %.
+TEST(Ins, LevelTableConvergesRollPitchAndGyroBiasesWithinTheirSigmas) {
+  EkfOptions o = table_options();
+  InsOptions io;
+  io.inclinometer_acceleration_sigma_m_s2 = 0.0; // at rest there is none
+  int outside = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    core::RandomStream rb(1000 + seed);
+    Truth tr;
+    for (int i = 0; i < 3; ++i) {
+      tr.b_g(i) = rb.normal(0.0, o.init_sigma_gyro_bias_rad_s);
+      tr.b_a(i) = rb.normal(0.0, o.init_sigma_accel_bias_m_s2);
+    }
+    Ins ins(o, io);
+    run_table(ins, o, tr, seed, 300.0, 0.0);
+    ASSERT_TRUE(ins.initialised());
+    const Estimate e = ins.estimate();
+    const double err[5] = {e.x(S::kRoll) - tr.euler(0), e.x(S::kPitch) - tr.euler(1),
+                           e.x(S::kGyroBias) - tr.b_g(0), e.x(S::kGyroBias + 1) - tr.b_g(1),
+                           e.x(S::kGyroBias + 2) - tr.b_g(2)};
+    const double sig[5] = {e.sigma(S::kRoll), e.sigma(S::kPitch), e.sigma(S::kGyroBias),
+                           e.sigma(S::kGyroBias + 1), e.sigma(S::kGyroBias + 2)};
+    for (int i = 0; i < 5; ++i)
+      outside += std::abs(err[i]) > 3.0 * sig[i];
+    // Converged: roll and pitch at least as well as the inclinometer alone holds a tilt that
+    // the gyro's angle random walk q moves, sigma^2 = q s sqrt(dt) (the steady state of a
+    // random walk measured with noise s every dt, for q^2 dt << s^2): the INS has the
+    // inclinometer and more. The gyro biases at least halved from their turn-on spread.
+    const double q = o.gyro_noise_rad_s * std::sqrt(o.Ts_s);
+    const double rp_bound =
+        std::sqrt(q * o.inclinometer_noise_rad * std::sqrt(io.inclinometer_interval_s));
+    EXPECT_LT(sig[0], rp_bound);
+    EXPECT_LT(sig[1], rp_bound);
+    EXPECT_LT(sig[2], 0.5 * o.init_sigma_gyro_bias_rad_s);
+    EXPECT_LT(sig[3], 0.5 * o.init_sigma_gyro_bias_rad_s);
+    EXPECT_EQ(e.mode, Mode::kAided);
+  }
+  EXPECT_LE(outside, 1);
+}
+
+TEST(Ins, LateFixesGiveTheSameEstimateAsFixesOnTime) {
+  const EkfOptions o = table_options();
+  Truth tr;
+  tr.b_g = Vector3d(1e-5, -2e-5, 3e-5);
+  tr.b_a = Vector3d(1e-3, 2e-3, -1e-3);
+  Ins on_time(o), late(o);
+  run_table(on_time, o, tr, 7, 30.0, 0.0);
+  run_table(late, o, tr, 7, 30.0, 0.12); // 24 epochs late, within the 1 s buffer
+  const Estimate a = on_time.estimate(), b = late.estimate();
+  for (int i = 0; i < 24; ++i)
+    EXPECT_NEAR(a.x(i), b.x(i), 1e-9 * std::max(1.0, std::abs(a.x(i)))) << i;
+  EXPECT_GT(late.counters().gnss_position.applied_late, 100u);
+  EXPECT_EQ(late.counters().gnss_position.rejected_too_late, 0u);
+}
+
+TEST(Ins, BadInputIsRejectedAndCounted) {
+  const EkfOptions o = table_options();
+  Truth tr;
+  tr.b_g.setZero();
+  tr.b_a.setZero();
+  Ins ins(o);
+  ImuMeasurement m;
+  m.t_ns = 1000;
+  EXPECT_EQ(ins.process(m), Status::kNotInitialised);
+  m.gyro_rad_s(1) = kNaN;
+  EXPECT_EQ(ins.process(m), Status::kRejectedInvalid);
+  GnssMeasurement g;
+  g.t_ns = 5;
+  g.quality = FixQuality::kRtkFixed;
+  g.has_position = true;
+  g.p_n_m = Vector3d(kNaN, 0, 0);
+  EXPECT_EQ(ins.process(g), Status::kRejectedInvalid);
+  EXPECT_EQ(ins.counters().gnss_position.rejected_invalid, 1u);
+  EXPECT_FALSE(ins.initialised());
+
+  run_table(ins, o, tr, 3, 5.0, 0.0);
+  ASSERT_TRUE(ins.initialised());
+  ImuMeasurement back;
+  back.t_ns = ins.time_ns() - 1;
+  EXPECT_EQ(ins.process(back), Status::kRejectedTime);
+  InclinometerMeasurement c;
+  c.t_ns = ins.time_ns() + s_to_ns(1.0);
+  c.roll_rad = 2.0; // beyond 90 deg
+  EXPECT_EQ(ins.process(c), Status::kRejectedInvalid);
+  GnssMeasurement old;
+  old.t_ns = 1;
+  old.quality = FixQuality::kRtkFixed;
+  old.has_position = true;
+  EXPECT_EQ(ins.process(old), Status::kRejectedTime);
+  // A fix 20 m off is gated, not applied.
+  GnssMeasurement off;
+  off.t_ns = ins.time_ns() + 1000;
+  off.quality = FixQuality::kRtkFixed;
+  off.has_position = true;
+  off.p_n_m = tr.p_cg + Vector3d(20.0, 0, 0);
+  EXPECT_EQ(ins.process(off), Status::kRejectedGate);
+  const Estimate e = ins.estimate();
+  EXPECT_TRUE(e.x.allFinite());
+  EXPECT_LT((e.x.segment<3>(S::kPos) - tr.p_cg).norm(), 0.1);
+}
+
+TEST(Ins, OptionsOutOfRangeAreAConfigError) {
+  InsOptions io;
+  io.inclinometer_interval_s = -1.0;
+  EXPECT_THROW(Ins(EkfOptions{}, io), ConfigError);
+  io = InsOptions{};
+  io.inclinometer_acceleration_sigma_m_s2 = kNaN;
+  EXPECT_THROW(Ins(EkfOptions{}, io), ConfigError);
+}
+
+} // namespace
+} // namespace asvnav::filter
