@@ -1,5 +1,6 @@
-// `asvnav filter --recording DIR [--config FILE] --out DIR`: the live pipeline on a recording
-// (frame and decode, average, convert, EKF + complementary filter). Writes estimates.csv,
+// `asvnav filter --recording DIR [--config FILE] [--estimator ekf|ins] --out DIR`: the live
+// pipeline on a recording (frame and decode, average, convert, the navigation estimator and the
+// complementary filter). Writes estimates.csv,
 // summary.json and config.used.yaml; for simulated recordings (manifest "simulation" with a
 // truth_file) also the errors against the truth. Three threads: reading and decoding
 // (nav::run_threaded), the estimators, and the output (the truth comparison and
@@ -41,6 +42,7 @@ using S = filter::StateID;
 
 struct Options {
   std::string recording, config, vessel, stim300, gnss, out;
+  std::string estimator = "ekf";
   int decimate = 1;
 };
 
@@ -197,7 +199,7 @@ std::vector<std::string> estimate_columns() {
 // pipeline and of each estimator channel, and the water current at the end.
 io::Json run_summary(const Options& o, const nav::Pipeline& p, double wall,
                      const nav::ThreadedRunTimes& times, double out_cpu_s, std::uint64_t n) {
-  const filter::Counters& c = p.ekf().counters();
+  const filter::Counters& c = p.navigation().counters();
   const nav::PipelineStats& st = p.stats();
   const double duration = ns_to_s(st.last_t_ns - st.first_t_ns);
   io::Json j;
@@ -209,8 +211,9 @@ io::Json run_summary(const Options& o, const nav::Pipeline& p, double wall,
                              {"estimators", times.estimator_cpu_s},
                              {"output", out_cpu_s}};
   j["epochs"] = n;
-  j["initialised"] = p.ekf().initialised();
-  j["final_mode"] = static_cast<int>(p.ekf().mode());
+  j["estimator"] = nav::estimator_name(p.options().estimator);
+  j["initialised"] = p.navigation().initialised();
+  j["final_mode"] = static_cast<int>(p.navigation().estimate().mode);
   j["imu_samples"] = st.imu_samples;
   j["imu_samples_invalid"] = st.imu_samples_invalid;
   j["gnss_epochs"] = st.gnss_epochs;
@@ -226,8 +229,8 @@ io::Json run_summary(const Options& o, const nav::Pipeline& p, double wall,
   j["replays"] = c.replays;
   j["replayed_epochs"] = c.replayed_epochs;
   j["covariance_repairs"] = c.covariance_repairs;
-  {
-    // The water current at the end (north, east in {n}) and its sigma.
+  if (p.options().estimator == nav::EstimatorKind::kEkf) {
+    // The EKF's water current at the end (north, east in {n}) and its sigma.
     using S = filter::StateID;
     const filter::StateVector& x = p.ekf().x();
     const filter::StateCov& P = p.ekf().P();
@@ -301,6 +304,8 @@ int run(const Options& o) {
     fc = io::load_filter_config(o.config, fc);
   po.ekf = fc.ekf;
   po.complementary = fc.complementary;
+  po.ins = fc.ins;
+  po.estimator = nav::estimator_from_name(o.estimator);
   if (!o.vessel.empty())
     po.vessel = io::load_vessel_file(o.vessel);
   nav::check_lever_arm_owners(po); // a configuration error before any output
@@ -447,7 +452,7 @@ int run(const Options& o) {
     block.gnss_ref.reset();
   };
   p.set_epoch_sink([&](const nav::PipelineEpoch& e) {
-    const filter::Estimate& k = e.ekf;
+    const filter::Estimate& k = e.navigation();
     ++n;
     double* row = block.rows + block.n;
     block.n += kRow;
@@ -505,19 +510,20 @@ int run(const Options& o) {
   return 0;
 }
 
-app::Registrar reg("filter",
-                   "Run the estimation pipeline (EKF + complementary filter) on a recording",
-                   [](CLI::App& sub) {
-                     auto o = std::make_shared<Options>();
-                     sub.add_option("--recording", o->recording, "recording folder")->required();
-                     sub.add_option("--config", o->config, "filter configuration YAML");
-                     sub.add_option("--vessel", o->vessel, "vessel parameter YAML");
-                     sub.add_option("--stim300", o->stim300, "STIM300 sensor YAML");
-                     sub.add_option("--gnss", o->gnss, "GNSS sensor YAML");
-                     sub.add_option("--decimate", o->decimate, "write every n-th epoch")
-                         ->check(CLI::PositiveNumber);
-                     sub.add_option("--out", o->out, "output folder")->required();
-                     return [o] { return run(*o); };
-                   });
+app::Registrar
+    reg("filter", "Run the estimation pipeline (EKF or INS + complementary filter) on a recording",
+        [](CLI::App& sub) {
+          auto o = std::make_shared<Options>();
+          sub.add_option("--recording", o->recording, "recording folder")->required();
+          sub.add_option("--config", o->config, "filter configuration YAML");
+          sub.add_option("--vessel", o->vessel, "vessel parameter YAML");
+          sub.add_option("--stim300", o->stim300, "STIM300 sensor YAML");
+          sub.add_option("--gnss", o->gnss, "GNSS sensor YAML");
+          sub.add_option("--estimator", o->estimator, "navigation estimator: ekf (default) or ins");
+          sub.add_option("--decimate", o->decimate, "write every n-th epoch")
+              ->check(CLI::PositiveNumber);
+          sub.add_option("--out", o->out, "output folder")->required();
+          return [o] { return run(*o); };
+        });
 
 } // namespace

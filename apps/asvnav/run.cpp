@@ -36,6 +36,7 @@ struct Options {
   std::string record;
   double duration_s = 0.0;
   bool stim300_init = false;
+  std::string estimator; ///< empty: the live file's `estimator` key, else ekf
 };
 
 std::atomic<bool> g_stop{false};
@@ -99,6 +100,7 @@ int run(const Options& o) {
   const std::string stim_file = relative_to(o.config, m.get_string("stim300_file", ""));
   const std::string gnss_file = relative_to(o.config, m.get_string("gnss_file", ""));
   const std::string filter_file = relative_to(o.config, m.get_string("filter_file", ""));
+  const std::string estimator = m.get_string("estimator", "ekf");
   std::map<std::string, std::string> uris; // device name -> URI text, in role order
   if (auto d = m.get_map_optional("devices")) {
     for (const DeviceRole& r : kRoles) {
@@ -157,6 +159,8 @@ int run(const Options& o) {
     fc = io::load_filter_config(filter_file, fc);
   lo.pipeline.ekf = fc.ekf;
   lo.pipeline.complementary = fc.complementary;
+  lo.pipeline.ins = fc.ins;
+  lo.pipeline.estimator = nav::estimator_from_name(o.estimator.empty() ? estimator : o.estimator);
   if (!vessel.empty())
     lo.pipeline.vessel = io::load_vessel_file(vessel);
   nav::check_lever_arm_owners(lo.pipeline);
@@ -225,6 +229,8 @@ app::Registrar reg("run", "Run the onboard system: live devices -> estimation ->
                      sub.add_option("--output", o->outputs,
                                     "FORMAT=URI[@RATE_HZ] (nmea, tss1, em3000, jsonl); adds");
                      sub.add_option("--record", o->record, "record every input byte here");
+                     sub.add_option("--estimator", o->estimator,
+                                    "navigation estimator: ekf (default) or ins");
                      sub.add_option("--duration", o->duration_s, "stop after S seconds")
                          ->check(CLI::NonNegativeNumber);
                      sub.add_flag("--stim300-init", o->stim300_init,

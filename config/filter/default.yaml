@@ -57,3 +57,12 @@ ekf:
 complementary:
   kp_roll_pitch_s: 1.0                 # thesis eq. 4.8
   kp_heading_s: 5.0
+# The strapdown INS (`--estimator ins`; docs/filter.md, "The strapdown INS"). Its noise, gates,
+# timing, lever arms and initial sigmas are the `ekf` section's; these keys are its own.
+ins:
+  use_inclinometer: true
+  # true: against the accelerometer's angles (the non-gravitational part cancels; observes the
+  # accelerometer bias); false: against gravity plus the centripetal acceleration
+  inclinometer_from_accelerometer: true
+  inclinometer_interval_s: 0.02        # the inclinometer at most once per this interval
+  inclinometer_acceleration_sigma_m_s2: 0.3  # what the centripetal model leaves out

@@ -146,6 +146,21 @@ TEST(InsJacobians, Inclinometer) {
   }
 }
 
+TEST(InsJacobians, InclinometerAgainstTheAccelerometer) {
+  core::RandomStream rs(47);
+  for (int i = 0; i < kTrials; ++i) {
+    const InsState x = random_ins_state(rs, i);
+    const Vector3d f = random_vec(rs, 3.0) + Vector3d(0, 0, -9.81);
+    InsJacobian<2> H;
+    ins_h_inclinometer_accel(x, f, &H);
+    expect_close<2>(
+        H,
+        numeric_jacobian<2>(
+            [&](const InsState& s) { return ins_h_inclinometer_accel(s, f, nullptr); }, x, 0),
+        i);
+  }
+}
+
 TEST(InsModels, HeadingAndInclinometerReadTheEulerAnglesAtRest) {
   InsState x;
   x.q_nb = Eigen::Quaterniond(core::R_nb(0.1, -0.2, 2.5));
@@ -153,6 +168,11 @@ TEST(InsModels, HeadingAndInclinometerReadTheEulerAnglesAtRest) {
   const Vector2d rp = ins_h_inclinometer(x, Vector3d::Zero(), 9.81, nullptr);
   EXPECT_NEAR(rp(0), 0.1, 1e-12);
   EXPECT_NEAR(rp(1), -0.2, 1e-12);
+  // The accelerometer at rest reads -R^T g.
+  const Vector2d ra =
+      ins_h_inclinometer_accel(x, -x.R_nb().transpose() * Vector3d(0, 0, 9.81), nullptr);
+  EXPECT_NEAR(ra(0), 0.1, 1e-12);
+  EXPECT_NEAR(ra(1), -0.2, 1e-12);
 }
 
 // The error transition against central differences of one mechanisation step. Phi = I + A dt
@@ -324,45 +344,52 @@ void run_table(Ins& ins, const EkfOptions& o, const Truth& tr, std::uint64_t see
 }
 
 // Roll, pitch and the gyro biases converge on a level table, and their errors are inside the
-// filter's sigmas: over 8 seeds, the 5 normalised errors each (40) exceed 3 sigma with
-// probability 0.0027 each if the filter is consistent; P(2 or more of 40) = 0.5 %.
+// filter's sigmas, with either inclinometer model: over 8 seeds and two models, the 5
+// normalised errors each (80) exceed 3 sigma with probability 0.0027 each if the filter is
+// consistent; P(3 or more of 80) = 0.2 %.
 TEST(Ins, LevelTableConvergesRollPitchAndGyroBiasesWithinTheirSigmas) {
   EkfOptions o = table_options();
-  InsOptions io;
-  io.inclinometer_acceleration_sigma_m_s2 = 0.0; // at rest there is none
   int outside = 0;
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    core::RandomStream rb(1000 + seed);
-    Truth tr;
-    for (int i = 0; i < 3; ++i) {
-      tr.b_g(i) = rb.normal(0.0, o.init_sigma_gyro_bias_rad_s);
-      tr.b_a(i) = rb.normal(0.0, o.init_sigma_accel_bias_m_s2);
+  for (const bool from_accel : {true, false}) {
+    InsOptions io;
+    io.inclinometer_from_accelerometer = from_accel;
+    io.inclinometer_acceleration_sigma_m_s2 = 0.0; // at rest there is none
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      core::RandomStream rb(1000 + seed);
+      Truth tr;
+      for (int i = 0; i < 3; ++i) {
+        tr.b_g(i) = rb.normal(0.0, o.init_sigma_gyro_bias_rad_s);
+        tr.b_a(i) = rb.normal(0.0, o.init_sigma_accel_bias_m_s2);
+      }
+      Ins ins(o, io);
+      run_table(ins, o, tr, seed, 300.0, 0.0);
+      ASSERT_TRUE(ins.initialised());
+      const Estimate e = ins.estimate();
+      const double err[5] = {e.x(S::kRoll) - tr.euler(0), e.x(S::kPitch) - tr.euler(1),
+                             e.x(S::kGyroBias) - tr.b_g(0), e.x(S::kGyroBias + 1) - tr.b_g(1),
+                             e.x(S::kGyroBias + 2) - tr.b_g(2)};
+      const double sig[5] = {e.sigma(S::kRoll), e.sigma(S::kPitch), e.sigma(S::kGyroBias),
+                             e.sigma(S::kGyroBias + 1), e.sigma(S::kGyroBias + 2)};
+      for (int i = 0; i < 5; ++i)
+        outside += std::abs(err[i]) > 3.0 * sig[i];
+      // Converged: the gyro biases at least halved from their turn-on spread; with the
+      // centripetal model (the attitude measured directly), roll and pitch at least as well as
+      // the inclinometer alone holds a tilt that the gyro's angle random walk q moves,
+      // sigma^2 = q s sqrt(dt) (the steady state of a random walk measured with noise s every
+      // dt, for q^2 dt << s^2): the INS has the inclinometer and more.
+      EXPECT_LT(sig[2], 0.5 * o.init_sigma_gyro_bias_rad_s);
+      EXPECT_LT(sig[3], 0.5 * o.init_sigma_gyro_bias_rad_s);
+      if (!from_accel) {
+        const double q = o.gyro_noise_rad_s * std::sqrt(o.Ts_s);
+        const double rp_bound =
+            std::sqrt(q * o.inclinometer_noise_rad * std::sqrt(io.inclinometer_interval_s));
+        EXPECT_LT(sig[0], rp_bound);
+        EXPECT_LT(sig[1], rp_bound);
+      }
+      EXPECT_EQ(e.mode, Mode::kAided);
     }
-    Ins ins(o, io);
-    run_table(ins, o, tr, seed, 300.0, 0.0);
-    ASSERT_TRUE(ins.initialised());
-    const Estimate e = ins.estimate();
-    const double err[5] = {e.x(S::kRoll) - tr.euler(0), e.x(S::kPitch) - tr.euler(1),
-                           e.x(S::kGyroBias) - tr.b_g(0), e.x(S::kGyroBias + 1) - tr.b_g(1),
-                           e.x(S::kGyroBias + 2) - tr.b_g(2)};
-    const double sig[5] = {e.sigma(S::kRoll), e.sigma(S::kPitch), e.sigma(S::kGyroBias),
-                           e.sigma(S::kGyroBias + 1), e.sigma(S::kGyroBias + 2)};
-    for (int i = 0; i < 5; ++i)
-      outside += std::abs(err[i]) > 3.0 * sig[i];
-    // Converged: roll and pitch at least as well as the inclinometer alone holds a tilt that
-    // the gyro's angle random walk q moves, sigma^2 = q s sqrt(dt) (the steady state of a
-    // random walk measured with noise s every dt, for q^2 dt << s^2): the INS has the
-    // inclinometer and more. The gyro biases at least halved from their turn-on spread.
-    const double q = o.gyro_noise_rad_s * std::sqrt(o.Ts_s);
-    const double rp_bound =
-        std::sqrt(q * o.inclinometer_noise_rad * std::sqrt(io.inclinometer_interval_s));
-    EXPECT_LT(sig[0], rp_bound);
-    EXPECT_LT(sig[1], rp_bound);
-    EXPECT_LT(sig[2], 0.5 * o.init_sigma_gyro_bias_rad_s);
-    EXPECT_LT(sig[3], 0.5 * o.init_sigma_gyro_bias_rad_s);
-    EXPECT_EQ(e.mode, Mode::kAided);
   }
-  EXPECT_LE(outside, 1);
+  EXPECT_LE(outside, 2);
 }
 
 TEST(Ins, LateFixesGiveTheSameEstimateAsFixesOnTime) {

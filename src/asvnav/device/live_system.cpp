@@ -152,8 +152,8 @@ LiveSystem::~LiveSystem() {
 }
 
 void LiveSystem::on_epoch(const nav::PipelineEpoch& e) {
-  const nav::NavSolution& s =
-      maker_.update(e.ekf, e.imu, pipe_.gnss_reference(), pipe_.utc_clock(), pipe_.last_fix());
+  const nav::NavSolution& s = maker_.update(e.navigation(), e.imu, pipe_.gnss_reference(),
+                                            pipe_.utc_clock(), pipe_.last_fix());
   ++epochs_;
   last_ = s;
   have_solution_ = true;
@@ -192,7 +192,7 @@ LiveStatus LiveSystem::status(double t_s, double interval_s) {
   const protocol::NmeaStats& ns = pipe_.gnss_driver().nmea_stats();
   st.nmea_rejected = ns.lines - ns.accepted;
   st.nmea_time_jumps = pipe_.gnss_driver().stats().time_jump_sentences;
-  const filter::Counters& c = pipe_.ekf().counters();
+  const filter::Counters& c = pipe_.navigation().counters();
   st.fixes_gated = c.gnss_position.rejected_gate;
   st.headings_gated = c.gnss_heading.rejected_gate;
   st.queue_dropped_bytes = queue_.dropped_bytes();

@@ -261,16 +261,27 @@ Status Ins::process(const InclinometerMeasurement& m) {
 
 Status Ins::apply_incl(const InclinometerMeasurement& m, const ImuMeasurement& imu, bool first) {
   InsJacobian<2> H;
-  const Vector2d h = ins_h_inclinometer(x_, imu.gyro_rad_s, sh_.gravity_m_s2, &H);
+  // The variance of the angles: the inclinometer's noise and, to first order (an angle of a
+  // specific force of about g changes by df / g), the specific force's uncertainty in the
+  // prediction: the accelerometer's noise, or the accelerations the centripetal model leaves
+  // out.
+  const bool accel = opt_.inclinometer_from_accelerometer;
+  const Vector2d h = accel ? ins_h_inclinometer_accel(x_, imu.accel_m_s2, &H)
+                           : ins_h_inclinometer(x_, imu.gyro_rad_s, sh_.gravity_m_s2, &H);
   const Vector2d y(core::wrap_angle(m.roll_rad - h(0)), m.pitch_rad - h(1));
-  const double s_a = opt_.inclinometer_acceleration_sigma_m_s2 / sh_.gravity_m_s2;
+  const double s_a =
+      (accel ? sh_.accel_noise_m_s2 : opt_.inclinometer_acceleration_sigma_m_s2) / sh_.gravity_m_s2;
   const double r = sh_.inclinometer_noise_rad * sh_.inclinometer_noise_rad + s_a * s_a;
   const Eigen::Matrix2d R = Eigen::Vector2d::Constant(r).asDiagonal();
   return gated_update<2>(y, H, R, gate_incl_, counters_.inclinometer, ch_incl_, first,
                          out_.nis_inclinometer, out_.innovation_inclinometer,
-                         [this](const Vector2d& yy) {
-                           for (int i = 0; i < 2; ++i)
-                             P_(E::kAtt + i, E::kAtt + i) += yy(i) * yy(i);
+                         [this, accel](const Vector2d& yy) {
+                           // The states the model observes: the accelerometer bias (an angle
+                           // of g changes by db / g) or the attitude.
+                           const double g2 = accel ? sh_.gravity_m_s2 * sh_.gravity_m_s2 : 1.0;
+                           const int first = accel ? E::kAccelBias : E::kAtt;
+                           for (int i = 0; i < 3; ++i)
+                             P_(first + i, first + i) += yy.squaredNorm() * g2;
                          });
 }
 

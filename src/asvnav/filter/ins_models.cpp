@@ -106,31 +106,49 @@ double ins_h_heading(const InsState& x, InsJacobian<1>* H) {
   return std::atan2(s, c);
 }
 
+namespace {
+
+// The inclinometer's angles phi = atan2(-f_y, -f_z), theta = atan2(f_x, |f_yz|) of a specific
+// force and, if d is given, their gradients over f.
+Vector2d specific_force_angles(const Vector3d& f, Eigen::Matrix<double, 2, 3>* d) {
+  const double fy2z2 = f.y() * f.y() + f.z() * f.z();
+  const double n = std::sqrt(fy2z2);
+  if (d) {
+    const double r2 = f.x() * f.x() + fy2z2;
+    d->row(0) << 0.0, f.z() / fy2z2, -f.y() / fy2z2;
+    d->row(1) << n / r2, -f.x() * f.y() / (n * r2), -f.x() * f.z() / (n * r2);
+  }
+  return {std::atan2(-f.y(), -f.z()), std::atan2(f.x(), n)};
+}
+
+} // namespace
+
 Vector2d ins_h_inclinometer(const InsState& x, const Vector3d& w_ib, double g, InsJacobian<2>* H) {
   const Matrix3d R = x.R_nb();
   const Vector3d w = w_ib - x.b_g;
   const Vector3d v_b = R.transpose() * x.v_n;
   const Vector3d g_b = R.transpose() * Vector3d(0.0, 0.0, g);
   const Vector3d f = w.cross(v_b) - g_b;
-  const double fy2z2 = f.y() * f.y() + f.z() * f.z();
-  const double n = std::sqrt(fy2z2);
-  if (H) {
-    // f's Jacobian over (dv, dtheta, db_g).
-    const Matrix3d df_dv = skew(w) * R.transpose();
-    const Matrix3d df_dth = skew(w) * skew(v_b) - skew(g_b);
-    const Matrix3d df_dbg = skew(v_b);
-    // Angles' gradients over f.
-    const Eigen::RowVector3d droll(0.0, f.z() / fy2z2, -f.y() / fy2z2);
-    const double r2 = f.x() * f.x() + fy2z2;
-    const Eigen::RowVector3d dpitch(n / r2, -f.x() * f.y() / (n * r2), -f.x() * f.z() / (n * r2));
-    Eigen::Matrix<double, 2, 3> dang;
-    dang << droll, dpitch;
-    H->setZero();
-    H->block<2, 3>(0, E::kVel) = dang * df_dv;
-    H->block<2, 3>(0, E::kAtt) = dang * df_dth;
-    H->block<2, 3>(0, E::kGyroBias) = dang * df_dbg;
-  }
-  return {std::atan2(-f.y(), -f.z()), std::atan2(f.x(), n)};
+  if (!H)
+    return specific_force_angles(f, nullptr);
+  Eigen::Matrix<double, 2, 3> dang;
+  const Vector2d a = specific_force_angles(f, &dang);
+  // f's Jacobian over (dv, dtheta, db_g).
+  H->setZero();
+  H->block<2, 3>(0, E::kVel) = dang * skew(w) * R.transpose();
+  H->block<2, 3>(0, E::kAtt) = dang * (skew(w) * skew(v_b) - skew(g_b));
+  H->block<2, 3>(0, E::kGyroBias) = dang * skew(v_b);
+  return a;
+}
+
+Vector2d ins_h_inclinometer_accel(const InsState& x, const Vector3d& f, InsJacobian<2>* H) {
+  if (!H)
+    return specific_force_angles(f - x.b_a, nullptr);
+  Eigen::Matrix<double, 2, 3> dang;
+  const Vector2d a = specific_force_angles(f - x.b_a, &dang);
+  H->setZero();
+  H->block<2, 3>(0, E::kAccelBias) = -dang;
+  return a;
 }
 
 } // namespace asvnav::filter

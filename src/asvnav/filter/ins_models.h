@@ -86,4 +86,10 @@ double ins_h_heading(const InsState& x, InsJacobian<1>* H);
 /// waves) are noise.
 Vector2d ins_h_inclinometer(const InsState& x, const Vector3d& w_ib, double g, InsJacobian<2>* H);
 
+/// The inclinometer's roll and pitch as the angles of the accelerometer's bias-corrected
+/// specific force f - b_a: the two sensors of the STIM300 sense the same specific force, its
+/// non-gravitational part included, so the difference of their angles observes the
+/// accelerometer bias (and through GNSS aiding the tilt it is otherwise confused with).
+Vector2d ins_h_inclinometer_accel(const InsState& x, const Vector3d& f, InsJacobian<2>* H);
+
 } // namespace asvnav::filter

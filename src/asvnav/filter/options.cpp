@@ -284,11 +284,14 @@ using I = InsOptions;
 const OptionKey<I> kInsKeys[] = {
     {"use_inclinometer", "use_inclinometer", ins<&I::use_inclinometer>, kSi, kAny,
      "use the inclinometer's roll and pitch"},
+    {"inclinometer_from_accelerometer", "inclinometer_from_accelerometer",
+     ins<&I::inclinometer_from_accelerometer>, kSi, kAny,
+     "inclinometer against the accelerometer's angles (false: gravity and centripetal)"},
     {"inclinometer_interval_s", "inclinometer_interval_s", ins<&I::inclinometer_interval_s>, kSi,
      closed(0.0, 60.0), "the inclinometer at most once per this interval [s]"},
     {"inclinometer_acceleration_sigma_m_s2", "inclinometer_acceleration_sigma_m_s2",
      ins<&I::inclinometer_acceleration_sigma_m_s2>, kSi, closed(0.0, 10.0),
-     "specific force the inclinometer model leaves out, 1 sigma [m/s^2]"},
+     "specific force the centripetal model leaves out, 1 sigma [m/s^2]"},
 };
 
 // Why the value of key k in o is not allowed; empty if it is. Every component of a vector.

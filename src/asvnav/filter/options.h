@@ -186,14 +186,21 @@ struct ComplementaryOptions {
 /// gravity, Earth rate, lever arms, gates, timing and initial sigmas, it takes from the
 /// EkfOptions it is built with, so both estimators run on one sensor model; these are its own.
 struct InsOptions {
-  /// The inclinometer is used at most once per this interval [s]: its unmodelled
-  /// accelerations (waves, surge) are correlated over seconds, not white at 200 Hz.
-  double inclinometer_interval_s = 0.2;
-  /// 1-sigma specific force the inclinometer model leaves out (surge and wave accelerations)
-  /// [m/s^2]; it adds (sigma / g)^2 to the inclinometer's variance.
-  double inclinometer_acceleration_sigma_m_s2 = 0.3;
   /// Use the inclinometer at all.
   bool use_inclinometer = true;
+  /// How its roll and pitch are predicted (filter/ins_models.h): true, as the angles of the
+  /// accelerometer's specific force (the same specific force, so the non-gravitational part
+  /// cancels exactly; observes the accelerometer bias); false, as the angles of gravity plus
+  /// the centripetal acceleration (observes the attitude directly, with the other
+  /// accelerations as noise of inclinometer_acceleration_sigma_m_s2).
+  bool inclinometer_from_accelerometer = true;
+  /// The inclinometer is used at most once per this interval [s]: its noise is correlated
+  /// over a few 200 Hz samples (the sensor's low pass), and in the centripetal model the
+  /// accelerations it leaves out over seconds.
+  double inclinometer_interval_s = 0.02;
+  /// 1-sigma specific force the centripetal model leaves out (surge and wave accelerations)
+  /// [m/s^2]; it adds (sigma / g)^2 to the inclinometer's variance.
+  double inclinometer_acceleration_sigma_m_s2 = 0.3;
 };
 
 // ---- Configuration keys -------------------------------------------------------------------

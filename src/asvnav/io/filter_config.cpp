@@ -102,10 +102,13 @@ FilterConfig filter_config_from_yaml(YamlMap& m, const FilterConfig& base) {
     read_options(*e, filter::ekf_option_keys(), c.ekf, "");
   if (auto k = m.get_map_optional("complementary"))
     read_options(*k, filter::complementary_option_keys(), c.complementary, "");
+  if (auto k = m.get_map_optional("ins"))
+    read_options(*k, filter::ins_option_keys(), c.ins, "");
   c.complementary.Ts_s = c.ekf.Ts_s;
   c.complementary.gnss_lever_arm_b_m = c.ekf.gnss_lever_arm_b_m;
   m.finish();
   filter::validate(c.ekf); // the keys the file leaves out keep `base`, which may be off
+  filter::validate(c.ins);
   return c;
 }
 
@@ -118,6 +121,7 @@ std::string filter_config_to_yaml(const FilterConfig& c) {
   std::string s = "# Estimator options actually used; units in key names, else SI.\n";
   write_options(s, "ekf", filter::ekf_option_keys(), c.ekf);
   write_options(s, "complementary", filter::complementary_option_keys(), c.complementary);
+  write_options(s, "ins", filter::ins_option_keys(), c.ins);
   return s;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
-// Loader for the estimator configuration (config/filter/default.yaml): the EKF's and the
-// complementary filter's options. Strict like every loader (unknown keys, wrong types, NaN and
-// out-of-range values rejected with FILE:LINE: key). All keys are SI unless their name carries
+// Loader for the estimator configuration (config/filter/default.yaml): the options of the EKF,
+// the complementary filter and the INS. Strict like every loader (unknown keys, wrong types, NaN
+// and out-of-range values rejected with FILE:LINE: key). All keys are SI unless their name carries
 // a unit (`_deg`, `_deg_per_h`, `_mg`), converted once here.
 #include <string>
 
@@ -14,6 +14,7 @@ namespace asvnav::io {
 struct FilterConfig {
   filter::EkfOptions ekf;
   filter::ComplementaryOptions complementary;
+  filter::InsOptions ins; ///< the INS's own keys (section `ins`); the rest it shares with `ekf`
 };
 
 /// The estimator options that follow from the sensor files, so the filter's noise model is

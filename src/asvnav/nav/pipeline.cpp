@@ -168,10 +168,30 @@ void check_lever_arm_owners(const PipelineOptions& opt) {
                       "'ekf.geometry.imu_lever_arm_b_m'); set one of them to zero");
 }
 
+const char* estimator_name(EstimatorKind k) {
+  return k == EstimatorKind::kIns ? "ins" : "ekf";
+}
+
+EstimatorKind estimator_from_name(std::string_view name) {
+  if (name == "ekf")
+    return EstimatorKind::kEkf;
+  if (name == "ins")
+    return EstimatorKind::kIns;
+  throw ConfigError("unknown estimator '" + std::string(name) + "' (expected ekf or ins)");
+}
+
 Pipeline::Pipeline(const PipelineOptions& opt)
-    : opt_(opt), dec_(opt), ekf_(opt.vessel, opt.ekf), cf_(opt.complementary) {
+    : opt_(opt), dec_(opt), ekf_(opt.vessel, opt.ekf), ins_(opt.ekf, opt.ins),
+      cf_(opt.complementary) {
   check_lever_arm_owners(opt);
   events_.reserve(64);
+  epoch_.estimator = opt.estimator;
+}
+
+const filter::Estimator& Pipeline::navigation() const {
+  if (opt_.estimator == EstimatorKind::kIns)
+    return ins_;
+  return ekf_;
 }
 
 PipelineStats Pipeline::stats() const {
@@ -219,16 +239,8 @@ double Pipeline::clock() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-void Pipeline::on_imu(const sensors::ImuSample& imu, const sensors::InclinometerSample& incl) {
-  ++stats_.imu_samples;
-  if (!imu.valid())
-    ++stats_.imu_samples_invalid;
-  ++stats_.inclinometer_samples;
-  if (imu_sink_)
-    imu_sink_(imu, incl);
-  const filter::ImuMeasurement mi = to_measurement(imu);
-  const filter::InclinometerMeasurement mc = to_measurement(incl);
-  const double t0 = opt_.time_estimators ? clock() : 0.0;
+void Pipeline::ekf_imu(const filter::ImuMeasurement& mi,
+                       const filter::InclinometerMeasurement& mc) {
   const TimeNs t_before = ekf_.time_ns();
   const filter::Status s_imu = ekf_.process(mi);
   if (res_sink_ && ekf_.initialised() && ekf_.time_ns() != t_before) { // a new filter epoch
@@ -249,16 +261,37 @@ void Pipeline::on_imu(const sensors::ImuSample& imu, const sensors::Inclinometer
     emit_residual<2>(res_sink_, ResidualChannel::kInclinometer, mc.t_ns,
                      residual_estimate_.innovation_inclinometer);
   }
+}
+
+void Pipeline::on_imu(const sensors::ImuSample& imu, const sensors::InclinometerSample& incl) {
+  ++stats_.imu_samples;
+  if (!imu.valid())
+    ++stats_.imu_samples_invalid;
+  ++stats_.inclinometer_samples;
+  if (imu_sink_)
+    imu_sink_(imu, incl);
+  const filter::ImuMeasurement mi = to_measurement(imu);
+  const filter::InclinometerMeasurement mc = to_measurement(incl);
+  const double t0 = opt_.time_estimators ? clock() : 0.0;
+  if (opt_.runs(EstimatorKind::kEkf))
+    ekf_imu(mi, mc);
+  if (opt_.runs(EstimatorKind::kIns)) {
+    ins_.process(mi);
+    ins_.process(mc);
+  }
   if (opt_.run_complementary) {
     cf_.process(mi);
     cf_.process(mc);
   }
-  const bool init = ekf_.initialised();
+  const bool init = navigation().initialised();
   const bool out = sink_ && (init || sink_all_);
   PipelineEpoch& e = epoch_; // a member: no per-epoch construction
   if (out) {
     e.imu = imu;
-    ekf_.estimate(e.ekf);
+    if (opt_.runs(EstimatorKind::kEkf))
+      ekf_.estimate(e.ekf);
+    if (opt_.runs(EstimatorKind::kIns))
+      ins_.estimate(e.ins);
     if (opt_.run_complementary)
       cf_.estimate(e.complementary);
   }
@@ -276,16 +309,22 @@ void Pipeline::on_gnss(const sensors::GnssSample& g) {
     last_fix_ = g.fix;
   const filter::GnssMeasurement m = to_measurement(g);
   const double t0 = opt_.time_estimators ? clock() : 0.0;
-  const filter::Status s = ekf_.process(m);
-  if (res_sink_ && updated(s)) { // applied now or late at its own epoch; a pending fix's
-                                 // innovation is reported by the epoch that applies it
-    ekf_.estimate(residual_estimate_);
-    emit_gnss_residuals(residual_estimate_, m.t_ns, m.has_position, m.has_heading, m.has_velocity);
+  const bool run_ekf = opt_.runs(EstimatorKind::kEkf);
+  if (run_ekf) {
+    const filter::Status s = ekf_.process(m);
+    if (res_sink_ && updated(s)) { // applied now or late at its own epoch; a pending fix's
+                                   // innovation is reported by the epoch that applies it
+      ekf_.estimate(residual_estimate_);
+      emit_gnss_residuals(residual_estimate_, m.t_ns, m.has_position, m.has_heading,
+                          m.has_velocity);
+    }
   }
+  if (opt_.runs(EstimatorKind::kIns))
+    ins_.process(m);
   if (opt_.run_complementary)
     cf_.process(m);
   if (gnss_sink_) {
-    const filter::Estimate e = ekf_.estimate();
+    const filter::Estimate e = run_ekf ? ekf_.estimate() : ins_.estimate();
     if (opt_.time_estimators)
       stats_.estimator_s += clock() - t0;
     gnss_sink_(g, m, e);
@@ -296,7 +335,10 @@ void Pipeline::on_gnss(const sensors::GnssSample& g) {
 
 void Pipeline::on_thruster(const filter::ThrusterMeasurement& m) {
   const double t0 = opt_.time_estimators ? clock() : 0.0;
-  ekf_.process(m);
+  if (opt_.runs(EstimatorKind::kEkf))
+    ekf_.process(m);
+  if (opt_.runs(EstimatorKind::kIns))
+    ins_.process(m);
   if (opt_.run_complementary)
     cf_.process(m);
   if (opt_.time_estimators)

@@ -22,6 +22,7 @@
 
 #include "asvnav/filter/complementary.h"
 #include "asvnav/filter/ekf.h"
+#include "asvnav/filter/ins.h"
 #include "asvnav/nav/solution.h"
 #include "asvnav/sensors/encoders.h"
 #include "asvnav/sensors/gnss_driver.h"
@@ -45,6 +46,14 @@ struct DeviceChunk {
   std::vector<std::uint8_t> bytes;
 };
 
+/// The estimators the pipeline can navigate with: the thesis's EKF (filter/ekf.h) or the
+/// strapdown INS (filter/ins.h).
+enum class EstimatorKind : int { kEkf = 0, kIns = 1 };
+/// "ekf" or "ins".
+const char* estimator_name(EstimatorKind k);
+/// The kind named "ekf" or "ins"; throws ConfigError for any other name.
+EstimatorKind estimator_from_name(std::string_view name);
+
 struct PipelineOptions {
   vessel::VesselParams vessel = vessel::falcon360t_defaults();
   sensors::Stim300DriverOptions stim300;
@@ -53,7 +62,15 @@ struct PipelineOptions {
   sensors::EncoderOptions encoders;
   filter::EkfOptions ekf;
   filter::ComplementaryOptions complementary;
+  /// The INS's own options; what it shares with the EKF it takes from `ekf`.
+  filter::InsOptions ins;
+  /// The navigation estimator: its estimate is PipelineEpoch::navigation(), and the epoch sink
+  /// runs once it is initialised.
+  EstimatorKind estimator = EstimatorKind::kEkf;
+  /// Run the other estimator too (side by side on the same measurements).
+  bool run_both = false;
   bool run_complementary = true;
+  bool runs(EstimatorKind k) const { return run_both || estimator == k; }
   /// Time the estimators (PipelineStats::estimator_s): a steady-clock read around each call.
   bool time_estimators = false;
 };
@@ -66,8 +83,15 @@ void check_lever_arm_owners(const PipelineOptions& opt);
 /// One output epoch (after each IMU sample that reached the estimators).
 struct PipelineEpoch {
   sensors::ImuSample imu; ///< the driver's 200 Hz sample of this epoch
+  /// Each estimator's estimate; default (uninitialised) for one that does not run.
   filter::Estimate ekf;
-  filter::Estimate complementary; ///< default (uninitialised) when not run
+  filter::Estimate ins;
+  filter::Estimate complementary;
+  EstimatorKind estimator = EstimatorKind::kEkf; ///< PipelineOptions::estimator
+  /// The navigation estimator's estimate.
+  const filter::Estimate& navigation() const {
+    return estimator == EstimatorKind::kIns ? ins : ekf;
+  }
 };
 
 struct PipelineStats {
@@ -144,8 +168,8 @@ public:
   using ImuSampleSink =
       std::function<void(const sensors::ImuSample&, const sensors::InclinometerSample&)>;
   /// One decoded GNSS epoch after the estimators processed it, with the measurement they got
-  /// and the EKF's estimate right after it (its GNSS NIS fields belong to this epoch, even when
-  /// the fix was applied late through the buffer).
+  /// and the EKF's estimate right after it (the INS's when the EKF does not run; its GNSS NIS
+  /// fields belong to this epoch, even when the fix was applied late through the buffer).
   using GnssSampleSink = std::function<void(
       const sensors::GnssSample&, const filter::GnssMeasurement&, const filter::Estimate&)>;
   /// Residual of one measurement for thesis app. H: the EKF's innovation z - h(x_{k|k-1}) of
@@ -183,7 +207,11 @@ public:
   void apply(std::span<const PipelineEvent> events,
              const std::optional<geo::GeodeticPoint>& gnss_reference);
 
+  /// The estimators (one that does not run stays uninitialised).
   const filter::Ekf& ekf() const { return ekf_; }
+  const filter::Ins& ins() const { return ins_; }
+  /// The navigation estimator (PipelineOptions::estimator).
+  const filter::Estimator& navigation() const;
   const filter::ComplementaryFilter& complementary() const { return cf_; }
   /// The decoder's drivers: read them only while no run_threaded() is running.
   const sensors::Stim300Driver& stim300_driver() const { return dec_.stim300_driver(); }
@@ -202,6 +230,8 @@ public:
 
 private:
   void on_imu(const sensors::ImuSample& imu, const sensors::InclinometerSample& incl);
+  /// The EKF's part of on_imu, with the residuals of its updates.
+  void ekf_imu(const filter::ImuMeasurement& mi, const filter::InclinometerMeasurement& mc);
   void on_gnss(const sensors::GnssSample& g);
   void on_thruster(const filter::ThrusterMeasurement& m);
   /// The GNSS innovations of `e` for the parts asked for, as residuals at t_ns.
@@ -215,6 +245,7 @@ private:
   PipelineEpoch epoch_;               ///< the epoch handed to the sink (reused)
   std::optional<geo::GeodeticPoint> gnss_ref_;
   filter::Ekf ekf_;
+  filter::Ins ins_;
   filter::ComplementaryFilter cf_;
   EpochSink sink_;
   bool sink_all_ = false;
