@@ -1,10 +1,11 @@
 // EKF step costs: one predict + IMU update, the 200 Hz step (with the inclinometer update), one
 // GNSS update (position + heading + velocity), and the prediction alone. Target: the 200 Hz step
-// under 10 us (docs/performance.md).
+// under 10 us (docs/performance.md). The INS's step and its average aided epoch.
 #include <benchmark/benchmark.h>
 
 #include "asvnav/core/random.h"
 #include "asvnav/filter/ekf.h"
+#include "asvnav/filter/ins.h"
 #include "asvnav/filter/measurement_models.h"
 #include "asvnav/geo/normal_gravity.h"
 
@@ -123,6 +124,50 @@ void BM_PredictImuGnss(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_PredictImuGnss);
+
+// The strapdown INS (filter/ins.h). Target: one 200 Hz step, mechanisation and covariance
+// propagation, under 1 us (docs/performance.md).
+Ins make_ins() {
+  EkfOptions o;
+  o.earth_rate_n_rad_s = geo::earth_rate_ned_rad_s(57.05);
+  Ins f(o);
+  InsState x0;
+  x0.q_nb = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Vector3d::UnitZ()));
+  x0.v_n = Vector3d(0.9, 0.5, 0.0);
+  f.initialise(0, x0, f.initial_covariance());
+  return f;
+}
+
+void BM_InsStep200Hz(benchmark::State& st) {
+  Ins f = make_ins();
+  TimeNs t = 0;
+  for (auto _ : st) {
+    t += 5'000'000;
+    benchmark::DoNotOptimize(f.process(imu_at(t)));
+  }
+}
+BENCHMARK(BM_InsStep200Hz);
+
+// The step with the inclinometer update of every fourth epoch (its default interval, 20 ms)
+// and a GNSS fix (position, heading, velocity) every 40th (5 Hz): the INS's average epoch.
+void BM_InsEpochWithAiding(benchmark::State& st) {
+  Ins f = make_ins();
+  TimeNs t = 0;
+  GnssMeasurement g = rtk_fix();
+  long k = 0;
+  for (auto _ : st) {
+    t += 5'000'000;
+    ++k;
+    benchmark::DoNotOptimize(f.process(imu_at(t)));
+    benchmark::DoNotOptimize(f.process(InclinometerMeasurement{t, 0.005, 0.002}));
+    if (k % 40 == 0) {
+      g.t_ns = t;
+      g.p_n_m = Vector3d(0.9, 0.5, 0.0) * 0.005 * static_cast<double>(k);
+      benchmark::DoNotOptimize(f.process(g));
+    }
+  }
+}
+BENCHMARK(BM_InsEpochWithAiding);
 
 } // namespace
 

@@ -204,6 +204,24 @@ TEST(InsJacobians, TransitionMatchesTheMechanisation) {
   }
 }
 
+TEST(InsModels, BlockCovariancePropagationIsTheDenseProduct) {
+  core::RandomStream rs(48);
+  for (int i = 0; i < kTrials; ++i) {
+    const InsState x = random_ins_state(rs, i);
+    const Vector3d w = random_vec(rs, 1.0), f = random_vec(rs, 3.0) + Vector3d(0, 0, -9.81);
+    const Vector3d w_ie = geo::earth_rate_ned_rad_s(57.0);
+    Eigen::Matrix<double, kInsErrorDim, kInsErrorDim> L;
+    for (int k = 0; k < L.size(); ++k)
+      L.data()[k] = rs.uniform(-1.0, 1.0);
+    InsCov P = L * L.transpose();
+    const InsCov Phi = ins_transition(x, w, f, 0.005, w_ie);
+    const InsCov dense = Phi * P * Phi.transpose();
+    ins_propagate_covariance(P, x, w, f, 0.005, w_ie);
+    // Rounding only: the entries are sums of ~15 terms of order |P| ~ 15.
+    ASSERT_LT((P - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff()) << i;
+  }
+}
+
 // The reset Jacobian: the covariance of the error about the new nominal state is G P G^T to
 // first order; check G against the difference of x [+] (dx + e) and (x [+] dx) [+] G e.
 TEST(InsJacobians, ResetJacobian) {

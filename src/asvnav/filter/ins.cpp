@@ -106,7 +106,7 @@ Ins::UpdateResult Ins::try_update(const Eigen::Matrix<double, M, 1>& y, const In
   InsState x = x_;
   const InsCov G = ins_inject(x, dx);
   P = G * P * G.transpose();
-  P = 0.5 * (P + P.transpose());
+  P = (0.5 * (P + P.transpose())).eval(); // eval: the transpose aliases P
   if (!P.allFinite() || !x.p_n.allFinite() || !x.v_n.allFinite())
     return UpdateResult::kNumerical;
   x_ = x;
@@ -163,11 +163,11 @@ void Ins::propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double 
   // the interval's mean rate and specific force to second order.
   const Vector3d w = 0.5 * (prev.gyro_rad_s + m.gyro_rad_s);
   const Vector3d f = 0.5 * (prev.accel_m_s2 + m.accel_m_s2);
-  const InsCov Phi = ins_transition(x_, w, f, dt, sh_.earth_rate_n_rad_s);
+  ins_propagate_covariance(P_, x_, w, f, dt, sh_.earth_rate_n_rad_s); // about the prior state
   ins_mechanise(x_, w, f, dt, g_n_, sh_.earth_rate_n_rad_s);
-  P_ = Phi * P_ * Phi.transpose() + ins_process_noise(q_g_, q_a_, sh_.gyro_bias_rw_rad_s_per_sqrt_s,
-                                                      sh_.accel_bias_rw_m_s2_per_sqrt_s, dt);
-  P_ = 0.5 * (P_ + P_.transpose());
+  P_ += ins_process_noise(q_g_, q_a_, sh_.gyro_bias_rw_rad_s_per_sqrt_s,
+                          sh_.accel_bias_rw_m_s2_per_sqrt_s, dt);
+  P_ = (0.5 * (P_ + P_.transpose())).eval(); // the blocks' rounding differs across the diagonal
   ++counters_.predict_steps;
 }
 

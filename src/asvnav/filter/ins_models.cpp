@@ -43,6 +43,37 @@ InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f
   return InsCov::Identity() + A * dt;
 }
 
+void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib, const Vector3d& f,
+                              double dt, const Vector3d& w_ie_n) {
+  // The nonzero blocks of A dt (ins_transition): Phi = I + A dt.
+  const Matrix3d R = x.R_nb();
+  const Matrix3d vv = -2.0 * dt * skew(w_ie_n);
+  const Matrix3d vth = -dt * R * skew(f - x.b_a);
+  const Matrix3d va = -dt * R;
+  const Matrix3d thth = -dt * skew(w_ib - x.b_g);
+  // M = Phi P, row blocks (the rows of b_g and b_a are unchanged). Each uses the rows of P,
+  // which are still P's own until M is complete: the position rows are written last.
+  Eigen::Matrix<double, 3, kInsErrorDim> Mv =
+      P.middleRows<3>(E::kVel) + vv * P.middleRows<3>(E::kVel) + vth * P.middleRows<3>(E::kAtt) +
+      va * P.middleRows<3>(E::kAccelBias);
+  Eigen::Matrix<double, 3, kInsErrorDim> Mth = P.middleRows<3>(E::kAtt) +
+                                               thth * P.middleRows<3>(E::kAtt) -
+                                               dt * P.middleRows<3>(E::kGyroBias);
+  P.middleRows<3>(E::kPos) += dt * P.middleRows<3>(E::kVel);
+  P.middleRows<3>(E::kVel) = Mv;
+  P.middleRows<3>(E::kAtt) = Mth;
+  // P' = M Phi^T, column blocks alike.
+  const Eigen::Matrix<double, kInsErrorDim, 3> Cv =
+      P.middleCols<3>(E::kVel) + P.middleCols<3>(E::kVel) * vv.transpose() +
+      P.middleCols<3>(E::kAtt) * vth.transpose() + P.middleCols<3>(E::kAccelBias) * va.transpose();
+  const Eigen::Matrix<double, kInsErrorDim, 3> Cth = P.middleCols<3>(E::kAtt) +
+                                                     P.middleCols<3>(E::kAtt) * thth.transpose() -
+                                                     dt * P.middleCols<3>(E::kGyroBias);
+  P.middleCols<3>(E::kPos) += dt * P.middleCols<3>(E::kVel);
+  P.middleCols<3>(E::kVel) = Cv;
+  P.middleCols<3>(E::kAtt) = Cth;
+}
+
 InsCov ins_process_noise(double q_g, double q_a, double q_bg, double q_ba, double dt) {
   InsErrorVector d;
   d.segment<3>(E::kPos).setZero();

@@ -56,6 +56,11 @@ void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double 
 InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
                       const Vector3d& w_ie_n);
 
+/// P <- Phi P Phi^T for the Phi of ins_transition, by blocks: Phi is the identity but for six
+/// 3x3 blocks, so the product costs a sixth of the dense one (the same result to rounding).
+void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib, const Vector3d& f,
+                              double dt, const Vector3d& w_ie_n);
+
 /// The process noise of one step of dt: white gyro and accelerometer noise of densities
 /// q_g [rad/sqrt(s)] (angle random walk) and q_a [m/s/sqrt(s)] (velocity random walk), bias
 /// random walks q_bg, q_ba (per sqrt(s)); discretised as Q = G Qc G^T dt, which does not
