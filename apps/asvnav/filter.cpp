@@ -243,7 +243,8 @@ io::Json run_summary(const Options& o, const nav::Pipeline& p, double wall,
                           {"gnss_position", channel_json(c.gnss_position)},
                           {"gnss_heading", channel_json(c.gnss_heading)},
                           {"gnss_velocity", channel_json(c.gnss_velocity)},
-                          {"thruster", channel_json(c.thruster)}};
+                          {"thruster", channel_json(c.thruster)},
+                          {"vessel_model", channel_json(c.vessel_model)}};
   return j;
 }
 

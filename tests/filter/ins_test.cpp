@@ -28,6 +28,10 @@ InsState random_ins_state(core::RandomStream& rs, int i) {
     x.b_g(k) = rs.uniform(-1e-3, 1e-3);
     x.b_a(k) = rs.uniform(-0.05, 0.05);
   }
+  for (int k = 0; k < 2; ++k) {
+    x.c_n(k) = rs.uniform(-0.5, 0.5);
+    x.b_m(k) = rs.uniform(-0.2, 0.2);
+  }
   const double yaw = i % 3 == 0   ? kPi - rs.uniform(0.0, 1e-3)
                      : i % 3 == 1 ? -kPi + rs.uniform(0.0, 1e-3)
                                   : rs.uniform(-kPi, kPi);
@@ -49,6 +53,8 @@ InsErrorVector difference(const InsState& x1, const InsState& x0) {
   d.segment<3>(E::kAtt) = aa.angle() * aa.axis();
   d.segment<3>(E::kGyroBias) = x1.b_g - x0.b_g;
   d.segment<3>(E::kAccelBias) = x1.b_a - x0.b_a;
+  d.segment<2>(E::kCurrent) = x1.c_n - x0.c_n;
+  d.segment<2>(E::kModelBias) = x1.b_m - x0.b_m;
   return d;
 }
 
@@ -144,6 +150,35 @@ TEST(InsJacobians, Inclinometer) {
             [&](const InsState& s) { return ins_h_inclinometer(s, w, 9.81, nullptr); }, x, 0),
         i);
   }
+}
+
+TEST(InsJacobians, ModelVelocity) {
+  core::RandomStream rs(49);
+  const Vector3d l_imu(0.3, 0.1, -0.4);
+  for (int i = 0; i < kTrials; ++i) {
+    const InsState x = random_ins_state(rs, i);
+    const Vector3d w = random_vec(rs, 0.5);
+    InsJacobian<2> H;
+    ins_h_model_velocity(x, l_imu, w, &H);
+    expect_close<2>(
+        H,
+        numeric_jacobian<2>(
+            [&](const InsState& s) { return ins_h_model_velocity(s, l_imu, w, nullptr); }, x),
+        i);
+  }
+}
+
+TEST(InsModels, ModelVelocityIsTheSurgeAndSwayThroughTheWater) {
+  // Heading east at 1.5 m/s over ground in a 0.5 m/s current from the south (flowing north):
+  // through the water the vessel moves at 1.5 m/s east and 0.5 m/s south, i.e. surge 1.5 and
+  // sway 0.5 (to starboard is south when heading east).
+  InsState x;
+  x.q_nb = Eigen::Quaterniond(core::R_nb(0.0, 0.0, kPi / 2));
+  x.v_n = Vector3d(0.0, 1.5, 0.0);
+  x.c_n = Vector2d(0.5, 0.0);
+  const Vector2d v = ins_h_model_velocity(x, Vector3d::Zero(), Vector3d::Zero(), nullptr);
+  EXPECT_NEAR(v(0), 1.5, 1e-12);
+  EXPECT_NEAR(v(1), 0.5, 1e-12);
 }
 
 TEST(InsJacobians, InclinometerAgainstTheAccelerometer) {

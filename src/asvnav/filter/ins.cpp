@@ -6,17 +6,24 @@
 #include "asvnav/core/rotation.h"
 #include "asvnav/filter/gating.h"
 #include "asvnav/filter/gnss_noise.h"
+#include "asvnav/vessel/actuation.h"
 
 namespace asvnav::filter {
 
 using E = InsErrorID;
 using S = StateID;
 
-Ins::Ins(const EkfOptions& shared, const InsOptions& opt)
-    : sh_((validate(shared), shared)), opt_((validate(opt), opt)) {
+Ins::Ins(const EkfOptions& shared, const InsOptions& opt, const vessel::VesselParams& vessel)
+    : sh_((validate(shared), shared)), opt_((validate(opt), opt)), vessel_(vessel), dyn_(vessel) {
   // The per-sample sigmas of the 200 Hz means are densities over sqrt(Ts) (io/filter_config).
-  q_g_ = sh_.gyro_noise_rad_s * std::sqrt(sh_.Ts_s);
-  q_a_ = sh_.accel_noise_m_s2 * std::sqrt(sh_.Ts_s);
+  noise_.q_g = sh_.gyro_noise_rad_s * std::sqrt(sh_.Ts_s);
+  noise_.q_a = sh_.accel_noise_m_s2 * std::sqrt(sh_.Ts_s);
+  noise_.q_bg = sh_.gyro_bias_rw_rad_s_per_sqrt_s;
+  noise_.q_ba = sh_.accel_bias_rw_m_s2_per_sqrt_s;
+  // Without model aiding the current and the model bias stay at zero with zero covariance.
+  noise_.q_c = opt_.model_aiding ? sh_.current_rw_m_s_per_sqrt_s : 0.0;
+  noise_.q_bm = opt_.model_aiding ? opt_.model_bias_rw_m_s_per_sqrt_s : 0.0;
+  gate_model_ = chi2_gate(2, sh_.gate_probability_gnss);
   g_n_ = Vector3d(0.0, 0.0, sh_.gravity_m_s2);
   P_ = initial_covariance();
   gate_incl_ = chi2_gate(2, sh_.gate_probability_inclinometer);
@@ -37,6 +44,8 @@ InsCov Ins::initial_covariance() const {
   s(E::kAtt + 2) = sh_.init_sigma_yaw_rad;
   s.segment<3>(E::kGyroBias).setConstant(sh_.init_sigma_gyro_bias_rad_s);
   s.segment<3>(E::kAccelBias).setConstant(sh_.init_sigma_accel_bias_m_s2);
+  s.segment<2>(E::kCurrent).setConstant(opt_.model_aiding ? sh_.init_sigma_current_m_s : 0.0);
+  s.segment<2>(E::kModelBias).setConstant(opt_.model_aiding ? opt_.init_sigma_model_bias_m_s : 0.0);
   return s.array().square().matrix().asDiagonal();
 }
 
@@ -68,7 +77,7 @@ Ins::Epoch& Ins::push_epoch() {
   else
     head_ = (head_ + 1) % cap;
   Epoch& e = epoch(static_cast<int>(size_) - 1);
-  e.has_incl = false;
+  e.has_incl = e.has_model = false;
   e.n_gnss = 0;
   return e;
 }
@@ -165,8 +174,7 @@ void Ins::propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double 
   const Vector3d f = 0.5 * (prev.accel_m_s2 + m.accel_m_s2);
   ins_propagate_covariance(P_, x_, w, f, dt, sh_.earth_rate_n_rad_s); // about the prior state
   ins_mechanise(x_, w, f, dt, g_n_, sh_.earth_rate_n_rad_s);
-  P_ += ins_process_noise(q_g_, q_a_, sh_.gyro_bias_rw_rad_s_per_sqrt_s,
-                          sh_.accel_bias_rw_m_s2_per_sqrt_s, dt);
+  P_ += ins_process_noise(noise_, dt);
   P_ = (0.5 * (P_ + P_.transpose())).eval(); // the blocks' rounding differs across the diagonal
   ++counters_.predict_steps;
 }
@@ -194,6 +202,7 @@ Status Ins::process(const ImuMeasurement& m) {
   propagate(last_imu_, m, dt);
   t_ = m.t_ns;
   clear_epoch_outputs();
+  step_model(m, dt);
   Epoch& e = push_epoch();
   e.t = t_;
   e.x_prior = x_;
@@ -202,6 +211,13 @@ Status Ins::process(const ImuMeasurement& m) {
   e.dt = dt;
   last_imu_ = m;
   ++counters_.imu.applied;
+  const TimeNs half = s_to_ns(sh_.Ts_s) / 2;
+  if (model_running_ && t_ - last_model_t_ >= s_to_ns(opt_.model_interval_s) - half) {
+    e.has_model = true;
+    e.model_v = model_v_;
+    last_model_t_ = t_;
+    apply_model(e.model_v, m, true);
+  }
   apply_due_pending();
   update_mode(dt_full);
   return Status::kApplied;
@@ -442,6 +458,8 @@ void Ins::replay_from(int i, bool late_is_incl) {
       e.P_prior = P_;
     }
     const bool here = j == i;
+    if (e.has_model)
+      apply_model(e.model_v, e.imu, false);
     if (e.has_incl) {
       const bool first = here && late_is_incl;
       const Status s = apply_incl(e.incl, e.imu, first);
@@ -486,9 +504,66 @@ void Ins::apply_due_pending() {
 }
 
 Status Ins::process(const ThrusterMeasurement& m) {
-  (void)m;
   ++counters_.thruster.received;
-  return Status::kIgnored;
+  if (!std::isfinite(m.f_N) || !std::isfinite(m.alpha_rad)) {
+    ++counters_.thruster.rejected_invalid;
+    return Status::kRejectedInvalid;
+  }
+  if (have_thruster_ && m.t_ns <= last_thruster_t_) {
+    ++counters_.thruster.rejected_time;
+    return Status::kRejectedTime;
+  }
+  last_thruster_t_ = m.t_ns;
+  have_thruster_ = true;
+  if (!opt_.model_aiding)
+    return Status::kIgnored;
+  u_ = vessel::limit_input(vessel_, vessel::ThrusterInput{m.f_N, m.alpha_rad});
+  ++counters_.thruster.applied;
+  return Status::kApplied;
+}
+
+void Ins::step_model(const ImuMeasurement& m, double dt) {
+  if (!opt_.model_aiding)
+    return;
+  const bool input_fresh =
+      have_thruster_ && ns_to_s(t_ - last_thruster_t_) <= opt_.model_max_input_age_s;
+  const Matrix3d R = x_.R_nb();
+  const Vector3d w = m.gyro_rad_s - x_.b_g - R.transpose() * sh_.earth_rate_n_rad_s;
+  const Vector3d v_r_b = R.transpose() * (x_.v_n - Vector3d(x_.c_n(0), x_.c_n(1), 0.0)) -
+                         w.cross(sh_.imu_lever_arm_b_m); // the CG's, through the water
+  if (!input_fresh) {
+    model_running_ = false;
+    return;
+  }
+  if (!model_running_) { // (re)start from the INS's own velocity, less its model bias
+    model_v_ = v_r_b.head<2>() - x_.b_m;
+    model_running_ = true;
+    last_model_t_ = t_;
+    return;
+  }
+  // The hull model (vessel/dynamics.h) in surge and sway, through the water (no current in
+  // the model: it acts on nu_r), with the INS's attitude, heave velocity and body rates.
+  Vector6d eta = Vector6d::Zero();
+  eta.tail<3>() = core::euler_from_R(R);
+  Vector6d nu;
+  nu << model_v_(0), model_v_(1), v_r_b(2), w;
+  const Vector6d nu_dot =
+      dyn_.nu_dot(eta, nu, vessel::thrust_tau(vessel_, u_), Vector3d::Zero(), Vector2d::Zero());
+  model_v_ += nu_dot.head<2>() * dt;
+}
+
+Status Ins::apply_model(const Vector2d& model_v, const ImuMeasurement& imu, bool first) {
+  InsJacobian<2> H;
+  const Vector2d y = model_v - ins_h_model_velocity(x_, sh_.imu_lever_arm_b_m, imu.gyro_rad_s, &H);
+  const double s = opt_.model_velocity_sigma_m_s;
+  const Eigen::Matrix2d R = Eigen::Vector2d::Constant(s * s).asDiagonal();
+  double nis = kNaN;
+  Vector2d innovation;
+  return gated_update<2>(y, H, R, gate_model_, counters_.vessel_model, ch_model_, first, nis,
+                         innovation, [this](const Vector2d& yy) {
+                           for (int i = 0; i < 2; ++i)
+                             P_(E::kModelBias + i, E::kModelBias + i) += yy.squaredNorm();
+                         });
 }
 
 bool Ins::try_initialise(const GnssMeasurement& m) {
@@ -545,6 +620,8 @@ void Ins::estimate(Estimate& e) const {
   e.x.segment<3>(S::kAcc) = R.transpose() * a_n - w.cross(v_b); // d/dt of v_b
   e.x.segment<3>(S::kGyroBias) = x_.b_g;
   e.x.segment<3>(S::kAccelBias) = x_.b_a;
+  e.x.segment<2>(S::kCurrent) = x_.c_n;
+  e.sigma.segment<2>(S::kCurrent) = P_.diagonal().segment<2>(E::kCurrent).cwiseMax(0.0).cwiseSqrt();
   // Covariances in the estimate's parametrisation, to first order:
   //   CG position: dp + R [l x] dtheta;  Euler angles: T_nb dtheta (the body-rate map);
   //   body velocity: R^T dv + [(R^T v_n) x] dtheta.

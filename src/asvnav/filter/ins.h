@@ -1,11 +1,11 @@
 #pragma once
 // A strapdown inertial navigation system with an error-state Kalman filter, beside the thesis's
 // EKF behind the same interface: the IMU drives the mechanisation (filter/ins_models.h) and
-// GNSS position, velocity and dual-antenna heading and the inclinometer's gravity vector
-// correct it through a 15-state error filter (position, velocity, attitude on SO(3), gyro and
-// accelerometer biases). Late measurements are applied at their own epoch and the epochs after
-// it run again from a buffer, as in the EKF, so the output is never held back.
-// docs/filter.md, "The strapdown INS".
+// GNSS position, velocity and dual-antenna heading, the inclinometer and the vessel model's
+// velocity through the water correct it through a 19-state error filter (position, velocity,
+// attitude on SO(3), gyro and accelerometer biases, water current, model bias). Late measurements
+// are applied at their own epoch and the epochs after it run again from a buffer, as in the EKF, so
+// the output is never held back. docs/filter.md, "The strapdown INS".
 #include <array>
 #include <string_view>
 #include <vector>
@@ -13,6 +13,8 @@
 #include "asvnav/filter/estimator.h"
 #include "asvnav/filter/ins_models.h"
 #include "asvnav/filter/options.h"
+#include "asvnav/vessel/dynamics.h"
+#include "asvnav/vessel/params.h"
 
 namespace asvnav::filter {
 
@@ -20,8 +22,10 @@ class Ins final : public Estimator {
 public:
   /// `shared`: the sensors' noise, gravity, Earth rate, lever arms, gates, timing and initial
   /// sigmas, as the EKF has them (InsOptions says which); `opt`: the INS's own options.
-  /// Throws ConfigError for options out of range.
-  Ins(const EkfOptions& shared, const InsOptions& opt);
+  /// `vessel`: the hull model of the model aiding. Throws ConfigError for options out of range.
+  Ins(const EkfOptions& shared, const InsOptions& opt, const vessel::VesselParams& vessel);
+  Ins(const EkfOptions& shared, const InsOptions& opt)
+      : Ins(shared, opt, vessel::falcon360t_defaults()) {}
   explicit Ins(const EkfOptions& shared) : Ins(shared, InsOptions{}) {}
 
   /// Mechanises from the previous sample's time to m.t_ns with the mean of the two samples and
@@ -34,7 +38,7 @@ public:
   /// update of its own. The first fix with a heading (EkfOptions::init_requires_heading)
   /// after an inclinometer sample starts the filter.
   Status process(const GnssMeasurement& m) override;
-  /// Not used: kIgnored.
+  /// The thruster input of the model aiding (zero-order hold; kIgnored without model aiding).
   Status process(const ThrusterMeasurement& m) override;
 
   Estimate estimate() const override;
@@ -75,6 +79,8 @@ private:
     InclinometerMeasurement incl;
     int n_gnss = 0;
     std::array<GnssMeasurement, 2> gnss;
+    bool has_model = false;
+    Vector2d model_v = Vector2d::Zero(); // the model's surge, sway through the water
   };
   enum class UpdateResult { kAccepted, kGated, kNumerical };
 
@@ -93,6 +99,10 @@ private:
   void propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double dt);
   Status apply_incl(const InclinometerMeasurement& m, const ImuMeasurement& imu, bool first);
   Status apply_gnss(const GnssMeasurement& m, const Epoch& e, bool first);
+  Status apply_model(const Vector2d& model_v, const ImuMeasurement& imu, bool first);
+  // One step of dt of the model's surge and sway through the water, with the INS's attitude,
+  // heave velocity and rates (restarted from the INS's velocity after a lapse of the input).
+  void step_model(const ImuMeasurement& m, double dt);
   Status route_incl(const InclinometerMeasurement& m);
   Status route_gnss(const GnssMeasurement& m);
   void apply_due_pending();
@@ -106,8 +116,17 @@ private:
 
   EkfOptions sh_;
   InsOptions opt_;
-  double q_g_, q_a_; // white-noise densities of gyro and accelerometer
+  vessel::VesselParams vessel_;
+  vessel::Dynamics dyn_;
+  InsNoise noise_;
   Vector3d g_n_;
+  // The model aiding.
+  vessel::ThrusterInput u_;
+  TimeNs last_thruster_t_ = 0, last_model_t_ = 0;
+  bool have_thruster_ = false, model_running_ = false;
+  Vector2d model_v_ = Vector2d::Zero();
+  ChannelState ch_model_;
+  double gate_model_;
   bool initialised_ = false;
   TimeNs t_ = 0;
   InsState x_;

@@ -74,13 +74,15 @@ void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib
   P.middleCols<3>(E::kAtt) = Cth;
 }
 
-InsCov ins_process_noise(double q_g, double q_a, double q_bg, double q_ba, double dt) {
+InsCov ins_process_noise(const InsNoise& q, double dt) {
   InsErrorVector d;
   d.segment<3>(E::kPos).setZero();
-  d.segment<3>(E::kVel).setConstant(q_a * q_a * dt);
-  d.segment<3>(E::kAtt).setConstant(q_g * q_g * dt);
-  d.segment<3>(E::kGyroBias).setConstant(q_bg * q_bg * dt);
-  d.segment<3>(E::kAccelBias).setConstant(q_ba * q_ba * dt);
+  d.segment<3>(E::kVel).setConstant(q.q_a * q.q_a * dt);
+  d.segment<3>(E::kAtt).setConstant(q.q_g * q.q_g * dt);
+  d.segment<3>(E::kGyroBias).setConstant(q.q_bg * q.q_bg * dt);
+  d.segment<3>(E::kAccelBias).setConstant(q.q_ba * q.q_ba * dt);
+  d.segment<2>(E::kCurrent).setConstant(q.q_c * q.q_c * dt);
+  d.segment<2>(E::kModelBias).setConstant(q.q_bm * q.q_bm * dt);
   return d.asDiagonal();
 }
 
@@ -91,6 +93,8 @@ InsCov ins_inject(InsState& x, const InsErrorVector& dx) {
   x.q_nb = (x.q_nb * quat_exp(dth)).normalized();
   x.b_g += dx.segment<3>(E::kGyroBias);
   x.b_a += dx.segment<3>(E::kAccelBias);
+  x.c_n += dx.segment<2>(E::kCurrent);
+  x.b_m += dx.segment<2>(E::kModelBias);
   InsCov G = InsCov::Identity();
   G.block<3, 3>(E::kAtt, E::kAtt) -= skew(0.5 * dth);
   return G;
@@ -170,6 +174,24 @@ Vector2d ins_h_inclinometer(const InsState& x, const Vector3d& w_ib, double g, I
   H->block<2, 3>(0, E::kAtt) = dang * (skew(w) * skew(v_b) - skew(g_b));
   H->block<2, 3>(0, E::kGyroBias) = dang * skew(v_b);
   return a;
+}
+
+Vector2d ins_h_model_velocity(const InsState& x, const Vector3d& l_imu, const Vector3d& w_ib,
+                              InsJacobian<2>* H) {
+  const Matrix3d R = x.R_nb();
+  const Vector3d w = w_ib - x.b_g;
+  const Vector3d v_r = x.v_n - Vector3d(x.c_n(0), x.c_n(1), 0.0); // through the water
+  const Vector3d v_b = R.transpose() * v_r - w.cross(l_imu);
+  if (H) {
+    H->setZero();
+    H->block<2, 3>(0, E::kVel) = R.transpose().topRows<2>();
+    H->block<2, 3>(0, E::kAtt) = skew(R.transpose() * v_r).topRows<2>();
+    // -(w_hat - db_g) x l = -w_hat x l - l x db_g
+    H->block<2, 3>(0, E::kGyroBias) = -skew(l_imu).topRows<2>();
+    H->block<2, 2>(0, E::kCurrent) = -R.transpose().topLeftCorner<2, 2>();
+    H->block<2, 2>(0, E::kModelBias).setIdentity();
+  }
+  return v_b.head<2>() + x.b_m;
 }
 
 Vector2d ins_h_inclinometer_accel(const InsState& x, const Vector3d& f, InsJacobian<2>* H) {

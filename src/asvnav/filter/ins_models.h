@@ -6,7 +6,9 @@
 // Frames: {n} the local NED frame of the GNSS origin (flat Earth: its transport rate, v / R of
 // about 1e-6 of the Earth rate for a boat, is left out), {b} the body frame; the nominal
 // position and velocity are the IMU's. The error state is
-//   dx = [dp (3, {n}), dv (3, {n}), dtheta (3, {b}), db_g (3), db_a (3)],
+//   dx = [dp (3, {n}), dv (3, {n}), dtheta (3, {b}), db_g (3), db_a (3), dc (2), db_m (2)],
+// the last two the water current (north, east) and the bias of the vessel model's surge and
+// sway velocity through the water, both random walks used by the model aiding only,
 // with the attitude error a rotation vector on the body side: R_nb = R_hat Exp(dtheta)
 // (a "local" error, Sola 2017, sec. 7). After an update the error is moved into the nominal
 // state (inject) and the covariance transformed by the reset Jacobian.
@@ -17,10 +19,18 @@
 
 namespace asvnav::filter {
 
-inline constexpr int kInsErrorDim = 15;
+inline constexpr int kInsErrorDim = 19;
 /// Offsets into the INS error state.
 struct InsErrorID {
-  enum : int { kPos = 0, kVel = 3, kAtt = 6, kGyroBias = 9, kAccelBias = 12 };
+  enum : int {
+    kPos = 0,
+    kVel = 3,
+    kAtt = 6,
+    kGyroBias = 9,
+    kAccelBias = 12,
+    kCurrent = 15,   ///< water current north, east in {n} [m/s]
+    kModelBias = 17, ///< vessel model's surge, sway velocity bias [m/s]
+  };
 };
 using InsErrorVector = Eigen::Matrix<double, kInsErrorDim, 1>;
 using InsCov = Eigen::Matrix<double, kInsErrorDim, kInsErrorDim>;
@@ -33,6 +43,8 @@ struct InsState {
   Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity(); ///< attitude, v_n = R(q_nb) v_b
   Vector3d b_g = Vector3d::Zero();                          ///< gyro bias [rad/s]
   Vector3d b_a = Vector3d::Zero();                          ///< accelerometer bias [m/s^2]
+  Vector2d c_n = Vector2d::Zero();                          ///< water current north, east [m/s]
+  Vector2d b_m = Vector2d::Zero(); ///< the model's surge, sway velocity bias [m/s]
   Matrix3d R_nb() const { return q_nb.toRotationMatrix(); }
 };
 
@@ -51,8 +63,8 @@ void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double 
 ///   d(dp)/dt = dv,
 ///   d(dv)/dt = -R [f_hat x] dtheta - R db_a - 2 [w_ie x] dv,
 ///   d(dtheta)/dt = -[w_hat x] dtheta - db_g,
-/// (f_hat = f - b_a, w_hat = w_ib - b_g; the biases are random walks). `x` is the state at the
-/// start of the step.
+/// (f_hat = f - b_a, w_hat = w_ib - b_g; the biases, the current and the model bias are random
+/// walks). `x` is the state at the start of the step.
 InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
                       const Vector3d& w_ie_n);
 
@@ -61,15 +73,23 @@ InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f
 void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib, const Vector3d& f,
                               double dt, const Vector3d& w_ie_n);
 
-/// The process noise of one step of dt: white gyro and accelerometer noise of densities
-/// q_g [rad/sqrt(s)] (angle random walk) and q_a [m/s/sqrt(s)] (velocity random walk), bias
-/// random walks q_bg, q_ba (per sqrt(s)); discretised as Q = G Qc G^T dt, which does not
-/// depend on the attitude (the noise is isotropic, R R^T = I).
-InsCov ins_process_noise(double q_g, double q_a, double q_bg, double q_ba, double dt);
+/// Densities of the INS's process noise.
+struct InsNoise {
+  double q_g = 0.0;  ///< gyro white noise, angle random walk [rad/sqrt(s)]
+  double q_a = 0.0;  ///< accelerometer white noise, velocity random walk [m/s/sqrt(s)]
+  double q_bg = 0.0; ///< gyro bias random walk [rad/s/sqrt(s)]
+  double q_ba = 0.0; ///< accelerometer bias random walk [m/s^2/sqrt(s)]
+  double q_c = 0.0;  ///< current random walk [m/s/sqrt(s)]
+  double q_bm = 0.0; ///< model velocity bias random walk [m/s/sqrt(s)]
+};
 
-/// Moves the error into the nominal state (p += dp, v += dv, R <- R Exp(dtheta), b += db) and
-/// returns the reset Jacobian G = diag(I, I, I - [dtheta/2 x], I, I); the covariance after the
-/// reset is G P G^T.
+/// The process noise of one step of dt, discretised as Q = G Qc G^T dt, which does not
+/// depend on the attitude (the noise is isotropic, R R^T = I).
+InsCov ins_process_noise(const InsNoise& q, double dt);
+
+/// Moves the error into the nominal state (p += dp, v += dv, R <- R Exp(dtheta), the others
+/// added) and returns the reset Jacobian G, the identity but I - [dtheta/2 x] for the attitude;
+/// the covariance after the reset is G P G^T.
 InsCov ins_inject(InsState& x, const InsErrorVector& dx);
 
 /// Position of a point at lever arm l_b from the IMU in {b}: p_n + R l_b.
@@ -90,6 +110,12 @@ double ins_h_heading(const InsState& x, InsJacobian<1>* H);
 /// gyro's rate, f = w x (R^T v_n) - R^T g_n (w = w_ib - b_g); its other accelerations (surge,
 /// waves) are noise.
 Vector2d ins_h_inclinometer(const InsState& x, const Vector3d& w_ib, double g, InsJacobian<2>* H);
+
+/// The vessel model's aiding: the CG's surge and sway velocity through the water,
+/// [R^T (v_n - c_n) - w x l_imu]_{x, y} + b_m, with l_imu the IMU from the CG in {b} and
+/// w = w_ib - b_g (the CG's velocity is the IMU's less the lever arm's rotation).
+Vector2d ins_h_model_velocity(const InsState& x, const Vector3d& l_imu, const Vector3d& w_ib,
+                              InsJacobian<2>* H);
 
 /// The inclinometer's roll and pitch as the angles of the accelerometer's bias-corrected
 /// specific force f - b_a: the two sensors of the STIM300 sense the same specific force, its

@@ -292,6 +292,21 @@ const OptionKey<I> kInsKeys[] = {
     {"inclinometer_acceleration_sigma_m_s2", "inclinometer_acceleration_sigma_m_s2",
      ins<&I::inclinometer_acceleration_sigma_m_s2>, kSi, closed(0.0, 10.0),
      "specific force the centripetal model leaves out, 1 sigma [m/s^2]"},
+    {"model_aiding.enabled", "model_aiding", ins<&I::model_aiding>, kSi, kAny,
+     "the vessel model's velocity through the water as aiding"},
+    {"model_aiding.interval_s", "model_interval_s", ins<&I::model_interval_s>, kSi,
+     closed(0.005, 60.0), "one model measurement per this interval [s]"},
+    {"model_aiding.velocity_sigma_m_s", "model_velocity_sigma_m_s",
+     ins<&I::model_velocity_sigma_m_s>, kSi, closed(1e-4, 10.0),
+     "the model velocity's error about its bias, 1 sigma [m/s]"},
+    {"model_aiding.init_sigma_bias_m_s", "init_sigma_model_bias_m_s",
+     ins<&I::init_sigma_model_bias_m_s>, kSi, closed(0.0, 10.0),
+     "initial sigma of the model bias [m/s]"},
+    {"model_aiding.bias_rw_m_s_per_sqrt_s", "model_bias_rw_m_s_per_sqrt_s",
+     ins<&I::model_bias_rw_m_s_per_sqrt_s>, kSi, closed(0.0, 1.0),
+     "random walk of the model bias [m/s/sqrt(s)]"},
+    {"model_aiding.max_input_age_s", "model_max_input_age_s", ins<&I::model_max_input_age_s>, kSi,
+     closed(0.01, 60.0), "the model stops without thruster input for this long [s]"},
 };
 
 // Why the value of key k in o is not allowed; empty if it is. Every component of a vector.

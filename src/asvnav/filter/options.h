@@ -201,6 +201,27 @@ struct InsOptions {
   /// 1-sigma specific force the centripetal model leaves out (surge and wave accelerations)
   /// [m/s^2]; it adds (sigma / g)^2 to the inclinometer's variance.
   double inclinometer_acceleration_sigma_m_s2 = 0.3;
+
+  // ---- The vessel model as aiding (docs/filter.md, "Vessel-model aiding"): the hull model of
+  // the vessel file, driven by the thruster encoders and the INS's attitude and rates, predicts
+  // the surge and sway velocity through the water; the INS takes it as a measurement of its
+  // velocity less the current (two states), plus a model bias (two states) that absorbs the
+  // model's slow errors (payload, drag). Its current and its random walk are the EKF's
+  // (init_sigma_current_m_s, current_rw_m_s_per_sqrt_s).
+  bool model_aiding = false;
+  /// One model measurement per this interval [s]: the model's error is correlated over the
+  /// hull's damping time (seconds), so a faster rate would count it as more information.
+  double model_interval_s = 1.0;
+  /// 1-sigma error of the model's velocity about its bias [m/s] (waves, short-term input).
+  double model_velocity_sigma_m_s = 0.05;
+  /// Initial sigma of the model bias [m/s]: the speed error of a payload in 130-600 kg and
+  /// drag coefficients within 20 % (the honest-evaluation ranges) at survey speed.
+  double init_sigma_model_bias_m_s = 0.3;
+  /// Random walk of the model bias [m/s/sqrt(s)].
+  double model_bias_rw_m_s_per_sqrt_s = 0.002;
+  /// The model stops (and restarts from the INS's velocity) when no thruster input has come
+  /// for this long [s].
+  double model_max_input_age_s = 1.0;
 };
 
 // ---- Configuration keys -------------------------------------------------------------------

@@ -93,6 +93,7 @@ struct ChannelCounters {
 
 struct Counters {
   ChannelCounters imu, inclinometer, gnss_position, gnss_heading, gnss_velocity, thruster;
+  ChannelCounters vessel_model;         ///< the INS's vessel-model velocity aiding
   std::uint64_t gnss_no_fix = 0;        ///< GNSS epochs without a usable fix
   std::uint64_t outages = 0;            ///< entries into dead reckoning
   double outage_time_s = 0.0;           ///< total time spent in dead reckoning

@@ -181,7 +181,7 @@ EstimatorKind estimator_from_name(std::string_view name) {
 }
 
 Pipeline::Pipeline(const PipelineOptions& opt)
-    : opt_(opt), dec_(opt), ekf_(opt.vessel, opt.ekf), ins_(opt.ekf, opt.ins),
+    : opt_(opt), dec_(opt), ekf_(opt.vessel, opt.ekf), ins_(opt.ekf, opt.ins, opt.vessel),
       cf_(opt.complementary) {
   check_lever_arm_owners(opt);
   events_.reserve(64);
