@@ -31,7 +31,7 @@ def load(path):
     return d
 
 
-def envelope(ax, t, mean, std, pred, label_unit, name):
+def envelope(ax, t, mean, std, pred, label_unit, name, estimator):
     ok = np.isfinite(mean)
     ax.fill_between(t[ok], (mean - 3 * std)[ok], (mean + 3 * std)[ok], color="tab:blue", alpha=0.15,
                     label="mean $\\pm 3\\sigma$ (runs)")
@@ -39,7 +39,8 @@ def envelope(ax, t, mean, std, pred, label_unit, name):
                     label="mean $\\pm 1\\sigma$ (runs)")
     ax.plot(t[ok], mean[ok], color="tab:blue", lw=1.0, label="mean error")
     if np.isfinite(pred).any():
-        ax.plot(t, 3 * pred, color="tab:red", lw=0.8, ls="--", label="$\\pm 3\\sigma$ EKF")
+        ax.plot(t, 3 * pred, color="tab:red", lw=0.8, ls="--",
+                label=f"$\\pm 3\\sigma$ {estimator}")
         ax.plot(t, -3 * pred, color="tab:red", lw=0.8, ls="--")
     ax.set_ylabel(f"{name} error [{UNIT_LABEL.get(label_unit, label_unit)}]")
     ax.grid(True, alpha=0.3)
@@ -65,7 +66,7 @@ def fig_envelope(out, f, d):
     for ax, c in zip(np.atleast_1d(axes), chans):
         p, s = c["prefix"], c["suffix"]
         envelope(ax, t, d[f"{p}_mean_{s}"], d[f"{p}_std_{s}"], d[f"{p}_pred_sigma_{s}"], c["unit"],
-                 c["name"])
+                 c["name"], f.get("estimator", "EKF"))
         # Scale to the 3 sigma envelope after the first seconds so the transient does not hide it.
         late = t > min(10.0, t[-1] / 4)
         lim = np.nanmax(np.abs(np.concatenate([
@@ -81,12 +82,25 @@ def fig_envelope(out, f, d):
     save(fig, out)
 
 
+# Colours of the estimators; the full estimators after the EKF take the further ones in turn.
+COLORS = {"ekf": "tab:blue", "complementary": "tab:green", "raw": "tab:gray"}
+MORE_COLORS = ["tab:orange", "tab:purple", "tab:brown", "tab:olive"]
+
+
+def estimator_colors(f):
+    """The manifest's full estimators (the EKF alone in manifests without the list), coloured."""
+    names = f.get("estimators", ["ekf"])
+    more = iter(MORE_COLORS)
+    return {n: COLORS.get(n) or next(more) for n in names}
+
+
 def fig_comparison(out, f, d):
     fig, axes = plt.subplots(3, 1, figsize=(8, 7.8), sharex=True, layout="constrained")
     t = d["t_s"]
-    colors = {"ekf": "tab:blue", "complementary": "tab:green", "raw": "tab:gray"}
+    full = estimator_colors(f)
+    colors = {**COLORS, **full}
     for ax, n in zip(axes, ["roll", "pitch", "yaw"]):
-        for est in ["raw", "complementary", "ekf"]:
+        for est in ["raw", "complementary", *reversed(list(full))]:
             m, s = d[f"{est}_{n}_mean_deg"], d[f"{est}_{n}_std_deg"]
             ax.fill_between(t, m - s, m + s, color=colors[est], alpha=0.3,
                             label=f"{est}: mean $\\pm 1\\sigma$")
@@ -104,9 +118,12 @@ def fig_thu(out, f, d):
     ax.semilogy(t, d["raw_thu95_m"], color="tab:gray", label="raw sensors (empirical p95)")
     ax.semilogy(t, d["complementary_thu95_m"], color="tab:green",
                 label="complementary + raw GNSS (empirical p95)")
-    ax.semilogy(t, d["ekf_thu95_m"], color="tab:blue", label="EKF (empirical p95)")
-    ax.semilogy(t, d["ekf_covariance_thu95_m"], color="tab:red", ls="--",
-                label="EKF from its covariance (95 %)")
+    full = estimator_colors(f)
+    for est, color in full.items():
+        ax.semilogy(t, d[f"{est}_thu95_m"], color=color, label=f"{est.upper()} (empirical p95)")
+    for est, color in full.items():
+        ax.semilogy(t, d[f"{est}_covariance_thu95_m"], color="tab:red" if est == "ekf" else color,
+                    ls="--", label=f"{est.upper()} from its covariance (95 %)")
     ax.axhline(d["limit_m"][0], color="k", lw=1, ls=":", label="requirement B (1 m)")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("THU95 [m]")

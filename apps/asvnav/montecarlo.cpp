@@ -127,39 +127,46 @@ int run_sweep(const Options& o, const eval::MonteCarloSetup& setup, eval::Runner
     setups.push_back(std::move(s));
   }
   io::make_dir(o.out + "/csv");
-  const std::vector<std::string> cols = {"value",
-                                         "ekf_thu95_m",
-                                         "ekf_horizontal_error_p95_m",
-                                         "ekf_roll_error_p95_deg",
-                                         "ekf_pitch_error_p95_deg",
-                                         "ekf_heading_error_p95_deg",
-                                         "nees_fraction_inside",
-                                         "ekf_outage_drift_p95_m",
-                                         "all_requirements_pass"};
+  // Per full estimator, prefixed by its name: THU95, the horizontal and attitude p95, the NEES
+  // fraction inside (the verdict estimator's named nees_fraction_inside, as in summary.json)
+  // and the outage drift p95.
+  static const std::string kColumns[] = {"_thu95_m", "_horizontal_error_p95_m",
+                                         "_roll_error_p95_deg", "_pitch_error_p95_deg",
+                                         "_heading_error_p95_deg"};
+  std::vector<std::string> cols{std::string("value")};
+  for (const std::string& name : eval::montecarlo_estimator_names()) {
+    for (const std::string& c : kColumns)
+      cols.push_back(name + c);
+    cols.push_back(name == setup.study.verdict_estimator ? std::string("nees_fraction_inside")
+                                                         : name + "_nees_fraction_inside");
+    cols.push_back(name + "_outage_drift_p95_m");
+  }
+  cols.push_back("all_requirements_pass");
   io::CsvWriter csv(o.out + "/csv/sweep.csv", cols);
   io::Json rows = io::Json::array();
   for (std::size_t i = 0; i < values.size(); ++i) {
     ro.label = "montecarlo sweep " + key + "=" + std::to_string(values[i]);
     const eval::StudyResult R = eval::run_study(setups[i], 0, ro);
-    const std::vector<double> row = {values[i],
-                                     R.ekf_thu.thu95.total_m,
-                                     R.ekf_thu.horizontal_p95_m,
-                                     rad2deg(R.ekf_thu.roll_p95_rad),
-                                     rad2deg(R.ekf_thu.pitch_p95_rad),
-                                     rad2deg(R.ekf_thu.heading_p95_rad),
-                                     R.nees_fraction_inside,
-                                     R.outage_drift_p95_m,
-                                     R.all_pass ? 1.0 : 0.0};
+    std::vector<double> row{values[i]};
+    for (const eval::EstimatorResult& E : R.estimators)
+      row.insert(row.end(),
+                 {E.thu.thu95.total_m, E.thu.horizontal_p95_m, rad2deg(E.thu.roll_p95_rad),
+                  rad2deg(E.thu.pitch_p95_rad), rad2deg(E.thu.heading_p95_rad),
+                  E.nees_fraction_inside, E.outage_drift_p95_m});
+    row.push_back(R.all_pass ? 1.0 : 0.0);
     csv.row(row);
     io::Json j;
     for (std::size_t c = 0; c < cols.size(); ++c)
       j[cols[c]] = row[c];
     j["all_requirements_pass"] = R.all_pass;
     rows.push_back(j);
+    const eval::EstimatorResult& V = R.verdict_estimator();
     if (!o.quiet)
-      std::printf("%s = %g: THU95 %.3f m, roll/pitch/heading p95 %.3f/%.3f/%.3f deg, NEES "
+      std::printf("%s = %g: %s THU95 %.3f m, roll/pitch/heading p95 %.3f/%.3f/%.3f deg, NEES "
                   "fraction %.2f%s\n",
-                  key.c_str(), values[i], row[1], row[3], row[4], row[5], row[6],
+                  key.c_str(), values[i], V.name.c_str(), V.thu.thu95.total_m,
+                  rad2deg(V.thu.roll_p95_rad), rad2deg(V.thu.pitch_p95_rad),
+                  rad2deg(V.thu.heading_p95_rad), V.nees_fraction_inside,
                   R.all_pass ? "" : " (requirements missed)");
   }
   csv.close();

@@ -49,11 +49,12 @@ TEST(Initialisation, NeesOfTheFirstEpochIsConsistentOverRuns) {
   for (std::size_t run = 0; run < kRuns; ++run) {
     const RunRecord rec = montecarlo_run(S, run, false, {});
     std::size_t k = 0;
-    while (k < rec.epochs && !std::isfinite(rec.nees[kNeesAttitude][k]))
+    const EstimatorRecord& ekf = rec.estimators.at(0);
+    while (k < rec.epochs && !std::isfinite(ekf.nees[kNeesAttitude][k]))
       ++k;
     ASSERT_LT(k, rec.epochs) << "run " << run << " never initialised";
     for (int b = 0; b < kNeesBlocks; ++b)
-      sum[b] += rec.nees[static_cast<std::size_t>(b)][k];
+      sum[b] += ekf.nees[static_cast<std::size_t>(b)][k];
   }
   const double dof = 3.0 * kRuns;
   const double lo = chi2_quantile(dof, 0.005) / kRuns, hi = chi2_quantile(dof, 0.995) / kRuns;

@@ -279,7 +279,7 @@ TEST(MonteCarloPipeline, EveryEkfOutputFollowsItsPredecessorByOnePeriod) {
   // within one period before it.
   EXPECT_GE(t.back(), s_to_ns(S.scenario.duration_s) - Ts);
   ASSERT_EQ(rec.epochs, montecarlo_epochs(S));
-  EXPECT_TRUE(std::isfinite(rec.ekf_err[(rec.epochs - 1) * kEkfChannels]));
+  EXPECT_TRUE(std::isfinite(rec.estimators.at(0).err[(rec.epochs - 1) * kStateChannels]));
 }
 
 // The residuals of thesis app. H are the EKF's innovations z - h(x_{k|k-1}) (thesis eq. 4.13):

@@ -33,14 +33,14 @@ TEST(RunEvaluator, ErrorsOfKnownOffsets) {
   for (TimeNs t = 0; t <= 3 * kNsPerS; t += dt_truth)
     ev.add_truth(truth(t));
   for (TimeNs t = offset; t <= 3 * kNsPerS; t += dt_imu) {
-    EkfPoint e;
+    EstimatePoint e;
     e.t_ns = t;
     e.x = truth(t).x;
     e.x(0) += 0.01;                            // 1 cm north
     e.x(5) = core::wrap_angle(e.x(5) + 0.002); // heading +2 mrad, wrapped
     e.sigma.setConstant(0.01);
     e.nis[kNisImu] = 6.0 + 1e-9 * double(t); // distinct per output
-    ev.add_ekf(e);
+    ev.add_estimate(0, e);
     AttitudePoint a{t, truth(t).x(3) - 0.003, 0.0, core::wrap_angle(truth(t).x(5)), true};
     ev.add_cf(a);
     ev.add_raw_inclinometer(t, truth(t).x(3) + 0.004, 0.0);
@@ -55,9 +55,10 @@ TEST(RunEvaluator, ErrorsOfKnownOffsets) {
   const RunRecord r = ev.finish();
   ASSERT_EQ(r.epochs, K);
   // Epoch 0 (t = 0): no EKF output yet at or before t = 0.
-  EXPECT_TRUE(std::isnan(r.ekf_err[0 * kEkfChannels + ch::kX]));
+  const EstimatorRecord& ekf = r.estimators.at(0);
+  EXPECT_TRUE(std::isnan(ekf.err[0 * kStateChannels + ch::kX]));
   for (std::size_t k = 1; k < K; ++k) {
-    const double* e = &r.ekf_err[k * kEkfChannels];
+    const double* e = &ekf.err[k * kStateChannels];
     EXPECT_NEAR(e[ch::kX], 0.01, 1e-12) << k; // the error at the output's own time
     EXPECT_NEAR(e[ch::kY], 0.0, 1e-12) << k;
     EXPECT_NEAR(e[ch::kYaw], 0.002, 1e-9) << k; // wrapped across +-pi
@@ -70,7 +71,7 @@ TEST(RunEvaluator, ErrorsOfKnownOffsets) {
       EXPECT_NEAR(r.raw_err[k * kRawChannels + ch::kRawRoll], 0.004, 1e-5) << k;
     }
     // NEES position: (0.01 / 0.01)^2 = 1.
-    EXPECT_NEAR(r.nees[kNeesPosition][k], 1.0, 1e-9);
+    EXPECT_NEAR(ekf.nees[kNeesPosition][k], 1.0, 1e-9);
   }
   // Raw GNSS moved to the CG with the raw attitude: the 4 mrad inclinometer roll error
   // rotates the 1 m vertical lever, so the expected error is (R_true - R_raw) lever; the rest
@@ -86,8 +87,8 @@ TEST(RunEvaluator, ErrorsOfKnownOffsets) {
   // NIS binned into (t_{k-1}, t_k]: of the 20 IMU outputs in a 100 ms bin, the last one (one
   // sample per run and epoch).
   // Bin 5 is (0.4, 0.5] s; its last output is at 0.49725 s.
-  EXPECT_EQ(r.nis_count[kNisImu][5], 1u);
-  EXPECT_DOUBLE_EQ(r.nis_sum[kNisImu][5], 6.0 + 0.49725);
+  EXPECT_EQ(ekf.nis_count[kNisImu][5], 1u);
+  EXPECT_DOUBLE_EQ(ekf.nis_sum[kNisImu][5], 6.0 + 0.49725);
 }
 
 TEST(RunEvaluator, RawBeforeFirstSampleIsMissing) {
@@ -98,5 +99,5 @@ TEST(RunEvaluator, RawBeforeFirstSampleIsMissing) {
   const auto r = ev.finish();
   EXPECT_TRUE(std::isnan(r.raw_err[2 * kRawChannels + ch::kRawRoll]));
   EXPECT_FALSE(std::isnan(r.raw_err[3 * kRawChannels + ch::kRawRoll]));
-  EXPECT_TRUE(std::isnan(r.ekf_err[4 * kEkfChannels])); // no EKF output at all
+  EXPECT_TRUE(std::isnan(r.estimators.at(0).err[4 * kStateChannels])); // no EKF output at all
 }

@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
@@ -48,7 +49,29 @@ constexpr ResidualLayout kResidualSeries[] = {
     {"accel_y", "m/s^2", 200},         {"accel_z", "m/s^2", 200}};
 constexpr int kResidualFirst[] = {0, 3, 4, 6, 8, 11}; // per nav::ResidualChannel
 
+// The full estimators a run evaluates, in the order of RunRecord::estimators (the EKF first):
+// the name that prefixes its figures, its estimate in a pipeline epoch, the pipeline option
+// that runs it (null: it always runs) and whether it has initialised (no error before).
+struct FullEstimator {
+  const char* name;
+  filter::Estimate nav::PipelineEpoch::*estimate;
+  bool nav::PipelineOptions::*run;
+  bool (*initialised)(const nav::Pipeline&);
+};
+constexpr FullEstimator kFullEstimators[] = {
+    {"ekf", &nav::PipelineEpoch::ekf, nullptr,
+     [](const nav::Pipeline& p) { return p.ekf().initialised(); }},
+};
+constexpr std::size_t kEkfIndex = 0;
+
 } // namespace
+
+std::vector<std::string> montecarlo_estimator_names() {
+  std::vector<std::string> names;
+  for (const FullEstimator& f : kFullEstimators)
+    names.emplace_back(f.name);
+  return names;
+}
 
 std::size_t montecarlo_epochs(const MonteCarloSetup& s) {
   return static_cast<std::size_t>(std::floor(s.scenario.duration_s * s.study.eval_rate_hz + 1e-9)) +
@@ -85,6 +108,9 @@ nav::PipelineOptions montecarlo_pipeline_options(const MonteCarloSetup& s,
   o.ekf = s.ekf;
   o.complementary = s.complementary;
   o.run_complementary = true;
+  for (const FullEstimator& f : kFullEstimators)
+    if (f.run)
+      o.*f.run = true;
   return o;
 }
 
@@ -226,7 +252,7 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
   const double cpu0 = thread_cpu_now();
   const std::size_t epochs = montecarlo_epochs(S);
   const Vector3d lever = S.sensors.gnss.model.antenna_lever_b;
-  RunEvaluator ev(epochs, S.study.eval_rate_hz, lever);
+  RunEvaluator ev(epochs, S.study.eval_rate_hz, lever, std::size(kFullEstimators));
 
   // Truth (2 kHz) -> sensor emulation -> raw byte chunks -> (merged in receive order, a few
   // tens of ms behind the truth) -> the live pipeline.
@@ -256,8 +282,9 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
   pipe.set_gnss_sample_sink([&](const sensors::GnssSample& g, const filter::GnssMeasurement& m,
                                 const filter::Estimate& e) {
     // A late fix is applied at once (through the buffer) and its NIS is reported until the
-    // next IMU epoch clears it: take it now.
-    ev.add_nis(m.t_ns, {NAN, NAN, e.nis_gnss_position, e.nis_gnss_heading, e.nis_gnss_velocity});
+    // next IMU epoch clears it: take it now. `e` is the EKF's estimate.
+    ev.add_nis(kEkfIndex, m.t_ns,
+               {NAN, NAN, e.nis_gnss_position, e.nis_gnss_heading, e.nis_gnss_velocity});
     if (g.p_n)
       ev.add_raw_position(g.t_ns, *g.p_n);
     if (g.heading_rad)
@@ -267,22 +294,25 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
       [&](const nav::PipelineEpoch& pe) {
         if (tap && pipe.ekf().initialised())
           tap(pe);
-        const filter::Estimate& e = pe.ekf;
-        EkfPoint p;
-        p.t_ns = e.t_ns;
-        p.valid = pipe.ekf().initialised();
-        p.x = e.x.head<24>();
-        p.sigma = e.sigma.head<24>();
-        p.P_block[kNeesPosition] = e.P_pos;
-        p.P_block[kNeesAttitude] = e.P_att;
-        p.P_block[kNeesVelocity] = e.P_vel;
-        p.nis = {e.nis_imu, e.nis_inclinometer, e.nis_gnss_position, e.nis_gnss_heading,
-                 e.nis_gnss_velocity};
         if (pipe.complementary().initialised()) {
           const filter::Estimate& c = pe.complementary;
           ev.add_cf({c.t_ns, c.x(3), c.x(4), c.x(5), true});
         }
-        ev.add_ekf(p);
+        for (std::size_t i = 0; i < std::size(kFullEstimators); ++i) {
+          const FullEstimator& f = kFullEstimators[i];
+          const filter::Estimate& e = pe.*f.estimate;
+          EstimatePoint p;
+          p.t_ns = e.t_ns;
+          p.valid = f.initialised(pipe);
+          p.x = e.x.head<kStateChannels>();
+          p.sigma = e.sigma.head<kStateChannels>();
+          p.P_block[kNeesPosition] = e.P_pos;
+          p.P_block[kNeesAttitude] = e.P_att;
+          p.P_block[kNeesVelocity] = e.P_vel;
+          p.nis = {e.nis_imu, e.nis_inclinometer, e.nis_gnss_position, e.nis_gnss_heading,
+                   e.nis_gnss_velocity};
+          ev.add_estimate(i, p);
+        }
       },
       true);
 
@@ -344,6 +374,7 @@ StudyResult run_study(const MonteCarloSetup& s, std::size_t first_run, const Run
                       double* statistics_wall_s) {
   MonteCarloSetup setup = s;
   setup.study.gnss_outages = s.scenario.gnss_outages;
+  setup.study.estimators = montecarlo_estimator_names();
   StudyAccumulator acc(setup.study, montecarlo_epochs(setup), ro.runs, first_run);
   run_ordered<RunRecord>(
       ro, [&](std::size_t i) { return montecarlo_run(setup, first_run + i, i == 0); },

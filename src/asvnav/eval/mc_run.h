@@ -42,6 +42,10 @@ struct MonteCarloSetup {
 /// Evaluation epochs of the scenario: t_k = k / rate for t_k <= duration.
 std::size_t montecarlo_epochs(const MonteCarloSetup& s);
 
+/// The full estimators a run evaluates, in the order of RunRecord::estimators: "ekf" first
+/// (run_study sets StudyOptions::estimators to these).
+std::vector<std::string> montecarlo_estimator_names();
+
 /// The raw byte streams of one simulated run, per device (sim::RawDevice order), each a
 /// sequence of chunks with their host receive times, in receive order.
 struct RawStreams {
@@ -64,8 +68,8 @@ struct RawStreams {
 };
 
 /// The pipeline options of a run: the setup's drivers and estimators (with their own lever
-/// arms: io::filter_defaults_from_sensors takes them from the sensor files), the GNSS reference
-/// at the simulation's origin.
+/// arms: io::filter_defaults_from_sensors takes them from the sensor files), every evaluated
+/// estimator switched on, the GNSS reference at the simulation's origin.
 nav::PipelineOptions montecarlo_pipeline_options(const MonteCarloSetup& s,
                                                  const geo::GeodeticPoint& origin);
 

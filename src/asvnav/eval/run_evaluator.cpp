@@ -44,15 +44,18 @@ double nees_of(const Vector3d& e, const Matrix3d& P, const Vector3d& sigma) {
 }
 } // namespace
 
-RunEvaluator::RunEvaluator(std::size_t epochs, double rate_hz, const Vector3d& gnss_lever_b)
-    : epochs_(epochs), rate_hz_(rate_hz), lever_b_(gnss_lever_b) {
-  rec_.allocate(epochs);
+RunEvaluator::RunEvaluator(std::size_t epochs, double rate_hz, const Vector3d& gnss_lever_b,
+                           std::size_t estimators)
+    : epochs_(epochs), rate_hz_(rate_hz), lever_b_(gnss_lever_b), est_(estimators) {
+  rec_.allocate(epochs, estimators);
   win_begin_.assign(epochs, 0);
   win_end_.assign(epochs, 0);
-  ekf_at_.resize(epochs);
+  for (auto& track : est_) {
+    track.at.resize(epochs);
+    for (auto& e : track.at)
+      e.t_ns = -1;
+  }
   cf_at_.resize(epochs);
-  for (auto& e : ekf_at_)
-    e.t_ns = -1;
   for (auto& c : cf_at_)
     c.t_ns = -1;
 }
@@ -104,7 +107,8 @@ bool RunEvaluator::truth_at(std::size_t k, TimeNs t, Eigen::Matrix<double, 24, 1
   return true;
 }
 
-void RunEvaluator::add_nis(TimeNs t, const std::array<double, kNisChannels>& nis) {
+void RunEvaluator::add_nis(std::size_t index, TimeNs t,
+                           const std::array<double, kNisChannels>& nis) {
   // Bin (t_{k-1}, t_k]: the last update of each sensor in the bin, one sample per run and
   // epoch, so that the N-run mean at an epoch is chi-square(N d) / N (Bar-Shalom et al. 2001,
   // 5.4.2). Pooling the 20 IMU updates of a bin would treat them as independent, which
@@ -112,22 +116,24 @@ void RunEvaluator::add_nis(TimeNs t, const std::array<double, kNisChannels>& nis
   auto k = static_cast<std::size_t>(std::max(0.0, std::ceil(ns_to_s(t) * rate_hz_ - 1e-9)));
   if (k >= epochs_)
     return;
+  EstimatorRecord& r = rec_.estimators.at(index);
   for (int c = 0; c < kNisChannels; ++c)
     if (std::isfinite(nis[c])) {
-      rec_.nis_sum[c][k] = nis[c];
-      rec_.nis_count[c][k] = 1;
+      r.nis_sum[c][k] = nis[c];
+      r.nis_count[c][k] = 1;
     }
 }
 
-void RunEvaluator::add_ekf(const EkfPoint& e) {
-  while (ekf_k_ < epochs_ && epoch_time(ekf_k_) < e.t_ns) {
-    if (have_ekf_)
-      ekf_at_[ekf_k_] = last_ekf_;
-    ++ekf_k_;
+void RunEvaluator::add_estimate(std::size_t index, const EstimatePoint& e) {
+  EstimateTrack& track = est_.at(index);
+  while (track.k < epochs_ && epoch_time(track.k) < e.t_ns) {
+    if (track.have)
+      track.at[track.k] = track.last;
+    ++track.k;
   }
-  last_ekf_ = e;
-  have_ekf_ = true;
-  add_nis(e.t_ns, e.nis);
+  track.last = e;
+  track.have = true;
+  add_nis(index, e.t_ns, e.nis);
 }
 
 void RunEvaluator::add_cf(const AttitudePoint& a) {
@@ -160,9 +166,10 @@ void RunEvaluator::add_raw_inclinometer(TimeNs t, double r, double p) {
 
 RunRecord RunEvaluator::finish() {
   // Epochs after the last output: the last output is the live one.
-  for (; ekf_k_ < epochs_; ++ekf_k_)
-    if (have_ekf_ && last_ekf_.t_ns <= epoch_time(ekf_k_))
-      ekf_at_[ekf_k_] = last_ekf_;
+  for (auto& track : est_)
+    for (; track.k < epochs_; ++track.k)
+      if (track.have && track.last.t_ns <= epoch_time(track.k))
+        track.at[track.k] = track.last;
   for (; cf_k_ < epochs_; ++cf_k_)
     if (have_cf_ && last_cf_.t_ns <= epoch_time(cf_k_))
       cf_at_[cf_k_] = last_cf_;
@@ -193,24 +200,27 @@ RunRecord RunEvaluator::finish() {
     if (!truth_at(k, tk, x_k))
       continue; // no truth at this epoch (beyond the scenario)
 
-    // EKF.
-    const EkfPoint& e = ekf_at_[k];
-    if (e.t_ns >= 0 && e.valid) {
+    // Full estimators.
+    for (std::size_t i = 0; i < est_.size(); ++i) {
+      const EstimatePoint& e = est_[i].at[k];
+      if (e.t_ns < 0 || !e.valid)
+        continue;
       if (!truth_at(k, e.t_ns, xt))
         xt = x_k; // stale output: compare with the truth now
-      double* err = &rec_.ekf_err[k * kEkfChannels];
-      double* sig = &rec_.ekf_sigma[k * kEkfChannels];
-      for (int c = 0; c < kEkfChannels; ++c) {
+      EstimatorRecord& r = rec_.estimators[i];
+      double* err = &r.err[k * kStateChannels];
+      double* sig = &r.sigma[k * kStateChannels];
+      for (int c = 0; c < kStateChannels; ++c) {
         err[c] = e.x(c) - xt(c);
         sig[c] = e.sigma(c);
       }
       err[ch::kYaw] = core::wrap_angle(err[ch::kYaw]);
-      rec_.ekf_cov_xy[k] =
+      r.cov_xy[k] =
           std::isfinite(e.P_block[kNeesPosition](0, 1)) ? e.P_block[kNeesPosition](0, 1) : 0.0;
       for (int b = 0; b < kNeesBlocks; ++b) {
         const int o = b == kNeesPosition ? 0 : b == kNeesAttitude ? 3 : 6;
         Vector3d ev(err[o], err[o + 1], err[o + 2]);
-        rec_.nees[b][k] = nees_of(ev, e.P_block[b], e.sigma.segment<3>(o));
+        r.nees[b][k] = nees_of(ev, e.P_block[b], e.sigma.segment<3>(o));
       }
     }
 

@@ -1,9 +1,9 @@
 #pragma once
-// Errors of one Monte Carlo run at the evaluation epochs t_k = k / rate: the EKF (every state,
-// its sigma, NEES blocks, NIS), the complementary filter (attitude) and the raw sensors
-// (GNSS position and heading, inclinometer roll and pitch). Streaming: truth, estimates and
-// raw samples are added as they are produced, in time order per stream; only the truth near
-// the evaluation epochs is kept. docs/evaluation.md, "One run".
+// Errors of one Monte Carlo run at the evaluation epochs t_k = k / rate: each full estimator
+// (the EKF, the INS, ...: every state, its sigma, NEES blocks, NIS), the complementary filter
+// (attitude) and the raw sensors (GNSS position and heading, inclinometer roll and pitch).
+// Streaming: truth, estimates and raw samples are added as they are produced, in time order per
+// stream; only the truth near the evaluation epochs is kept. docs/evaluation.md, "One run".
 #include <Eigen/Core>
 
 #include <array>
@@ -23,8 +23,8 @@ struct TruthPoint {
   Eigen::Matrix<double, 24, 1> x = Eigen::Matrix<double, 24, 1>::Zero(); ///< StateID order
 };
 
-/// One EKF output.
-struct EkfPoint {
+/// One output of a full estimator.
+struct EstimatePoint {
   TimeNs t_ns = 0;
   Eigen::Matrix<double, 24, 1> x = Eigen::Matrix<double, 24, 1>::Zero();
   Eigen::Matrix<double, 24, 1> sigma = Eigen::Matrix<double, 24, 1>::Constant(NAN);
@@ -47,22 +47,26 @@ class RunEvaluator {
 public:
   /// `epochs` evaluation epochs at `rate_hz`; `gnss_lever_b` is the primary antenna from the
   /// CG in {b} (the raw GNSS position is moved to the CG with the raw attitude).
-  RunEvaluator(std::size_t epochs, double rate_hz, const Vector3d& gnss_lever_b);
+  /// `estimators` full estimators are evaluated, index 0 .. estimators - 1 (the order of
+  /// RunRecord::estimators).
+  RunEvaluator(std::size_t epochs, double rate_hz, const Vector3d& gnss_lever_b,
+               std::size_t estimators = 1);
 
   /// Truth, in increasing time, at least at every estimator output time's neighbourhood (the
   /// 2 kHz truth). Only samples within `window` before each epoch are kept; a sample not
   /// later than the previous one is ignored.
   void add_truth(const TruthPoint& t);
-  void add_ekf(const EkfPoint& e);
+  /// An output of full estimator `index`, in increasing time; its NIS go to add_nis(index, ...).
+  void add_estimate(std::size_t index, const EstimatePoint& e);
   void add_cf(const AttitudePoint& a);
   /// Raw GNSS antenna position (time of validity), heading, inclinometer.
   void add_raw_position(TimeNs t_ns, const Vector3d& p_ant_n);
   void add_raw_heading(TimeNs t_ns, double heading_rad);
   void add_raw_inclinometer(TimeNs t_ns, double roll_rad, double pitch_rad);
 
-  /// NIS values of updates applied outside an EKF output (e.g. a late GNSS fix), binned by
-  /// their time of validity.
-  void add_nis(TimeNs t_ns, const std::array<double, kNisChannels>& nis);
+  /// NIS values of full estimator `index` (of updates applied outside its outputs, e.g. a late
+  /// GNSS fix), binned by their time of validity.
+  void add_nis(std::size_t index, TimeNs t_ns, const std::array<double, kNisChannels>& nis);
 
   /// The errors of this run (moves the record out; the evaluator is spent).
   RunRecord finish();
@@ -93,12 +97,17 @@ private:
   std::vector<std::uint32_t> win_begin_, win_end_;
   TimeNs last_truth_t_ = -1;
   // Last output at or before the epoch being filled, per estimator.
-  std::vector<EkfPoint> ekf_at_; ///< per epoch: last EKF output <= t_k (t_ns < 0: none)
+  struct EstimateTrack {
+    std::vector<EstimatePoint> at; ///< per epoch: last output <= t_k (t_ns < 0: none)
+    EstimatePoint last;
+    bool have = false;
+    std::size_t k = 0;
+  };
+  std::vector<EstimateTrack> est_;
   std::vector<AttitudePoint> cf_at_;
-  EkfPoint last_ekf_;
   AttitudePoint last_cf_;
-  bool have_ekf_ = false, have_cf_ = false;
-  std::size_t ekf_k_ = 0, cf_k_ = 0;
+  bool have_cf_ = false;
+  std::size_t cf_k_ = 0;
   // Raw samples (kept whole; they are few or small).
   std::vector<TimeNs> pos_t_, head_t_, incl_t_;
   std::vector<Vector3d> pos_;

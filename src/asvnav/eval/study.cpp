@@ -15,8 +15,8 @@ namespace {
 constexpr double kR2D = 180.0 / kPi;
 } // namespace
 
-const std::array<ChannelSpec, kEkfChannels>& ekf_channels() {
-  static const std::array<ChannelSpec, kEkfChannels> c = {{
+const std::array<ChannelSpec, kStateChannels>& state_channels() {
+  static const std::array<ChannelSpec, kStateChannels> c = {{
       {"x", "m", "m", 1.0},
       {"y", "m", "m", 1.0},
       {"z", "m", "m", 1.0},
@@ -76,13 +76,10 @@ const char* nis_channel_name(int c) {
   return (c >= 0 && c < kNisChannels) ? n[c] : "?";
 }
 
-void RunRecord::allocate(std::size_t k) {
-  epochs = k;
-  ekf_err.assign(k * kEkfChannels, kNaN);
-  ekf_sigma.assign(k * kEkfChannels, kNaN);
-  ekf_cov_xy.assign(k, kNaN);
-  cf_err.assign(k * kCfChannels, kNaN);
-  raw_err.assign(k * kRawChannels, kNaN);
+void EstimatorRecord::allocate(std::size_t k) {
+  err.assign(k * kStateChannels, kNaN);
+  sigma.assign(k * kStateChannels, kNaN);
+  cov_xy.assign(k, kNaN);
   for (auto& v : nees)
     v.assign(k, kNaN);
   for (auto& v : nis_sum)
@@ -91,21 +88,42 @@ void RunRecord::allocate(std::size_t k) {
     v.assign(k, 0);
 }
 
+void RunRecord::allocate(std::size_t k, std::size_t n_estimators) {
+  epochs = k;
+  estimators.resize(n_estimators);
+  for (auto& e : estimators)
+    e.allocate(k);
+  cf_err.assign(k * kCfChannels, kNaN);
+  raw_err.assign(k * kRawChannels, kNaN);
+}
+
+StudyAccumulator::EstimatorAccumulator::EstimatorAccumulator(std::size_t epochs, std::size_t runs)
+    : ensemble(epochs, kStateChannels), pool(kStateChannels), var_pool(kStateChannels),
+      cov_xy_sum(epochs, 0.0), cov_xy_n(epochs, 0) {
+  for (auto* p : {&pool, &var_pool})
+    for (auto& v : *p)
+      v.reserve(epochs * runs);
+  for (int b = 0; b < kNeesBlocks; ++b)
+    nees.emplace_back(epochs, 3);
+}
+
 StudyAccumulator::StudyAccumulator(const StudyOptions& opt, std::size_t epochs, std::size_t runs,
                                    std::size_t first_run)
-    : opt_(opt), epochs_(epochs), runs_(runs), first_run_(first_run), ekf_(epochs, kEkfChannels),
-      cf_(epochs, kCfChannels), raw_(epochs, kRawChannels) {
-  ekf_pool_.assign(kEkfChannels, {});
-  ekf_var_pool_.assign(kEkfChannels, {});
+    : opt_(opt), epochs_(epochs), runs_(runs), first_run_(first_run), cf_(epochs, kCfChannels),
+      raw_(epochs, kRawChannels) {
+  const auto it = std::find(opt.estimators.begin(), opt.estimators.end(), opt.verdict_estimator);
+  if (it == opt.estimators.end())
+    throw DomainError("StudyAccumulator: the verdict estimator '" + opt.verdict_estimator +
+                      "' is not one of the study's estimators");
+  verdict_ = static_cast<std::size_t>(it - opt.estimators.begin());
+  est_.reserve(opt.estimators.size());
+  for (std::size_t e = 0; e < opt.estimators.size(); ++e)
+    est_.emplace_back(epochs, runs);
   cf_pool_.assign(kCfChannels, {});
   raw_pool_.assign(kRawChannels, {});
-  for (auto* pool : {&ekf_pool_, &ekf_var_pool_, &cf_pool_, &raw_pool_})
+  for (auto* pool : {&cf_pool_, &raw_pool_})
     for (auto& v : *pool)
       v.reserve(epochs * runs);
-  ekf_cov_xy_sum_.assign(epochs, 0.0);
-  ekf_cov_xy_n_.assign(epochs, 0);
-  for (int b = 0; b < kNeesBlocks; ++b)
-    nees_.emplace_back(epochs, 3);
 }
 
 namespace {
@@ -122,23 +140,21 @@ std::pair<double, double> p95_max(std::vector<double> v) {
   return {percentiles(std::move(a), {0.95})[0], mx};
 }
 
-// The run's row of runs.csv: errors of epochs t >= the convergence time, NEES fractions, the
-// largest outage drift and re-convergence time (with outages), draw.
-std::vector<double> run_row(std::size_t index, const RunRecord& r, const StudyOptions& opt,
-                            std::size_t epochs, double conf,
-                            const std::vector<OutageResult>& outages) {
+// One estimator's columns of a run's row of runs.csv: errors of epochs t >= the convergence
+// time, NEES fractions, the largest outage drift and re-convergence time (with outages).
+void append_run_figures(std::vector<double>& row, const EstimatorRecord& r, const StudyOptions& opt,
+                        std::size_t epochs, double conf, const std::vector<OutageResult>& outages) {
   std::size_t k0 = 0;
   while (k0 < epochs && static_cast<double>(k0) / opt.eval_rate_hz < opt.convergence_time_s - 1e-9)
     ++k0;
   std::vector<double> h, roll, pitch, yaw;
   for (std::size_t k = k0; k < epochs; ++k) {
-    const double* e = &r.ekf_err[k * kEkfChannels];
+    const double* e = &r.err[k * kStateChannels];
     h.push_back(std::hypot(e[ch::kX], e[ch::kY]));
     roll.push_back(e[ch::kRoll] * kR2D);
     pitch.push_back(e[ch::kPitch] * kR2D);
     yaw.push_back(e[ch::kYaw] * kR2D);
   }
-  std::vector<double> row{static_cast<double>(index)};
   for (auto* v : {&h, &roll, &pitch, &yaw}) {
     const auto [p95, mx] = p95_max(*v);
     row.push_back(p95);
@@ -168,27 +184,25 @@ std::vector<double> run_row(std::size_t index, const RunRecord& r, const StudyOp
     row.push_back(drift);
     row.push_back(reconv);
   }
-  for (const auto& [name, v] : r.truth_record)
-    row.push_back(v);
-  return row;
 }
 
+// The columns of runs.csv: `run`, each estimator's columns of append_run_figures, prefixed by
+// its name, then the truth draw.
 std::vector<std::string> run_columns(const RunRecord& r, const StudyOptions& opt) {
-  std::vector<std::string> c{"run",
-                             "ekf_horizontal_error_p95_m",
-                             "ekf_horizontal_error_max_m",
-                             "ekf_roll_error_p95_deg",
-                             "ekf_roll_error_max_deg",
-                             "ekf_pitch_error_p95_deg",
-                             "ekf_pitch_error_max_deg",
-                             "ekf_heading_error_p95_deg",
-                             "ekf_heading_error_max_deg"};
-  for (int b = 0; b < kNeesBlocks; ++b)
-    c.push_back(std::string("ekf_nees_") + nees_block_name(b) + "_fraction_inside");
-  if (!opt.gnss_outages.empty()) {
-    static const std::string kOutageColumns[2] = {"ekf_outage_drift_max_m",
-                                                  "ekf_outage_reconvergence_max_s"};
-    c.insert(c.end(), std::begin(kOutageColumns), std::end(kOutageColumns));
+  static const std::string kErrorColumns[] = {"horizontal_error_p95_m", "horizontal_error_max_m",
+                                              "roll_error_p95_deg",     "roll_error_max_deg",
+                                              "pitch_error_p95_deg",    "pitch_error_max_deg",
+                                              "heading_error_p95_deg",  "heading_error_max_deg"};
+  static const std::string kOutageColumns[] = {"outage_drift_max_m", "outage_reconvergence_max_s"};
+  std::vector<std::string> c{std::string("run")};
+  for (const std::string& name : opt.estimators) {
+    for (const std::string& col : kErrorColumns)
+      c.push_back(name + "_" + col);
+    for (int b = 0; b < kNeesBlocks; ++b)
+      c.push_back(name + "_nees_" + nees_block_name(b) + "_fraction_inside");
+    if (!opt.gnss_outages.empty())
+      for (const std::string& col : kOutageColumns)
+        c.push_back(name + "_" + col);
   }
   for (const auto& [name, v] : r.truth_record)
     c.push_back("truth_" + name);
@@ -232,57 +246,75 @@ std::vector<OutageResult> outage_results(const std::vector<double>& h, double ra
   return out;
 }
 
+void StudyAccumulator::add_estimator(EstimatorAccumulator& a, const EstimatorRecord& r) {
+  a.ensemble.add_run(r.err.data(), r.sigma.data());
+  for (std::size_t k = 0; k < epochs_; ++k) {
+    for (int c = 0; c < kStateChannels; ++c) {
+      a.pool[c].push_back(r.err[k * kStateChannels + c]);
+      const double s = r.sigma[k * kStateChannels + c];
+      a.var_pool[c].push_back(s * s);
+    }
+    if (std::isfinite(r.cov_xy[k])) {
+      a.cov_xy_sum[k] += r.cov_xy[k];
+      ++a.cov_xy_n[k];
+    }
+    for (int b = 0; b < kNeesBlocks; ++b)
+      if (k < r.nees[b].size() && std::isfinite(r.nees[b][k]))
+        a.nees[b].add(k, r.nees[b][k]);
+  }
+  for (std::size_t c = 0; c < a.nis.size(); ++c)
+    for (std::size_t k = 0; k < epochs_ && k < r.nis_sum[c].size(); ++k)
+      a.nis[c].add_sum(k, r.nis_sum[c][k], r.nis_count[c][k]);
+}
+
 void StudyAccumulator::add(std::size_t index, RunRecord&& r) {
   if (index != first_run_ + added_)
     throw DomainError("StudyAccumulator: runs must be added in order");
-  if (r.epochs != epochs_ || r.ekf_err.size() != epochs_ * kEkfChannels ||
-      r.ekf_sigma.size() != epochs_ * kEkfChannels || r.cf_err.size() != epochs_ * kCfChannels ||
-      r.raw_err.size() != epochs_ * kRawChannels || r.ekf_cov_xy.size() != epochs_)
+  bool shape_ok = r.epochs == epochs_ && r.estimators.size() == est_.size() &&
+                  r.cf_err.size() == epochs_ * kCfChannels &&
+                  r.raw_err.size() == epochs_ * kRawChannels;
+  for (const EstimatorRecord& e : r.estimators)
+    shape_ok = shape_ok && e.err.size() == epochs_ * kStateChannels &&
+               e.sigma.size() == epochs_ * kStateChannels && e.cov_xy.size() == epochs_;
+  if (!shape_ok)
     throw DomainError("StudyAccumulator: run record has the wrong shape");
-  ekf_.add_run(r.ekf_err.data(), r.ekf_sigma.data());
+  if (added_ == 0)
+    for (EstimatorAccumulator& a : est_)
+      for (int c = 0; c < kNisChannels; ++c)
+        a.nis.emplace_back(epochs_, r.nis_dim[c]);
+  for (std::size_t e = 0; e < est_.size(); ++e)
+    add_estimator(est_[e], r.estimators[e]);
   cf_.add_run(r.cf_err.data());
   raw_.add_run(r.raw_err.data());
   for (std::size_t k = 0; k < epochs_; ++k) {
-    for (int c = 0; c < kEkfChannels; ++c) {
-      ekf_pool_[c].push_back(r.ekf_err[k * kEkfChannels + c]);
-      const double s = r.ekf_sigma[k * kEkfChannels + c];
-      ekf_var_pool_[c].push_back(s * s);
-    }
     for (int c = 0; c < kCfChannels; ++c)
       cf_pool_[c].push_back(r.cf_err[k * kCfChannels + c]);
     for (int c = 0; c < kRawChannels; ++c)
       raw_pool_[c].push_back(r.raw_err[k * kRawChannels + c]);
-    if (std::isfinite(r.ekf_cov_xy[k])) {
-      ekf_cov_xy_sum_[k] += r.ekf_cov_xy[k];
-      ++ekf_cov_xy_n_[k];
-    }
-    for (int b = 0; b < kNeesBlocks; ++b)
-      if (k < r.nees[b].size() && std::isfinite(r.nees[b][k]))
-        nees_[b].add(k, r.nees[b][k]);
   }
   {
-    std::vector<double> h(epochs_);
-    for (std::size_t k = 0; k < epochs_; ++k)
-      h[k] = std::hypot(r.ekf_err[k * kEkfChannels + ch::kX], r.ekf_err[k * kEkfChannels + ch::kY]);
-    const std::vector<OutageResult> outages =
-        outage_results(h, opt_.eval_rate_hz, opt_.gnss_outages);
-    outages_.insert(outages_.end(), outages.begin(), outages.end());
+    std::vector<double> row{static_cast<double>(index)};
+    for (std::size_t e = 0; e < est_.size(); ++e) {
+      const std::vector<double>& err = r.estimators[e].err;
+      std::vector<double> h(epochs_);
+      for (std::size_t k = 0; k < epochs_; ++k)
+        h[k] = std::hypot(err[k * kStateChannels + ch::kX], err[k * kStateChannels + ch::kY]);
+      const std::vector<OutageResult> outages =
+          outage_results(h, opt_.eval_rate_hz, opt_.gnss_outages);
+      est_[e].outages.insert(est_[e].outages.end(), outages.begin(), outages.end());
+      append_run_figures(row, r.estimators[e], opt_, epochs_, opt_.consistency_confidence, outages);
+    }
+    for (const auto& [name, v] : r.truth_record)
+      row.push_back(v);
     std::vector<std::string> cols = run_columns(r, opt_);
     if (added_ == 0)
       run_columns_ = std::move(cols);
     else if (cols != run_columns_)
       throw DomainError("StudyAccumulator: runs record different truth draws");
-    run_rows_.push_back(run_row(index, r, opt_, epochs_, opt_.consistency_confidence, outages));
+    run_rows_.push_back(std::move(row));
   }
-  if (added_ == 0) {
-    nis_dim_ = r.nis_dim;
-    for (int c = 0; c < kNisChannels; ++c)
-      nis_.emplace_back(epochs_, r.nis_dim[c]);
+  if (added_ == 0)
     residuals_ = std::move(r.residuals);
-  }
-  for (int c = 0; c < kNisChannels; ++c)
-    for (std::size_t k = 0; k < epochs_ && k < r.nis_sum[c].size(); ++k)
-      nis_[c].add_sum(k, r.nis_sum[c][k], r.nis_count[c][k]);
   timing_.simulation_s += r.timing.simulation_s;
   timing_.sensors_s += r.timing.sensors_s;
   timing_.decode_s += r.timing.decode_s;
@@ -441,6 +473,88 @@ ConsistencyResult consistency_result(const std::string& name, const ConsistencyS
 
 } // namespace
 
+EstimatorResult StudyAccumulator::estimator_result(const std::string& name,
+                                                   const EstimatorAccumulator& a,
+                                                   std::size_t k0) const {
+  const auto& g = opt_.geometry;
+  EstimatorResult E;
+  E.name = name;
+  for (int c = 0; c < kStateChannels; ++c)
+    E.channels.push_back(
+        channel_result(state_channels()[c], a.ensemble, c, a.pool[c], &a.var_pool[c], epochs_, k0));
+
+  // Horizontal error magnitudes, all epochs (for the per-epoch THU) and after convergence.
+  const auto h = hypot_of(a.pool[ch::kX], a.pool[ch::kY]);
+  E.horizontal = summarize_errors(after(h, epochs_, k0), {});
+  E.thu = thu_of(g, after(a.pool[ch::kRoll], epochs_, k0), after(a.pool[ch::kPitch], epochs_, k0),
+                 after(a.pool[ch::kYaw], epochs_, k0), after(h, epochs_, k0));
+  E.thu.thu95_per_epoch =
+      thu95_per_epoch(g, a.pool[ch::kRoll], a.pool[ch::kPitch], a.pool[ch::kYaw], h, epochs_);
+
+  // THU per epoch from the estimator's covariance, with the variances averaged over runs.
+  E.cov_thu95.assign(epochs_, kNaN);
+  E.cov_thu99.assign(epochs_, kNaN);
+  for (std::size_t k = 0; k < epochs_; ++k) {
+    auto var = [&](int c) {
+      const double s = a.ensemble.predicted_sigma(k, c);
+      return s * s;
+    };
+    const double vr = var(ch::kRoll), vp = var(ch::kPitch), vy = var(ch::kYaw);
+    const double vx = var(ch::kX), vyy = var(ch::kY);
+    const double cxy = a.cov_xy_n[k] ? a.cov_xy_sum[k] / double(a.cov_xy_n[k]) : 0.0;
+    if (!std::isfinite(vr + vp + vy + vx + vyy))
+      continue;
+    try {
+      E.cov_thu95[k] = thu_from_covariance(g, vr, vp, vy, vx, vyy, cxy, 0.95).total_m;
+      E.cov_thu99[k] = thu_from_covariance(g, vr, vp, vy, vx, vyy, cxy, 0.99).total_m;
+    } catch (const DomainError&) {
+      E.cov_thu95[k] = E.cov_thu99[k] = std::numeric_limits<double>::infinity();
+    }
+  }
+
+  const double conf = opt_.consistency_confidence;
+  double frac_min = kInf;
+  int frac_n = 0;
+  for (int b = 0; b < kNeesBlocks; ++b) {
+    E.nees.push_back(consistency_result(nees_block_name(b), a.nees[b], k0, conf));
+    if (std::isfinite(E.nees.back().fraction_inside)) {
+      frac_min = std::min(frac_min, E.nees.back().fraction_inside);
+      ++frac_n;
+    }
+  }
+  E.nees_fraction_inside = frac_n ? frac_min : kNaN;
+  for (std::size_t c = 0; c < a.nis.size(); ++c)
+    E.nis.push_back(consistency_result(nis_channel_name(int(c)), a.nis[c], k0, conf));
+
+  // A finite position and orientation at every epoch after convergence in every run.
+  std::size_t have = 0, total = 0;
+  for (std::size_t i = 0; i < a.pool[0].size(); ++i) {
+    if (i % epochs_ < k0)
+      continue;
+    ++total;
+    bool ok = true;
+    for (int c = 0; c < 6; ++c)
+      ok = ok && std::isfinite(a.pool[c][i]);
+    have += ok;
+  }
+  E.estimated_fraction = total ? double(have) / double(total) : 0.0;
+
+  // GNSS outages: the drift at their end and the re-convergence time, over runs and outages.
+  std::vector<double> drift, reconv;
+  for (const OutageResult& o : a.outages) {
+    if (std::isfinite(o.drift_m))
+      drift.push_back(o.drift_m);
+    reconv.push_back(std::isnan(o.reconvergence_s) ? kInf : o.reconvergence_s);
+  }
+  if (!drift.empty()) {
+    E.outage_drift_max_m = *std::max_element(drift.begin(), drift.end());
+    E.outage_drift_p95_m = percentiles(std::move(drift), {0.95})[0];
+  }
+  if (!reconv.empty())
+    E.outage_reconvergence_p95_s = percentiles(std::move(reconv), {0.95})[0];
+  return E;
+}
+
 StudyResult StudyAccumulator::finish() const {
   StudyResult R;
   R.runs = added_;
@@ -458,117 +572,46 @@ StudyResult StudyAccumulator::finish() const {
     ++k0;
   const auto& g = opt_.geometry;
 
-  for (int c = 0; c < kEkfChannels; ++c)
-    R.ekf.push_back(
-        channel_result(ekf_channels()[c], ekf_, c, ekf_pool_[c], &ekf_var_pool_[c], epochs_, k0));
+  for (std::size_t e = 0; e < est_.size(); ++e)
+    R.estimators.push_back(estimator_result(opt_.estimators[e], est_[e], k0));
   for (int c = 0; c < kCfChannels; ++c)
     R.cf.push_back(channel_result(cf_channels()[c], cf_, c, cf_pool_[c], nullptr, epochs_, k0));
   for (int c = 0; c < kRawChannels; ++c)
     R.raw.push_back(channel_result(raw_channels()[c], raw_, c, raw_pool_[c], nullptr, epochs_, k0));
 
-  // Horizontal error magnitudes, all epochs (for the per-epoch THU) and after convergence.
-  const auto ekf_h = hypot_of(ekf_pool_[ch::kX], ekf_pool_[ch::kY]);
   const auto raw_h = hypot_of(raw_pool_[ch::kRawX], raw_pool_[ch::kRawY]);
-  R.ekf_horizontal = summarize_errors(after(ekf_h, epochs_, k0), {});
   R.raw_horizontal = summarize_errors(after(raw_h, epochs_, k0), {});
   // The complementary filter estimates attitude only; its THU uses the raw GNSS position.
   R.cf_horizontal = R.raw_horizontal;
-
-  R.ekf_thu =
-      thu_of(g, after(ekf_pool_[ch::kRoll], epochs_, k0), after(ekf_pool_[ch::kPitch], epochs_, k0),
-             after(ekf_pool_[ch::kYaw], epochs_, k0), after(ekf_h, epochs_, k0));
   R.cf_thu = thu_of(g, after(cf_pool_[ch::kCfRoll], epochs_, k0),
                     after(cf_pool_[ch::kCfPitch], epochs_, k0),
                     after(cf_pool_[ch::kCfYaw], epochs_, k0), after(raw_h, epochs_, k0));
   R.raw_thu = thu_of(g, after(raw_pool_[ch::kRawRoll], epochs_, k0),
                      after(raw_pool_[ch::kRawPitch], epochs_, k0),
                      after(raw_pool_[ch::kRawYaw], epochs_, k0), after(raw_h, epochs_, k0));
-  R.ekf_thu.thu95_per_epoch = thu95_per_epoch(g, ekf_pool_[ch::kRoll], ekf_pool_[ch::kPitch],
-                                              ekf_pool_[ch::kYaw], ekf_h, epochs_);
   R.cf_thu.thu95_per_epoch = thu95_per_epoch(g, cf_pool_[ch::kCfRoll], cf_pool_[ch::kCfPitch],
                                              cf_pool_[ch::kCfYaw], raw_h, epochs_);
   R.raw_thu.thu95_per_epoch = thu95_per_epoch(g, raw_pool_[ch::kRawRoll], raw_pool_[ch::kRawPitch],
                                               raw_pool_[ch::kRawYaw], raw_h, epochs_);
+  R.outages = est_.empty() ? 0 : est_[0].outages.size();
 
-  // THU per epoch from the EKF covariance, with the variances averaged over runs.
-  R.ekf_cov_thu95.assign(epochs_, kNaN);
-  R.ekf_cov_thu99.assign(epochs_, kNaN);
-  for (std::size_t k = 0; k < epochs_; ++k) {
-    auto var = [&](int c) {
-      const double s = ekf_.predicted_sigma(k, c);
-      return s * s;
-    };
-    const double vr = var(ch::kRoll), vp = var(ch::kPitch), vy = var(ch::kYaw);
-    const double vx = var(ch::kX), vyy = var(ch::kY);
-    const double cxy = ekf_cov_xy_n_[k] ? ekf_cov_xy_sum_[k] / double(ekf_cov_xy_n_[k]) : 0.0;
-    if (!std::isfinite(vr + vp + vy + vx + vyy))
-      continue;
-    try {
-      R.ekf_cov_thu95[k] = thu_from_covariance(g, vr, vp, vy, vx, vyy, cxy, 0.95).total_m;
-      R.ekf_cov_thu99[k] = thu_from_covariance(g, vr, vp, vy, vx, vyy, cxy, 0.99).total_m;
-    } catch (const DomainError&) {
-      R.ekf_cov_thu95[k] = R.ekf_cov_thu99[k] = std::numeric_limits<double>::infinity();
-    }
-  }
-
-  const double conf = opt_.consistency_confidence;
-  double frac_min = kInf;
-  int frac_n = 0;
-  for (int b = 0; b < kNeesBlocks; ++b) {
-    R.nees.push_back(consistency_result(nees_block_name(b), nees_[b], k0, conf));
-    if (std::isfinite(R.nees.back().fraction_inside)) {
-      frac_min = std::min(frac_min, R.nees.back().fraction_inside);
-      ++frac_n;
-    }
-  }
-  R.nees_fraction_inside = frac_n ? frac_min : kNaN;
-  for (std::size_t c = 0; c < nis_.size(); ++c)
-    R.nis.push_back(consistency_result(nis_channel_name(int(c)), nis_[c], k0, conf));
-
-  // Requirement A: the EKF gave a finite position and orientation at every epoch after
-  // convergence in every run.
-  std::size_t have = 0, total = 0;
-  for (std::size_t i = 0; i < ekf_pool_[0].size(); ++i) {
-    if (i % epochs_ < k0)
-      continue;
-    ++total;
-    bool ok = true;
-    for (int c = 0; c < 6; ++c)
-      ok = ok && std::isfinite(ekf_pool_[c][i]);
-    have += ok;
-  }
-  R.estimated_fraction = total ? double(have) / double(total) : 0.0;
-
+  // Requirements A-D from the verdict estimator.
+  R.verdict = verdict_;
+  const EstimatorResult& V = R.estimators[verdict_];
   RequirementInputs in;
-  in.estimated_fraction = R.estimated_fraction;
-  in.thu95_m = R.ekf_thu.thu95.total_m;
-  in.roll_error_p95_deg = rad2deg(R.ekf_thu.roll_p95_rad);
-  in.pitch_error_p95_deg = rad2deg(R.ekf_thu.pitch_p95_rad);
-  in.heading_error_p95_deg = rad2deg(R.ekf_thu.heading_p95_rad);
+  in.estimated_fraction = V.estimated_fraction;
+  in.thu95_m = V.thu.thu95.total_m;
+  in.roll_error_p95_deg = rad2deg(V.thu.roll_p95_rad);
+  in.pitch_error_p95_deg = rad2deg(V.thu.pitch_p95_rad);
+  in.heading_error_p95_deg = rad2deg(V.thu.heading_p95_rad);
   R.requirements = check_requirements(in, opt_.limits);
   R.all_pass = std::all_of(R.requirements.begin(), R.requirements.end(),
                            [](const RequirementCheck& c) { return c.pass; });
-
-  // GNSS outages: the drift at their end and the re-convergence time, over runs and outages.
-  R.outages = outages_.size();
-  std::vector<double> drift, reconv;
-  for (const OutageResult& o : outages_) {
-    if (std::isfinite(o.drift_m))
-      drift.push_back(o.drift_m);
-    reconv.push_back(std::isnan(o.reconvergence_s) ? kInf : o.reconvergence_s);
-  }
-  if (!drift.empty()) {
-    R.outage_drift_max_m = *std::max_element(drift.begin(), drift.end());
-    R.outage_drift_p95_m = percentiles(std::move(drift), {0.95})[0];
-  }
-  if (!reconv.empty())
-    R.outage_reconvergence_p95_s = percentiles(std::move(reconv), {0.95})[0];
 
   R.residuals = residuals_;
   R.timing = timing_;
   R.counters = counters_;
   (void)runs_;
-  (void)nis_dim_;
   return R;
 }
 

@@ -1,11 +1,13 @@
 #pragma once
-// Reduction of Monte Carlo runs into the statistics of thesis 5.6: per-state error envelopes
-// over runs against time (fig. 5.4-5.9), pooled error summaries after the convergence time,
-// THU95/THU99 (eq. 1.1-1.3) for the EKF, the complementary filter and the raw sensors, the
-// THU per epoch from the EKF covariance, NEES/NIS consistency and the requirement verdict
-// (thesis 1.4). Runs are added in run order (see run_ordered), so results are bit-identical
-// for any thread count. Plain data in, plain data out: JSON, CSV and figures are written by
-// io/montecarlo_output.
+// Reduction of Monte Carlo runs into the statistics of thesis 5.6, for each full estimator
+// (the EKF, and the others the study evaluates, each under its name): per-state error
+// envelopes over runs against time (fig. 5.4-5.9), pooled error summaries after the
+// convergence time, THU95/THU99 (eq. 1.1-1.3), the THU per epoch from the estimator's
+// covariance, NEES/NIS consistency and the GNSS outage figures; THU95/THU99 of the
+// complementary filter and the raw sensors; the requirement verdict (thesis 1.4) of one
+// estimator, the verdict estimator. Runs are added in run order (see run_ordered), so results are
+// bit-identical for any thread count. Plain data in, plain data out: JSON, CSV and figures are
+// written by io/montecarlo_output.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -28,10 +30,10 @@ struct ChannelSpec {
   double display_scale;     ///< SI value times this = display value
 };
 
-/// EKF channels: the first 24 filter states (eta, nu, nu_dot, gyro bias, accelerometer bias),
-/// in the order of filter::StateID.
-inline constexpr int kEkfChannels = 24;
-const std::array<ChannelSpec, kEkfChannels>& ekf_channels();
+/// Channels of a full estimator (the EKF, the INS, ...): the first 24 filter states (eta, nu,
+/// nu_dot, gyro bias, accelerometer bias), in the order of filter::StateID.
+inline constexpr int kStateChannels = 24;
+const std::array<ChannelSpec, kStateChannels>& state_channels();
 /// Complementary filter channels: roll, pitch, yaw.
 inline constexpr int kCfChannels = 3;
 const std::array<ChannelSpec, kCfChannels>& cf_channels();
@@ -47,9 +49,9 @@ inline constexpr int kCfRoll = 0, kCfPitch = 1, kCfYaw = 2;
 inline constexpr int kRawX = 0, kRawY = 1, kRawRoll = 2, kRawPitch = 3, kRawYaw = 4;
 } // namespace ch
 
-/// NEES blocks of the EKF.
+/// NEES blocks of a full estimator.
 enum NeesBlock : int { kNeesPosition = 0, kNeesAttitude, kNeesVelocity, kNeesBlocks };
-/// NIS channels of the EKF, per sensor measurement.
+/// NIS channels of a full estimator, per sensor measurement.
 enum NisChannel : int {
   kNisImu = 0,
   kNisInclinometer,
@@ -74,25 +76,35 @@ struct RunTiming {
   double simulation_s = 0.0; ///< truth integration
   double sensors_s = 0.0;    ///< sensor error models and encoding to raw bytes
   double decode_s = 0.0;     ///< framing, decoding, averaging, conversion
-  double filter_s = 0.0;     ///< EKF + complementary filter
+  double filter_s = 0.0;     ///< the estimators (EKF, complementary filter, ...)
   double evaluation_s = 0.0; ///< errors against the truth inside the run
   double run_cpu_s = 0.0;    ///< thread CPU time of the whole run
+};
+
+/// What one full estimator contributes to a run, at the evaluation epochs. Error arrays are
+/// epoch-major: a[k * kStateChannels + c]. NaN = no value.
+struct EstimatorRecord {
+  std::vector<double> err, sigma;                    ///< epochs x kStateChannels (estimate - truth)
+  std::vector<double> cov_xy;                        ///< epochs: P(x, y) [m^2]
+  std::array<std::vector<double>, kNeesBlocks> nees; ///< epochs each
+  /// NIS per sensor: sum and count of the NIS values in each epoch bin (k-1, k].
+  std::array<std::vector<double>, kNisChannels> nis_sum;
+  std::array<std::vector<std::uint32_t>, kNisChannels> nis_count;
+
+  /// Allocates every array for `epochs` epochs, filled with NaN (counts 0).
+  void allocate(std::size_t epochs);
 };
 
 /// Everything one run contributes, sampled at the evaluation epochs t_k = k / eval_rate_hz,
 /// k = 0..epochs-1. Error arrays are epoch-major: a[k * channels + c]. NaN = no value.
 struct RunRecord {
   std::size_t epochs = 0;
-  std::vector<double> ekf_err, ekf_sigma;            ///< epochs x kEkfChannels (estimate - truth)
-  std::vector<double> ekf_cov_xy;                    ///< epochs: P(x, y) of the EKF [m^2]
-  std::vector<double> cf_err;                        ///< epochs x kCfChannels
-  std::vector<double> raw_err;                       ///< epochs x kRawChannels
-  std::array<std::vector<double>, kNeesBlocks> nees; ///< epochs each
-  /// NIS per sensor: sum and count of the NIS values in each epoch bin (k-1, k].
-  std::array<std::vector<double>, kNisChannels> nis_sum;
-  std::array<std::vector<std::uint32_t>, kNisChannels> nis_count;
-  std::array<int, kNisChannels> nis_dim{6, 2, 3, 1, 2};
-  std::vector<ResidualSeries> residuals; ///< only from run 0 (may be empty)
+  /// The full estimators, in the order of StudyOptions::estimators (0: the EKF).
+  std::vector<EstimatorRecord> estimators;
+  std::vector<double> cf_err;                           ///< epochs x kCfChannels
+  std::vector<double> raw_err;                          ///< epochs x kRawChannels
+  std::array<int, kNisChannels> nis_dim{6, 2, 3, 1, 2}; ///< of every estimator's NIS
+  std::vector<ResidualSeries> residuals;                ///< only from run 0 (may be empty)
   RunTiming timing;
   /// Filter counters of this run (name -> count), summed over runs in the summary.
   std::vector<std::pair<std::string, double>> counters;
@@ -100,8 +112,9 @@ struct RunRecord {
   /// perturbation. Written to runs.csv so that a run can be inspected and replayed alone.
   std::vector<std::pair<std::string, double>> truth_record;
 
-  /// Allocates every array for `epochs` epochs, filled with NaN (counts 0).
-  void allocate(std::size_t epochs);
+  /// Allocates every array for `epochs` epochs and `estimators` full estimators, filled with
+  /// NaN (counts 0).
+  void allocate(std::size_t epochs, std::size_t estimators = 1);
 };
 
 struct StudyOptions {
@@ -113,9 +126,15 @@ struct StudyOptions {
   /// The scenario's GNSS outages (not a configuration key: montecarlo takes them from the
   /// scenario), for the outage drift and re-convergence figures.
   std::vector<sim::TimeWindow> gnss_outages;
+  /// Names of the full estimators in RunRecord::estimators, in that order; each name is the
+  /// prefix of its figures ("ekf" -> ekf_thu95_m). Not a configuration key: montecarlo takes
+  /// them from its table of estimators (eval::montecarlo_estimator_names()).
+  std::vector<std::string> estimators = {std::string("ekf")};
+  /// The estimator whose figures decide the requirement verdict (one of `estimators`).
+  std::string verdict_estimator = "ekf";
 };
 
-/// One GNSS outage of one run: the EKF's horizontal error at its end (the last epoch before
+/// One GNSS outage of one run: an estimator's horizontal error at its end (the last epoch before
 /// the receiver is back), and the time after its end until the error is back within twice its
 /// p95 over the 30 s before the outage (NaN if it never is within the run).
 struct OutageResult {
@@ -152,6 +171,26 @@ struct ConsistencyResult {
   std::size_t samples = 0;
 };
 
+/// The statistics of one full estimator over the study.
+struct EstimatorResult {
+  std::string name;                    ///< prefix of its figures, e.g. "ekf"
+  std::vector<ChannelResult> channels; ///< kStateChannels
+  ErrorSummary horizontal;             ///< |e_h|, pooled
+  ThuResult thu;
+  /// THU95 and THU99 per epoch from the estimator's own covariance (mean variance over runs).
+  std::vector<double> cov_thu95, cov_thu99;
+
+  std::vector<ConsistencyResult> nees, nis;
+  double nees_fraction_inside = 0.0; ///< the smallest of the three blocks' fractions
+  /// Over runs and outages (NaN without outages): p95 and maximum of the drift at the outage's
+  /// end, p95 of the re-convergence time (an outage never re-converged counts as +inf).
+  double outage_drift_p95_m = kNaN, outage_drift_max_m = kNaN;
+  double outage_reconvergence_p95_s = kNaN;
+  /// Fraction of epochs after convergence, over all runs, with a finite position and attitude
+  /// (requirement A).
+  double estimated_fraction = 0.0;
+};
+
 struct StudyResult {
   std::size_t runs = 0;
   std::size_t epochs = 0;
@@ -160,26 +199,23 @@ struct StudyResult {
   SurveyGeometry geometry;
   std::vector<double> t_s;
 
-  std::vector<ChannelResult> ekf, cf, raw;
-  ErrorSummary ekf_horizontal, cf_horizontal, raw_horizontal; ///< |e_h|, pooled
-  ThuResult ekf_thu, cf_thu, raw_thu;
-  /// THU95 and THU99 per epoch from the EKF's own covariance (mean variance over runs).
-  std::vector<double> ekf_cov_thu95, ekf_cov_thu99;
+  /// The full estimators, in the order of StudyOptions::estimators (0: the EKF).
+  std::vector<EstimatorResult> estimators;
+  std::vector<ChannelResult> cf, raw;
+  ErrorSummary cf_horizontal, raw_horizontal; ///< |e_h|, pooled
+  ThuResult cf_thu, raw_thu;
+  std::size_t outages = 0; ///< the scenario's GNSS outages times the runs
 
-  std::vector<ConsistencyResult> nees, nis;
-  double nees_fraction_inside = 0.0; ///< the smallest of the three blocks' fractions
-  /// Over runs and outages (NaN without outages): p95 and maximum of the drift at the outage's
-  /// end, p95 of the re-convergence time (an outage never re-converged counts as +inf).
-  std::size_t outages = 0;
-  double outage_drift_p95_m = kNaN, outage_drift_max_m = kNaN;
-  double outage_reconvergence_p95_s = kNaN;
-
-  double estimated_fraction = 0.0; ///< requirement A
+  /// The requirement verdict, of estimators[verdict].
+  std::size_t verdict = 0;
   std::vector<RequirementCheck> requirements;
   bool all_pass = false;
+  /// The verdict estimator.
+  const EstimatorResult& verdict_estimator() const { return estimators.at(verdict); }
 
-  /// One row per run (runs.csv): `run`, the run's EKF errors after the convergence time
-  /// (p95 of |e| and maximum), its NEES fractions inside the bounds, then its truth draw.
+  /// One row per run (runs.csv): `run`, per estimator (prefixed by its name) the run's errors
+  /// after the convergence time (p95 of |e| and maximum), its NEES fractions inside the bounds
+  /// and, with outages, its largest outage figures; then its truth draw.
   std::vector<std::string> run_columns;
   std::vector<std::vector<double>> run_rows;
 
@@ -192,33 +228,45 @@ struct StudyResult {
 class StudyAccumulator {
 public:
   /// `first_run` is the index of the first run added (a replay of run I alone: first_run = I,
-  /// runs = 1).
+  /// runs = 1). Throws DomainError if opt.verdict_estimator is not one of opt.estimators.
   StudyAccumulator(const StudyOptions& opt, std::size_t epochs, std::size_t runs,
                    std::size_t first_run = 0);
-  /// Adds run `index` (must be first_run, first_run + 1, ... in order; throws DomainError
-  /// otherwise).
+  /// Adds run `index` (must be first_run, first_run + 1, ... in order, with one
+  /// EstimatorRecord per estimator; throws DomainError otherwise).
   void add(std::size_t index, RunRecord&& r);
   StudyResult finish() const;
   std::size_t epochs() const { return epochs_; }
 
 private:
+  // One full estimator's accumulated runs.
+  struct EstimatorAccumulator {
+    EstimatorAccumulator(std::size_t epochs, std::size_t runs);
+    Ensemble ensemble;
+    // Per-run error storage for the pooled percentiles: [channel][run * epochs + k].
+    std::vector<std::vector<double>> pool;
+    std::vector<std::vector<double>> var_pool; ///< predicted variances, same layout
+    std::vector<double> cov_xy_sum;
+    std::vector<std::size_t> cov_xy_n;
+    std::vector<ConsistencySeries> nees, nis;
+    std::vector<OutageResult> outages; ///< every run's, in run order
+  };
+  void add_estimator(EstimatorAccumulator& a, const EstimatorRecord& e);
+  EstimatorResult estimator_result(const std::string& name, const EstimatorAccumulator& a,
+                                   std::size_t k0) const;
+
   StudyOptions opt_;
   std::size_t epochs_, runs_, first_run_;
+  std::size_t verdict_ = 0;
   std::size_t added_ = 0;
   std::vector<std::string> run_columns_;
   std::vector<std::vector<double>> run_rows_;
-  Ensemble ekf_, cf_, raw_;
+  std::vector<EstimatorAccumulator> est_;
+  Ensemble cf_, raw_;
   // Per-run error storage for the pooled percentiles: [channel][run * epochs + k].
-  std::vector<std::vector<double>> ekf_pool_, cf_pool_, raw_pool_;
-  std::vector<std::vector<double>> ekf_var_pool_; ///< predicted variances, same layout
-  std::vector<double> ekf_cov_xy_sum_;
-  std::vector<std::size_t> ekf_cov_xy_n_;
-  std::vector<ConsistencySeries> nees_, nis_;
-  std::array<int, kNisChannels> nis_dim_{};
+  std::vector<std::vector<double>> cf_pool_, raw_pool_;
   std::vector<ResidualSeries> residuals_;
   RunTiming timing_;
   std::vector<std::pair<std::string, double>> counters_;
-  std::vector<OutageResult> outages_; ///< every run's, in run order
 };
 
 } // namespace asvnav::eval

@@ -1,9 +1,12 @@
 #include "asvnav/io/montecarlo_output.h"
 
+#include <array>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "asvnav/core/units.h"
 #include "asvnav/io/csv_writer.h"
@@ -27,6 +30,32 @@ std::string unit_tag(const std::string& u) {
       s += u[i];
   }
   return s;
+}
+
+// The name of a full estimator in tables and titles: "ekf" -> "EKF".
+std::string label(const std::string& name) {
+  std::string s = name;
+  for (char& c : s)
+    c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// The file name prefix of a full estimator's CSVs and figures: none for the first (the EKF),
+// "<name>_" for the others.
+std::string file_prefix(const StudyResult& R, std::size_t e) {
+  return e == 0 ? std::string() : R.estimators[e].name + "_";
+}
+
+// Mean over the epochs after the convergence time of the finite values of v.
+double mean_after_convergence(const StudyResult& R, const std::vector<double>& v) {
+  double s = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < R.epochs; ++k)
+    if (R.t_s[k] >= R.convergence_time_s && std::isfinite(v[k])) {
+      s += v[k];
+      ++n;
+    }
+  return n ? s / double(n) : NAN;
 }
 
 std::string fmt(const char* f, double v) {
@@ -129,27 +158,40 @@ Json montecarlo_summary(const StudyResult& R, const MonteCarloMeta& m,
   j["convergence_time_s"] = R.convergence_time_s;
   j["depth_m"] = R.geometry.depth_m;
   j["swath_angle_deg"] = rad2deg(R.geometry.swath_angle_rad);
-  j["ekf_thu95_m"] = R.ekf_thu.thu95.total_m;
-  j["ekf_thu99_m"] = R.ekf_thu.thu99.total_m;
+  Json names = Json::array();
+  for (const auto& e : R.estimators)
+    names.push_back(e.name);
+  j["estimators"] = names;
+  j["verdict_estimator"] = R.verdict_estimator().name;
+  for (const auto& e : R.estimators) {
+    j[e.name + "_thu95_m"] = e.thu.thu95.total_m;
+    j[e.name + "_thu99_m"] = e.thu.thu99.total_m;
+  }
   j["complementary_thu95_m"] = R.cf_thu.thu95.total_m;
   j["complementary_thu99_m"] = R.cf_thu.thu99.total_m;
   j["raw_thu95_m"] = R.raw_thu.thu95.total_m;
   j["raw_thu99_m"] = R.raw_thu.thu99.total_m;
-  const std::pair<const char*, const eval::ThuResult*> est[] = {
-      {"ekf", &R.ekf_thu}, {"complementary", &R.cf_thu}, {"raw", &R.raw_thu}};
-  for (const auto& [name, t] : est) {
-    const std::string p = name;
+  std::vector<std::pair<std::string, const eval::ThuResult*>> est;
+  for (const auto& e : R.estimators)
+    est.emplace_back(e.name, &e.thu);
+  est.emplace_back("complementary", &R.cf_thu);
+  est.emplace_back("raw", &R.raw_thu);
+  for (const auto& [p, t] : est) {
     j[p + "_roll_error_p95_deg"] = rad2deg(t->roll_p95_rad);
     j[p + "_pitch_error_p95_deg"] = rad2deg(t->pitch_p95_rad);
     j[p + "_heading_error_p95_deg"] = rad2deg(t->heading_p95_rad);
     j[p + "_horizontal_error_p95_m"] = t->horizontal_p95_m;
     j[p + "_iho_s44_order"] = t->iho_order;
   }
-  j["nees_fraction_inside"] = R.nees_fraction_inside;
+  j["nees_fraction_inside"] = R.verdict_estimator().nees_fraction_inside;
+  for (const auto& e : R.estimators)
+    j[e.name + "_nees_fraction_inside"] = e.nees_fraction_inside;
   j["gnss_outages"] = R.outages;
-  j["ekf_outage_drift_p95_m"] = R.outage_drift_p95_m;
-  j["ekf_outage_drift_max_m"] = R.outage_drift_max_m;
-  j["ekf_outage_reconvergence_p95_s"] = R.outage_reconvergence_p95_s;
+  for (const auto& e : R.estimators) {
+    j[e.name + "_outage_drift_p95_m"] = e.outage_drift_p95_m;
+    j[e.name + "_outage_drift_max_m"] = e.outage_drift_max_m;
+    j[e.name + "_outage_reconvergence_p95_s"] = e.outage_reconvergence_p95_s;
+  }
   Json req = Json::array();
   for (const auto& c : R.requirements)
     req.push_back(Json{{"id", c.id},
@@ -162,24 +204,24 @@ Json montecarlo_summary(const StudyResult& R, const MonteCarloMeta& m,
   j["requirements"] = req;
   j["all_requirements_pass"] = R.all_pass;
   j["thesis_reference"] = Json{{"ekf_thu99_m", 0.2892}, {"raw_thu99_m", 4.8212}};
-  j["thu"] = Json{{"ekf", thu_json(R.ekf_thu)},
-                  {"complementary", thu_json(R.cf_thu)},
-                  {"raw", thu_json(R.raw_thu)},
-                  {"ekf_covariance_thu95_mean_m", [&] {
-                     double s = 0;
-                     std::size_t n = 0;
-                     for (std::size_t k = 0; k < R.epochs; ++k)
-                       if (R.t_s[k] >= R.convergence_time_s && std::isfinite(R.ekf_cov_thu95[k])) {
-                         s += R.ekf_cov_thu95[k];
-                         ++n;
-                       }
-                     return n ? s / double(n) : NAN;
-                   }()}};
-  j["ekf_states"] = states_json(R.ekf);
+  Json thu = Json::object();
+  for (const auto& e : R.estimators)
+    thu[e.name] = thu_json(e.thu);
+  thu["complementary"] = thu_json(R.cf_thu);
+  thu["raw"] = thu_json(R.raw_thu);
+  for (const auto& e : R.estimators)
+    thu[e.name + "_covariance_thu95_mean_m"] = mean_after_convergence(R, e.cov_thu95);
+  j["thu"] = thu;
+  for (const auto& e : R.estimators)
+    j[e.name + "_states"] = states_json(e.channels);
   j["complementary_states"] = states_json(R.cf);
   j["raw_states"] = states_json(R.raw);
-  j["nees"] = consistency_json(R.nees, "block");
-  j["nis"] = consistency_json(R.nis, "sensor");
+  j["nees"] = consistency_json(R.verdict_estimator().nees, "block");
+  j["nis"] = consistency_json(R.verdict_estimator().nis, "sensor");
+  for (const auto& e : R.estimators) {
+    j[e.name + "_nees"] = consistency_json(e.nees, "block");
+    j[e.name + "_nis"] = consistency_json(e.nis, "sensor");
+  }
   Json w = Json::array();
   for (const auto& r : whiteness)
     w.push_back(Json{{"residual", r.name},
@@ -214,19 +256,20 @@ Json montecarlo_summary(const StudyResult& R, const MonteCarloMeta& m,
 
 std::string montecarlo_console_tables(const StudyResult& R, const MonteCarloMeta& m) {
   std::string s;
-  s += "Requirements (thesis 1.4), " + m.scenario_name + ", " + std::to_string(R.runs) +
-       " runs, EKF:\n\n";
+  s += "Requirements (thesis 1.4), " + m.scenario_name + ", " + std::to_string(R.runs) + " runs, " +
+       label(R.verdict_estimator().name) + ":\n\n";
   s += eval::requirement_table_markdown(R.requirements);
   s += "\nTHU (thesis eq. 1.3; depth " + fmt("%.4g", R.geometry.depth_m) + " m, swath " +
        fmt("%.4g", rad2deg(R.geometry.swath_angle_rad)) + " deg):\n\n";
   s += "| estimator | roll p95 [deg] | pitch p95 [deg] | heading p95 [deg] | horizontal p95 [m] | "
        "THU95 [m] | THU99 [m] | IHO S-44 order |\n|---|---:|---:|---:|---:|---:|---:|---|\n";
-  const std::pair<const char*, const eval::ThuResult*> est[] = {
-      {"EKF", &R.ekf_thu},
-      {"complementary (+ raw GNSS position)", &R.cf_thu},
-      {"raw sensors", &R.raw_thu}};
+  std::vector<std::pair<std::string, const eval::ThuResult*>> est;
+  for (const auto& e : R.estimators)
+    est.emplace_back(label(e.name), &e.thu);
+  est.emplace_back("complementary (+ raw GNSS position)", &R.cf_thu);
+  est.emplace_back("raw sensors", &R.raw_thu);
   for (const auto& [name, t] : est)
-    s += std::string("| ") + name + " | " + fmt("%.4f", rad2deg(t->roll_p95_rad)) + " | " +
+    s += "| " + name + " | " + fmt("%.4f", rad2deg(t->roll_p95_rad)) + " | " +
          fmt("%.4f", rad2deg(t->pitch_p95_rad)) + " | " + fmt("%.4f", rad2deg(t->heading_p95_rad)) +
          " | " + fmt("%.4f", t->horizontal_p95_m) + " | " + fmt("%.4f", t->thu95.total_m) + " | " +
          fmt("%.4f", t->thu99.total_m) + " | " + t->iho_order + " |\n";
@@ -259,69 +302,107 @@ void write_montecarlo_outputs(const std::string& dir, const StudyResult& R, Mont
       {"error_accel_bias", "Accelerometer bias error", {21, 22, 23}},
   };
   Json manifest = Json::array();
-  for (const auto& f : figs) {
-    std::vector<const ChannelResult*> ch;
-    Json chans = Json::array();
-    for (int c : f.ekf) {
-      ch.push_back(&R.ekf[c]);
-      chans.push_back(Json{{"name", R.ekf[c].spec.name},
-                           {"unit", R.ekf[c].spec.display_unit},
-                           {"prefix", std::string(R.ekf[c].spec.name)},
-                           {"suffix", unit_tag(R.ekf[c].spec.display_unit)}});
+  Json estimator_names = Json::array();
+  for (const auto& e : R.estimators)
+    estimator_names.push_back(e.name);
+  for (std::size_t e = 0; e < R.estimators.size(); ++e) {
+    const eval::EstimatorResult& E = R.estimators[e];
+    for (const auto& f : figs) {
+      std::vector<const ChannelResult*> ch;
+      Json chans = Json::array();
+      for (int c : f.ekf) {
+        ch.push_back(&E.channels[c]);
+        chans.push_back(Json{{"name", E.channels[c].spec.name},
+                             {"unit", E.channels[c].spec.display_unit},
+                             {"prefix", std::string(E.channels[c].spec.name)},
+                             {"suffix", unit_tag(E.channels[c].spec.display_unit)}});
+      }
+      const std::string name = file_prefix(R, e) + f.name;
+      envelope_csv(csv + "/" + name + ".csv", R, ch);
+      manifest.push_back(Json{{"name", name},
+                              {"title", e == 0 ? f.title : label(E.name) + ": " + f.title},
+                              {"kind", "envelope"},
+                              {"estimator", label(E.name)},
+                              {"csv", "csv/" + name + ".csv"},
+                              {"channels", chans}});
     }
-    envelope_csv(csv + "/" + f.name + ".csv", R, ch);
-    manifest.push_back(Json{{"name", f.name},
-                            {"title", f.title},
-                            {"kind", "envelope"},
-                            {"csv", "csv/" + f.name + ".csv"},
-                            {"channels", chans}});
   }
 
-  // Attitude: EKF vs complementary vs raw (empirical 1 sigma over runs and mean).
+  // Attitude: the full estimators vs complementary vs raw (empirical 1 sigma over runs and
+  // mean).
   {
+    std::vector<std::pair<std::string, std::array<const ChannelResult*, 3>>> src;
+    for (const auto& e : R.estimators)
+      src.push_back({e.name,
+                     {&e.channels[eval::ch::kRoll], &e.channels[eval::ch::kPitch],
+                      &e.channels[eval::ch::kYaw]}});
+    src.push_back({"complementary", {&R.cf[0], &R.cf[1], &R.cf[2]}});
+    src.push_back(
+        {"raw",
+         {&R.raw[eval::ch::kRawRoll], &R.raw[eval::ch::kRawPitch], &R.raw[eval::ch::kRawYaw]}});
     std::vector<std::string> cols{"t_s"};
     const char* names[] = {"roll", "pitch", "yaw"};
-    for (const char* est : {"ekf", "complementary", "raw"})
+    for (const auto& [est, chans] : src)
       for (const char* n : names) {
-        cols.push_back(std::string(est) + "_" + n + "_mean_deg");
-        cols.push_back(std::string(est) + "_" + n + "_std_deg");
+        cols.push_back(est + "_" + n + "_mean_deg");
+        cols.push_back(est + "_" + n + "_std_deg");
       }
     CsvWriter w(csv + "/attitude_comparison.csv", cols);
     std::vector<double> row(cols.size());
-    const ChannelResult* src[3][3] = {
-        {&R.ekf[3], &R.ekf[4], &R.ekf[5]},
-        {&R.cf[0], &R.cf[1], &R.cf[2]},
-        {&R.raw[eval::ch::kRawRoll], &R.raw[eval::ch::kRawPitch], &R.raw[eval::ch::kRawYaw]}};
     for (std::size_t k = 0; k < R.epochs; ++k) {
       std::size_t j = 0;
       row[j++] = R.t_s[k];
-      for (auto& e : src)
-        for (auto* c : e) {
+      for (const auto& [est, chans] : src)
+        for (const ChannelResult* c : chans) {
           row[j++] = rad2deg(c->mean[k]);
           row[j++] = rad2deg(c->stddev[k]);
         }
       w.row(row);
     }
     w.close();
-    manifest.push_back(Json{{"name", "attitude_comparison"},
-                            {"title", "Attitude error: EKF, complementary filter, raw sensors"},
-                            {"kind", "comparison"},
-                            {"csv", "csv/attitude_comparison.csv"}});
+    std::string who;
+    for (const auto& e : R.estimators)
+      who += label(e.name) + ", ";
+    manifest.push_back(
+        Json{{"name", "attitude_comparison"},
+             {"title", "Attitude error: " + who + "complementary filter, raw sensors"},
+             {"kind", "comparison"},
+             {"estimators", estimator_names},
+             {"csv", "csv/attitude_comparison.csv"}});
   }
 
-  // THU over time.
+  // THU over time: each full estimator's empirical THU95, the complementary filter's and the
+  // raw sensors', then each full estimator's THU95 and THU99 from its covariance.
   {
-    CsvWriter w(csv + "/thu_over_time.csv",
-                {"t_s", "ekf_thu95_m", "complementary_thu95_m", "raw_thu95_m",
-                 "ekf_covariance_thu95_m", "ekf_covariance_thu99_m", "limit_m"});
-    for (std::size_t k = 0; k < R.epochs; ++k)
-      w.row({R.t_s[k], R.ekf_thu.thu95_per_epoch[k], R.cf_thu.thu95_per_epoch[k],
-             R.raw_thu.thu95_per_epoch[k], R.ekf_cov_thu95[k], R.ekf_cov_thu99[k],
-             R.requirements.size() > 1 ? R.requirements[1].limit : 1.0});
+    std::vector<std::string> cols{"t_s"};
+    std::vector<const std::vector<double>*> src;
+    for (const auto& e : R.estimators) {
+      cols.push_back(e.name + "_thu95_m");
+      src.push_back(&e.thu.thu95_per_epoch);
+    }
+    cols.insert(cols.end(), {"complementary_thu95_m", "raw_thu95_m"});
+    src.insert(src.end(), {&R.cf_thu.thu95_per_epoch, &R.raw_thu.thu95_per_epoch});
+    for (const auto& e : R.estimators) {
+      cols.push_back(e.name + "_covariance_thu95_m");
+      cols.push_back(e.name + "_covariance_thu99_m");
+      src.insert(src.end(), {&e.cov_thu95, &e.cov_thu99});
+    }
+    cols.push_back("limit_m");
+    CsvWriter w(csv + "/thu_over_time.csv", cols);
+    std::vector<double> row(cols.size());
+    for (std::size_t k = 0; k < R.epochs; ++k) {
+      std::size_t j = 0;
+      row[j++] = R.t_s[k];
+      for (const auto* v : src)
+        row[j++] = (*v)[k];
+      row[j++] = R.requirements.size() > 1 ? R.requirements[1].limit : 1.0;
+      w.row(row);
+    }
     w.close();
     manifest.push_back(Json{{"name", "thu_over_time"},
                             {"title", "THU95 per epoch (eq. 1.3)"},
                             {"kind", "thu"},
+                            {"estimators", estimator_names},
                             {"csv", "csv/thu_over_time.csv"}});
   }
 
@@ -366,8 +447,14 @@ void write_montecarlo_outputs(const std::string& dir, const StudyResult& R, Mont
                             {"csv", "csv/" + name + ".csv"},
                             {"series", series}});
   };
-  consistency_csv("nees", R.nees, "Average NEES over runs with chi-square 95 % bounds");
-  consistency_csv("nis", R.nis, "Average NIS per sensor with chi-square 95 % bounds");
+  for (std::size_t e = 0; e < R.estimators.size(); ++e) {
+    const eval::EstimatorResult& E = R.estimators[e];
+    const std::string who = e == 0 ? "" : label(E.name) + ": ";
+    consistency_csv(file_prefix(R, e) + "nees", E.nees,
+                    who + "Average NEES over runs with chi-square 95 % bounds");
+    consistency_csv(file_prefix(R, e) + "nis", E.nis,
+                    who + "Average NIS per sensor with chi-square 95 % bounds");
+  }
 
   // Residual autocorrelation (run 0) for the whiteness figure.
   if (!whiteness.empty()) {
@@ -397,46 +484,60 @@ void write_montecarlo_outputs(const std::string& dir, const StudyResult& R, Mont
   write_json(dir + "/figures.json", manifest);
 
   // report.md
+  std::string full;
+  for (const auto& e : R.estimators)
+    full += (full.empty() ? "" : ", ") + label(e.name);
   std::string md = "# Monte Carlo evaluation: " + m.scenario_name + "\n\n";
   md += std::to_string(R.runs) + " runs of " + fmt("%.4g", m.duration_s) + " s, base seed " +
         std::to_string(m.seed) +
         "; statistics over epochs t >= " + fmt("%.4g", R.convergence_time_s) + " s at " +
         fmt("%.4g", R.eval_rate_hz) +
         " Hz. Each run: truth simulation, sensor models, raw bytes, the live decode pipeline, "
-        "then the EKF, the complementary filter and the raw sensors.\n\n";
-  md += "## Requirements (thesis 1.4)\n\n" + eval::requirement_table_markdown(R.requirements);
+        "then the " +
+        full + ", the complementary filter and the raw sensors.\n\n";
+  md += "## Requirements (thesis 1.4), " + label(R.verdict_estimator().name) + "\n\n" +
+        eval::requirement_table_markdown(R.requirements);
   md += std::string("\nVerdict: ") + (R.all_pass ? "all requirements met." : "NOT all met.") + "\n";
   md += "\n## THU\n\n" +
         montecarlo_console_tables(R, m).substr(montecarlo_console_tables(R, m).find("| estimator"));
   md += "\nTHU95 terms of eq. 1.3 [m]:\n\n| estimator | roll | pitch | heading | position | total "
         "|\n|---|---:|---:|---:|---:|---:|\n";
-  const std::pair<const char*, const eval::ThuResult*> est[] = {
-      {"EKF", &R.ekf_thu}, {"complementary", &R.cf_thu}, {"raw sensors", &R.raw_thu}};
+  std::vector<std::pair<std::string, const eval::ThuResult*>> est;
+  for (const auto& e : R.estimators)
+    est.emplace_back(label(e.name), &e.thu);
+  est.emplace_back("complementary", &R.cf_thu);
+  est.emplace_back("raw sensors", &R.raw_thu);
   for (const auto& [name, t] : est)
-    md += std::string("| ") + name + " | " + fmt("%.4f", t->thu95.roll_m) + " | " +
+    md += "| " + name + " | " + fmt("%.4f", t->thu95.roll_m) + " | " +
           fmt("%.4f", t->thu95.pitch_m) + " | " + fmt("%.4f", t->thu95.heading_m) + " | " +
           fmt("%.4f", t->thu95.position_m) + " | " + fmt("%.4f", t->thu95.total_m) + " |\n";
-  md += "\n## EKF errors per state (after convergence, pooled over runs)\n\n"
-        "| state | unit | mean | std | RMSE | filter sigma | RMSE / sigma | p95 abs | p99 abs |\n"
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
-  for (const auto& c : R.ekf) {
-    const double f = c.spec.display_scale;
-    const auto& s = c.summary;
-    md += std::string("| ") + c.spec.name + " | " + c.spec.display_unit + " | " +
-          fmt("%.4g", s.mean * f) + " | " + fmt("%.4g", s.stddev * f) + " | " +
-          fmt("%.4g", s.rmse * f) + " | " + fmt("%.4g", s.predicted_sigma * f) + " | " +
-          fmt("%.2f", s.sigma_ratio) + " | " + fmt("%.4g", s.abs_p95 * f) + " | " +
-          fmt("%.4g", s.abs_p99 * f) + " |\n";
+  for (const auto& E : R.estimators) {
+    md += "\n## " + label(E.name) +
+          " errors per state (after convergence, pooled over runs)\n\n"
+          "| state | unit | mean | std | RMSE | filter sigma | RMSE / sigma | p95 abs | p99 abs "
+          "|\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (const auto& c : E.channels) {
+      const double f = c.spec.display_scale;
+      const auto& s = c.summary;
+      md += std::string("| ") + c.spec.name + " | " + c.spec.display_unit + " | " +
+            fmt("%.4g", s.mean * f) + " | " + fmt("%.4g", s.stddev * f) + " | " +
+            fmt("%.4g", s.rmse * f) + " | " + fmt("%.4g", s.predicted_sigma * f) + " | " +
+            fmt("%.2f", s.sigma_ratio) + " | " + fmt("%.4g", s.abs_p95 * f) + " | " +
+            fmt("%.4g", s.abs_p99 * f) + " |\n";
+    }
   }
-  md += "\n## Consistency (chi-square 95 % bounds for the average over runs)\n\n"
-        "| quantity | dim | fraction of epochs inside | mean | bounds of the overall mean |\n"
-        "|---|---:|---:|---:|---|\n";
-  for (const auto* v : {&R.nees, &R.nis})
-    for (const auto& c : *v)
-      md += "| " + std::string(v == &R.nees ? "NEES " : "NIS ") + c.name + " | " +
-            std::to_string(c.dim) + " | " + fmt("%.3f", c.fraction_inside) + " | " +
-            fmt("%.3f", c.overall_mean) + " | [" + fmt("%.3f", c.overall_bounds.lo) + ", " +
-            fmt("%.3f", c.overall_bounds.hi) + "] |\n";
+  for (const auto& E : R.estimators) {
+    md += "\n## " + label(E.name) +
+          " consistency (chi-square 95 % bounds for the average over runs)\n\n"
+          "| quantity | dim | fraction of epochs inside | mean | bounds of the overall mean |\n"
+          "|---|---:|---:|---:|---|\n";
+    for (const auto* v : {&E.nees, &E.nis})
+      for (const auto& c : *v)
+        md += "| " + std::string(v == &E.nees ? "NEES " : "NIS ") + c.name + " | " +
+              std::to_string(c.dim) + " | " + fmt("%.3f", c.fraction_inside) + " | " +
+              fmt("%.3f", c.overall_mean) + " | [" + fmt("%.3f", c.overall_bounds.lo) + ", " +
+              fmt("%.3f", c.overall_bounds.hi) + "] |\n";
+  }
   if (!whiteness.empty()) {
     md += "\n## Residual whiteness, run 0 (thesis app. H)\n\n"
           "| residual | n | ACF outside 95 % bound | Ljung-Box Q | p | Jarque-Bera | p | white | "
