@@ -61,6 +61,13 @@ TEST(MonteCarloCli, TableProducedAndEkfBeatsRawSensors) {
         "ekf_roll_error_p95_deg", "ekf_pitch_error_p95_deg", "ekf_heading_error_p95_deg",
         "ekf_horizontal_error_p95_m", "nees_fraction_inside"})
     EXPECT_TRUE(s[k].is_number()) << k;
+  // The EKF is the first full estimator and, by default, the verdict's; its consistency is
+  // also under its prefix.
+  ASSERT_TRUE(s["estimators"].is_array());
+  EXPECT_EQ(s["estimators"][0], "ekf");
+  EXPECT_EQ(s["verdict_estimator"], "ekf");
+  EXPECT_EQ(s["ekf_nees_fraction_inside"], s["nees_fraction_inside"]);
+  EXPECT_EQ(s["ekf_nees"], s["nees"]);
   // Per state, the EKF's rmse over its predicted sigma (1 = consistent).
   ASSERT_FALSE(s["ekf_states"].empty());
   for (const auto& st : s["ekf_states"]) {
@@ -348,6 +355,22 @@ TEST(MonteCarloCli, RunReplayedAloneGivesItsRowOfTheStudy) {
   EXPECT_EQ(alone[1].rfind("2,", 0), 0u);
   EXPECT_NE(study[2], study[3]);
   EXPECT_EQ(load(b + "/summary.json")["runs"], 1);
+}
+
+// The verdict estimator must be one of the evaluated estimators: anything else is a
+// configuration error (exit 2) naming the key, before any run.
+TEST(MonteCarloCli, UnknownVerdictEstimatorExitsWithTwo) {
+  const std::string cfg = tmp("bad_verdict.yaml");
+  std::ofstream(cfg) << "evaluation:\n  verdict_estimator: no_such_estimator\n";
+  const std::string out = tmp("bad_verdict");
+  const std::string err = out + ".stderr";
+  EXPECT_EQ(run("--scenario " + kScenario + " --runs 1 --no-figures --quiet --config " + cfg +
+                    " --out " + out,
+                "/dev/null", err),
+            2);
+  std::ifstream e(err);
+  const std::string text((std::istreambuf_iterator<char>(e)), {});
+  EXPECT_NE(text.find("evaluation.verdict_estimator"), std::string::npos) << text;
 }
 
 TEST(MonteCarloCli, ConfigTruthPerturbationIsCheckedLikeTheScenario) {

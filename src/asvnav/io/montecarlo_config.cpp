@@ -1,6 +1,7 @@
 #include "asvnav/io/montecarlo_config.h"
 
 #include "asvnav/core/units.h"
+#include "asvnav/eval/mc_run.h"
 
 namespace asvnav::io {
 
@@ -11,6 +12,8 @@ void read_study_options(YamlMap& m, eval::StudyOptions& opt) {
         e->get_double_in("convergence_time_s", 0.0, 1e6, opt.convergence_time_s);
     opt.consistency_confidence =
         e->get_double_in("consistency_confidence", 0.5, 0.999999, opt.consistency_confidence);
+    opt.verdict_estimator = e->get_choice("verdict_estimator", eval::montecarlo_estimator_names(),
+                                          opt.verdict_estimator);
     e->finish();
   }
   if (auto s = m.get_map_optional("survey")) {
@@ -34,6 +37,7 @@ YAML::Node study_options_to_yaml(const eval::StudyOptions& opt) {
   n["evaluation"]["rate_hz"] = opt.eval_rate_hz;
   n["evaluation"]["convergence_time_s"] = opt.convergence_time_s;
   n["evaluation"]["consistency_confidence"] = opt.consistency_confidence;
+  n["evaluation"]["verdict_estimator"] = opt.verdict_estimator;
   n["survey"]["depth_m"] = opt.geometry.depth_m;
   n["survey"]["swath_angle_deg"] = rad2deg(opt.geometry.swath_angle_rad);
   n["requirements"]["thu95_m"] = opt.limits.thu95_m;

@@ -11,7 +11,8 @@
 
 namespace asvnav::io {
 
-/// Reads the evaluation sections of `m` into `opt` (keys not present keep their value). Does
+/// Reads the evaluation sections of `m` into `opt` (keys not present keep their value;
+/// `evaluation.verdict_estimator` must name one of eval::montecarlo_estimator_names()). Does
 /// not call m.finish(): the caller may read further sections (e.g. `filter`) first.
 void read_study_options(YamlMap& m, eval::StudyOptions& opt);
 
