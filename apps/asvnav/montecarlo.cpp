@@ -219,6 +219,7 @@ int run(const Options& o) {
     fc = io::load_filter_config(o.filter, fc);
   setup.ekf = fc.ekf;
   setup.complementary = fc.complementary;
+  setup.ins = fc.ins;
   setup.seed = o.seed ? *o.seed : setup.scenario.seed;
   nav::check_lever_arm_owners(eval::montecarlo_pipeline_options(setup, {})); // before any run
 

@@ -22,7 +22,9 @@ inline eval::MonteCarloSetup default_setup(const std::string& scenario_path) {
   const io::FilterConfig fc = io::filter_defaults_from_sensors(stim, gnss); // as the CLI does
   s.ekf = fc.ekf;
   s.complementary = fc.complementary;
+  s.ins = fc.ins;
   s.seed = s.scenario.seed;
+  s.study.estimators = eval::montecarlo_estimator_names(); // as run_study does
   return s;
 }
 

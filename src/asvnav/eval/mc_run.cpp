@@ -61,6 +61,8 @@ struct FullEstimator {
 constexpr FullEstimator kFullEstimators[] = {
     {"ekf", &nav::PipelineEpoch::ekf, nullptr,
      [](const nav::Pipeline& p) { return p.ekf().initialised(); }},
+    {"ins", &nav::PipelineEpoch::ins, &nav::PipelineOptions::run_both,
+     [](const nav::Pipeline& p) { return p.ins().initialised(); }},
 };
 constexpr std::size_t kEkfIndex = 0;
 
@@ -107,6 +109,7 @@ nav::PipelineOptions montecarlo_pipeline_options(const MonteCarloSetup& s,
   o.encoders.max_thruster_angle_rad = s.vessel.thruster_max_angle_rad;
   o.ekf = s.ekf;
   o.complementary = s.complementary;
+  o.ins = s.ins;
   o.run_complementary = true;
   for (const FullEstimator& f : kFullEstimators)
     if (f.run)

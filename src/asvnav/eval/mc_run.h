@@ -35,6 +35,7 @@ struct MonteCarloSetup {
   sensors::GnssDriverOptions gnss_driver;
   filter::EkfOptions ekf;
   filter::ComplementaryOptions complementary;
+  filter::InsOptions ins;
   StudyOptions study;
   std::uint64_t seed = 1;
 };
