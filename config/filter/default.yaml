@@ -60,6 +60,8 @@ complementary:
 # The strapdown INS (`--estimator ins`; docs/filter.md, "The strapdown INS"). Its noise, gates,
 # timing, lever arms and initial sigmas are the `ekf` section's; these keys are its own.
 ins:
+  # the gyro's error per unit z rate (scale on z, misalignment into x and y; STIM300 datasheet)
+  init_sigma_gyro_z_column: 0.001
   use_inclinometer: true
   # true: against the accelerometer's angles (the non-gravitational part cancels; observes the
   # accelerometer bias); false: against gravity plus the centripetal acceleration

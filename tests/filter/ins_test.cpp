@@ -20,6 +20,10 @@ namespace {
 using E = InsErrorID;
 using S = StateID;
 
+Vector3d random_vec(core::RandomStream& rs, double s) {
+  return {rs.uniform(-s, s), rs.uniform(-s, s), rs.uniform(-s, s)};
+}
+
 InsState random_ins_state(core::RandomStream& rs, int i) {
   InsState x;
   for (int k = 0; k < 3; ++k) {
@@ -28,6 +32,7 @@ InsState random_ins_state(core::RandomStream& rs, int i) {
     x.b_g(k) = rs.uniform(-1e-3, 1e-3);
     x.b_a(k) = rs.uniform(-0.05, 0.05);
   }
+  x.k_g = random_vec(rs, 2e-3);
   for (int k = 0; k < 2; ++k) {
     x.c_n(k) = rs.uniform(-0.5, 0.5);
     x.b_m(k) = rs.uniform(-0.2, 0.2);
@@ -38,10 +43,6 @@ InsState random_ins_state(core::RandomStream& rs, int i) {
   x.q_nb = Eigen::Quaterniond(core::R_nb(rs.uniform(-deg2rad(30.0), deg2rad(30.0)),
                                          rs.uniform(-deg2rad(30.0), deg2rad(30.0)), yaw));
   return x;
-}
-
-Vector3d random_vec(core::RandomStream& rs, double s) {
-  return {rs.uniform(-s, s), rs.uniform(-s, s), rs.uniform(-s, s)};
 }
 
 // x1 [-] x0: the error state that takes x0 to x1.
@@ -55,6 +56,7 @@ InsErrorVector difference(const InsState& x1, const InsState& x0) {
   d.segment<3>(E::kAccelBias) = x1.b_a - x0.b_a;
   d.segment<2>(E::kCurrent) = x1.c_n - x0.c_n;
   d.segment<2>(E::kModelBias) = x1.b_m - x0.b_m;
+  d.segment<3>(E::kGyroZColumn) = x1.k_g - x0.k_g;
   return d;
 }
 

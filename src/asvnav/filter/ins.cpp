@@ -36,7 +36,7 @@ Ins::Ins(const EkfOptions& shared, const InsOptions& opt, const vessel::VesselPa
 }
 
 InsCov Ins::initial_covariance() const {
-  InsErrorVector s;
+  InsErrorVector s = InsErrorVector::Zero();
   s.segment<3>(E::kPos).setConstant(sh_.init_sigma_pos_m);
   s.segment<3>(E::kVel).setConstant(sh_.init_sigma_vel_m_s);
   // Body-frame attitude errors of a level vessel: about roll, pitch and yaw.
@@ -46,6 +46,7 @@ InsCov Ins::initial_covariance() const {
   s.segment<3>(E::kAccelBias).setConstant(sh_.init_sigma_accel_bias_m_s2);
   s.segment<2>(E::kCurrent).setConstant(opt_.model_aiding ? sh_.init_sigma_current_m_s : 0.0);
   s.segment<2>(E::kModelBias).setConstant(opt_.model_aiding ? opt_.init_sigma_model_bias_m_s : 0.0);
+  s.segment<3>(E::kGyroZColumn).setConstant(opt_.init_sigma_gyro_z_column);
   return s.array().square().matrix().asDiagonal();
 }
 
@@ -528,7 +529,7 @@ void Ins::step_model(const ImuMeasurement& m, double dt) {
   const bool input_fresh =
       have_thruster_ && ns_to_s(t_ - last_thruster_t_) <= opt_.model_max_input_age_s;
   const Matrix3d R = x_.R_nb();
-  const Vector3d w = m.gyro_rad_s - x_.b_g - R.transpose() * sh_.earth_rate_n_rad_s;
+  const Vector3d w = x_.rate(m.gyro_rad_s) - R.transpose() * sh_.earth_rate_n_rad_s;
   const Vector3d v_r_b = R.transpose() * (x_.v_n - Vector3d(x_.c_n(0), x_.c_n(1), 0.0)) -
                          w.cross(sh_.imu_lever_arm_b_m); // the CG's, through the water
   if (!input_fresh) {
@@ -609,7 +610,7 @@ void Ins::estimate(Estimate& e) const {
   const Matrix3d R = x_.R_nb();
   const Vector3d l = sh_.imu_lever_arm_b_m; // the IMU from the CG
   // The body rate of {b} relative to {n}, and the IMU's body velocity and acceleration.
-  const Vector3d w = last_imu_.gyro_rad_s - x_.b_g - R.transpose() * sh_.earth_rate_n_rad_s;
+  const Vector3d w = x_.rate(last_imu_.gyro_rad_s) - R.transpose() * sh_.earth_rate_n_rad_s;
   const Vector3d v_b = R.transpose() * x_.v_n;
   const Vector3d a_n = R * (last_imu_.accel_m_s2 - x_.b_a) + g_n_;
   const Vector3d att = core::euler_from_R(R);

@@ -18,7 +18,7 @@ Eigen::Quaterniond quat_exp(const Vector3d& phi) {
 
 void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
                    const Vector3d& g_n, const Vector3d& w_ie_n) {
-  const Vector3d w = w_ib - x.b_g;
+  const Vector3d w = x.rate(w_ib);
   const Eigen::Quaterniond q_earth = quat_exp(-w_ie_n * dt);
   const Eigen::Quaterniond q_mid = (quat_exp(-0.5 * dt * w_ie_n) * x.q_nb * quat_exp(0.5 * dt * w));
   const Vector3d a_n = q_mid * (f - x.b_a) + g_n - 2.0 * w_ie_n.cross(x.v_n);
@@ -31,7 +31,7 @@ void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double 
 InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
                       const Vector3d& w_ie_n) {
   const Matrix3d R = x.R_nb();
-  const Vector3d w = w_ib - x.b_g;
+  const Vector3d w = x.rate(w_ib);
   const Vector3d fb = f - x.b_a;
   InsCov A = InsCov::Zero();
   A.block<3, 3>(E::kPos, E::kVel).setIdentity();
@@ -40,6 +40,7 @@ InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f
   A.block<3, 3>(E::kVel, E::kAccelBias) = -R;
   A.block<3, 3>(E::kAtt, E::kAtt) = -skew(w);
   A.block<3, 3>(E::kAtt, E::kGyroBias) = -Matrix3d::Identity();
+  A.block<3, 3>(E::kAtt, E::kGyroZColumn) = -w_ib.z() * Matrix3d::Identity();
   return InsCov::Identity() + A * dt;
 }
 
@@ -50,15 +51,16 @@ void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib
   const Matrix3d vv = -2.0 * dt * skew(w_ie_n);
   const Matrix3d vth = -dt * R * skew(f - x.b_a);
   const Matrix3d va = -dt * R;
-  const Matrix3d thth = -dt * skew(w_ib - x.b_g);
+  const Matrix3d thth = -dt * skew(x.rate(w_ib));
+  const double wz_dt = w_ib.z() * dt;
   // M = Phi P, row blocks (the rows of b_g and b_a are unchanged). Each uses the rows of P,
   // which are still P's own until M is complete: the position rows are written last.
   Eigen::Matrix<double, 3, kInsErrorDim> Mv =
       P.middleRows<3>(E::kVel) + vv * P.middleRows<3>(E::kVel) + vth * P.middleRows<3>(E::kAtt) +
       va * P.middleRows<3>(E::kAccelBias);
-  Eigen::Matrix<double, 3, kInsErrorDim> Mth = P.middleRows<3>(E::kAtt) +
-                                               thth * P.middleRows<3>(E::kAtt) -
-                                               dt * P.middleRows<3>(E::kGyroBias);
+  Eigen::Matrix<double, 3, kInsErrorDim> Mth =
+      P.middleRows<3>(E::kAtt) + thth * P.middleRows<3>(E::kAtt) -
+      dt * P.middleRows<3>(E::kGyroBias) - wz_dt * P.middleRows<3>(E::kGyroZColumn);
   P.middleRows<3>(E::kPos) += dt * P.middleRows<3>(E::kVel);
   P.middleRows<3>(E::kVel) = Mv;
   P.middleRows<3>(E::kAtt) = Mth;
@@ -66,16 +68,16 @@ void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib
   const Eigen::Matrix<double, kInsErrorDim, 3> Cv =
       P.middleCols<3>(E::kVel) + P.middleCols<3>(E::kVel) * vv.transpose() +
       P.middleCols<3>(E::kAtt) * vth.transpose() + P.middleCols<3>(E::kAccelBias) * va.transpose();
-  const Eigen::Matrix<double, kInsErrorDim, 3> Cth = P.middleCols<3>(E::kAtt) +
-                                                     P.middleCols<3>(E::kAtt) * thth.transpose() -
-                                                     dt * P.middleCols<3>(E::kGyroBias);
+  const Eigen::Matrix<double, kInsErrorDim, 3> Cth =
+      P.middleCols<3>(E::kAtt) + P.middleCols<3>(E::kAtt) * thth.transpose() -
+      dt * P.middleCols<3>(E::kGyroBias) - wz_dt * P.middleCols<3>(E::kGyroZColumn);
   P.middleCols<3>(E::kPos) += dt * P.middleCols<3>(E::kVel);
   P.middleCols<3>(E::kVel) = Cv;
   P.middleCols<3>(E::kAtt) = Cth;
 }
 
 InsCov ins_process_noise(const InsNoise& q, double dt) {
-  InsErrorVector d;
+  InsErrorVector d = InsErrorVector::Zero();
   d.segment<3>(E::kPos).setZero();
   d.segment<3>(E::kVel).setConstant(q.q_a * q.q_a * dt);
   d.segment<3>(E::kAtt).setConstant(q.q_g * q.q_g * dt);
@@ -95,6 +97,7 @@ InsCov ins_inject(InsState& x, const InsErrorVector& dx) {
   x.b_a += dx.segment<3>(E::kAccelBias);
   x.c_n += dx.segment<2>(E::kCurrent);
   x.b_m += dx.segment<2>(E::kModelBias);
+  x.k_g += dx.segment<3>(E::kGyroZColumn);
   InsCov G = InsCov::Identity();
   G.block<3, 3>(E::kAtt, E::kAtt) -= skew(0.5 * dth);
   return G;
@@ -117,7 +120,7 @@ Vector3d ins_h_position(const InsState& x, const Vector3d& l_b, InsJacobian<3>* 
 Vector2d ins_h_velocity(const InsState& x, const Vector3d& l_b, const Vector3d& w_ib,
                         InsJacobian<2>* H) {
   const Matrix3d R = x.R_nb();
-  const Vector3d w = w_ib - x.b_g;
+  const Vector3d w = x.rate(w_ib);
   const Vector3d wl = w.cross(l_b);
   if (H) {
     H->setZero();
@@ -125,6 +128,7 @@ Vector2d ins_h_velocity(const InsState& x, const Vector3d& l_b, const Vector3d& 
     H->block<2, 3>(0, E::kAtt) = (-R * skew(wl)).topRows<2>();
     // d(w x l)/d(b_g) = -d(w)/d(b_g) x l = [l x]
     H->block<2, 3>(0, E::kGyroBias) = (R * skew(l_b)).topRows<2>();
+    H->block<2, 3>(0, E::kGyroZColumn) = w_ib.z() * H->block<2, 3>(0, E::kGyroBias);
   }
   return (x.v_n + R * wl).head<2>();
 }
@@ -160,7 +164,7 @@ Vector2d specific_force_angles(const Vector3d& f, Eigen::Matrix<double, 2, 3>* d
 
 Vector2d ins_h_inclinometer(const InsState& x, const Vector3d& w_ib, double g, InsJacobian<2>* H) {
   const Matrix3d R = x.R_nb();
-  const Vector3d w = w_ib - x.b_g;
+  const Vector3d w = x.rate(w_ib);
   const Vector3d v_b = R.transpose() * x.v_n;
   const Vector3d g_b = R.transpose() * Vector3d(0.0, 0.0, g);
   const Vector3d f = w.cross(v_b) - g_b;
@@ -173,13 +177,14 @@ Vector2d ins_h_inclinometer(const InsState& x, const Vector3d& w_ib, double g, I
   H->block<2, 3>(0, E::kVel) = dang * skew(w) * R.transpose();
   H->block<2, 3>(0, E::kAtt) = dang * (skew(w) * skew(v_b) - skew(g_b));
   H->block<2, 3>(0, E::kGyroBias) = dang * skew(v_b);
+  H->block<2, 3>(0, E::kGyroZColumn) = w_ib.z() * H->block<2, 3>(0, E::kGyroBias);
   return a;
 }
 
 Vector2d ins_h_model_velocity(const InsState& x, const Vector3d& l_imu, const Vector3d& w_ib,
                               InsJacobian<2>* H) {
   const Matrix3d R = x.R_nb();
-  const Vector3d w = w_ib - x.b_g;
+  const Vector3d w = x.rate(w_ib);
   const Vector3d v_r = x.v_n - Vector3d(x.c_n(0), x.c_n(1), 0.0); // through the water
   const Vector3d v_b = R.transpose() * v_r - w.cross(l_imu);
   if (H) {
@@ -188,6 +193,7 @@ Vector2d ins_h_model_velocity(const InsState& x, const Vector3d& l_imu, const Ve
     H->block<2, 3>(0, E::kAtt) = skew(R.transpose() * v_r).topRows<2>();
     // -(w_hat - db_g) x l = -w_hat x l - l x db_g
     H->block<2, 3>(0, E::kGyroBias) = -skew(l_imu).topRows<2>();
+    H->block<2, 3>(0, E::kGyroZColumn) = w_ib.z() * H->block<2, 3>(0, E::kGyroBias);
     H->block<2, 2>(0, E::kCurrent) = -R.transpose().topLeftCorner<2, 2>();
     H->block<2, 2>(0, E::kModelBias).setIdentity();
   }

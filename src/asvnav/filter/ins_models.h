@@ -6,9 +6,12 @@
 // Frames: {n} the local NED frame of the GNSS origin (flat Earth: its transport rate, v / R of
 // about 1e-6 of the Earth rate for a boat, is left out), {b} the body frame; the nominal
 // position and velocity are the IMU's. The error state is
-//   dx = [dp (3, {n}), dv (3, {n}), dtheta (3, {b}), db_g (3), db_a (3), dc (2), db_m (2)],
-// the last two the water current (north, east) and the bias of the vessel model's surge and
-// sway velocity through the water, both random walks used by the model aiding only,
+//   dx = [dp (3, {n}), dv (3, {n}), dtheta (3, {b}), db_g (3), db_a (3), dc (2), db_m (2),
+//         dk_g (3)],
+// dc and db_m the water current (north, east) and the bias of the vessel model's surge and
+// sway velocity through the water, both random walks used by the model aiding only, and k_g
+// the gyro's error per unit of its z rate (its scale factor error on z and the misalignment of
+// z into x and y: the column of the gyro's error matrix that a turn excites),
 // with the attitude error a rotation vector on the body side: R_nb = R_hat Exp(dtheta)
 // (a "local" error, Sola 2017, sec. 7). After an update the error is moved into the nominal
 // state (inject) and the covariance transformed by the reset Jacobian.
@@ -19,7 +22,7 @@
 
 namespace asvnav::filter {
 
-inline constexpr int kInsErrorDim = 19;
+inline constexpr int kInsErrorDim = 22;
 /// Offsets into the INS error state.
 struct InsErrorID {
   enum : int {
@@ -28,8 +31,9 @@ struct InsErrorID {
     kAtt = 6,
     kGyroBias = 9,
     kAccelBias = 12,
-    kCurrent = 15,   ///< water current north, east in {n} [m/s]
-    kModelBias = 17, ///< vessel model's surge, sway velocity bias [m/s]
+    kCurrent = 15,     ///< water current north, east in {n} [m/s]
+    kModelBias = 17,   ///< vessel model's surge, sway velocity bias [m/s]
+    kGyroZColumn = 19, ///< gyro error per unit z rate (scale on z, misalignment into x, y) [-]
   };
 };
 using InsErrorVector = Eigen::Matrix<double, kInsErrorDim, 1>;
@@ -45,15 +49,19 @@ struct InsState {
   Vector3d b_a = Vector3d::Zero();                          ///< accelerometer bias [m/s^2]
   Vector2d c_n = Vector2d::Zero();                          ///< water current north, east [m/s]
   Vector2d b_m = Vector2d::Zero(); ///< the model's surge, sway velocity bias [m/s]
+  Vector3d k_g = Vector3d::Zero(); ///< gyro error per unit of its z rate [-]
   Matrix3d R_nb() const { return q_nb.toRotationMatrix(); }
+  /// The corrected angular rate w_ib - b_g - k_g w_z of a gyro reading.
+  Vector3d rate(const Vector3d& w_ib) const { return w_ib - b_g - k_g * w_ib.z(); }
 };
 
 /// Exp map of so(3): the rotation by the angle |phi| about phi / |phi|.
 Eigen::Quaterniond quat_exp(const Vector3d& phi);
 
 /// One mechanisation step of dt from the interval's mean angular rate w_ib (gyro) and specific
-/// force f (accelerometer), bias not yet removed, with gravity g_n and Earth rate w_ie_n in {n}:
-///   R <- Exp(-w_ie dt) R Exp((w_ib - b_g) dt),
+/// force f (accelerometer), errors not yet removed, with gravity g_n and Earth rate w_ie_n in
+/// {n}:
+///   R <- Exp(-w_ie dt) R Exp(w dt),   w = w_ib - b_g - k_g w_ib,z,
 ///   a_n = R_mid (f - b_a) + g_n - 2 w_ie x v_n   (R_mid: the attitude at mid-interval),
 ///   v <- v + a_n dt,   p <- p + (v_old + v_new) dt / 2.
 void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
@@ -62,9 +70,9 @@ void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double 
 /// The error state's transition over the same step, Phi = I + A dt, with the continuous
 ///   d(dp)/dt = dv,
 ///   d(dv)/dt = -R [f_hat x] dtheta - R db_a - 2 [w_ie x] dv,
-///   d(dtheta)/dt = -[w_hat x] dtheta - db_g,
-/// (f_hat = f - b_a, w_hat = w_ib - b_g; the biases, the current and the model bias are random
-/// walks). `x` is the state at the start of the step.
+///   d(dtheta)/dt = -[w_hat x] dtheta - db_g - w_ib,z dk_g,
+/// (f_hat = f - b_a, w_hat = x.rate(w_ib); the biases, the current and the model bias are
+/// random walks, k_g a constant). `x` is the state at the start of the step.
 InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
                       const Vector3d& w_ie_n);
 
@@ -96,7 +104,7 @@ InsCov ins_inject(InsState& x, const InsErrorVector& dx);
 Vector3d ins_h_position(const InsState& x, const Vector3d& l_b, InsJacobian<3>* H);
 
 /// Horizontal velocity (north, east) of the point at lever arm l_b: v_n + R (w x l_b) with
-/// w = w_ib - b_g the gyro's bias-corrected rate (the Earth rate's part, below 1e-4 m/s for
+/// w = x.rate(w_ib) the gyro's corrected rate (the Earth rate's part, below 1e-4 m/s for
 /// a lever arm of a metre, is left out).
 Vector2d ins_h_velocity(const InsState& x, const Vector3d& l_b, const Vector3d& w_ib,
                         InsJacobian<2>* H);
@@ -107,13 +115,13 @@ double ins_h_heading(const InsState& x, InsJacobian<1>* H);
 /// The inclinometer's roll and pitch: the angles phi = atan2(-f_y, -f_z),
 /// theta = atan2(f_x, |f_yz|) of the specific force at the IMU, modelled as the gravity vector
 /// plus the centripetal acceleration of a vessel that moves at its velocity and turns at the
-/// gyro's rate, f = w x (R^T v_n) - R^T g_n (w = w_ib - b_g); its other accelerations (surge,
+/// gyro's rate, f = w x (R^T v_n) - R^T g_n (w = x.rate(w_ib)); its other accelerations (surge,
 /// waves) are noise.
 Vector2d ins_h_inclinometer(const InsState& x, const Vector3d& w_ib, double g, InsJacobian<2>* H);
 
 /// The vessel model's aiding: the CG's surge and sway velocity through the water,
 /// [R^T (v_n - c_n) - w x l_imu]_{x, y} + b_m, with l_imu the IMU from the CG in {b} and
-/// w = w_ib - b_g (the CG's velocity is the IMU's less the lever arm's rotation).
+/// w = x.rate(w_ib) (the CG's velocity is the IMU's less the lever arm's rotation).
 Vector2d ins_h_model_velocity(const InsState& x, const Vector3d& l_imu, const Vector3d& w_ib,
                               InsJacobian<2>* H);
 

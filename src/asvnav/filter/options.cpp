@@ -282,6 +282,9 @@ const OptionKey<C> kComplementaryKeys[] = {
 
 using I = InsOptions;
 const OptionKey<I> kInsKeys[] = {
+    {"init_sigma_gyro_z_column", "init_sigma_gyro_z_column", ins<&I::init_sigma_gyro_z_column>, kSi,
+     closed(0.0, 0.1),
+     "initial sigma of the gyro error per unit z rate (scale on z, misalignment into x, y)"},
     {"use_inclinometer", "use_inclinometer", ins<&I::use_inclinometer>, kSi, kAny,
      "use the inclinometer's roll and pitch"},
     {"inclinometer_from_accelerometer", "inclinometer_from_accelerometer",

@@ -186,6 +186,10 @@ struct ComplementaryOptions {
 /// gravity, Earth rate, lever arms, gates, timing and initial sigmas, it takes from the
 /// EkfOptions it is built with, so both estimators run on one sensor model; these are its own.
 struct InsOptions {
+  /// Initial sigma of each element of the gyro's error per unit z rate (filter/ins_models.h,
+  /// k_g): the STIM300 datasheet's scale-factor accuracy (500 ppm) and misalignment (1 mrad)
+  /// [-]; zero leaves the states out (frozen at zero).
+  double init_sigma_gyro_z_column = 1e-3;
   /// Use the inclinometer at all.
   bool use_inclinometer = true;
   /// How its roll and pitch are predicted (filter/ins_models.h): true, as the angles of the
