@@ -68,12 +68,14 @@ ins:
   inclinometer_from_accelerometer: true
   inclinometer_interval_s: 0.02        # the inclinometer at most once per this interval
   inclinometer_acceleration_sigma_m_s2: 0.3  # what the centripetal model leaves out
-  # The vessel model's surge and sway velocity through the water as aiding, with the current
-  # and a model bias as states (docs/filter.md, "Vessel-model aiding").
+  # The vessel model's surge and sway velocity through the water as aiding: the model's velocity,
+  # the current and the model's acceleration bias are states (docs/filter.md, "Vessel-model
+  # aiding").
   model_aiding:
-    enabled: false
+    enabled: true
     interval_s: 1.0                    # one measurement per interval (its error is correlated)
-    velocity_sigma_m_s: 0.05           # error about the bias (waves, short-term input)
-    init_sigma_bias_m_s: 0.3           # payload 130-600 kg, drag within 20 % at survey speed
-    bias_rw_m_s_per_sqrt_s: 0.002
+    velocity_sigma_m_s: 0.05           # vessel less model at one measurement (waves)
+    accel_noise_m_s_per_sqrt_s: 0.02   # the model's white acceleration noise
+    init_sigma_accel_bias_m_s2: 0.05   # payload 130-600 kg, drag within 20 % at survey speed
+    accel_bias_rw_m_s2_per_sqrt_s: 0.0002
     max_input_age_s: 1.0               # no thruster input for this long: the model stops

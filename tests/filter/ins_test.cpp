@@ -13,6 +13,8 @@
 #include "asvnav/filter/ins.h"
 #include "asvnav/filter/ins_models.h"
 #include "asvnav/geo/normal_gravity.h"
+#include "asvnav/vessel/actuation.h"
+#include "asvnav/vessel/dynamics.h"
 
 namespace asvnav::filter {
 namespace {
@@ -35,7 +37,8 @@ InsState random_ins_state(core::RandomStream& rs, int i) {
   x.k_g = random_vec(rs, 2e-3);
   for (int k = 0; k < 2; ++k) {
     x.c_n(k) = rs.uniform(-0.5, 0.5);
-    x.b_m(k) = rs.uniform(-0.2, 0.2);
+    x.nu_m(k) = rs.uniform(-2.0, 2.0);
+    x.a_m(k) = rs.uniform(-0.05, 0.05);
   }
   const double yaw = i % 3 == 0   ? kPi - rs.uniform(0.0, 1e-3)
                      : i % 3 == 1 ? -kPi + rs.uniform(0.0, 1e-3)
@@ -55,7 +58,8 @@ InsErrorVector difference(const InsState& x1, const InsState& x0) {
   d.segment<3>(E::kGyroBias) = x1.b_g - x0.b_g;
   d.segment<3>(E::kAccelBias) = x1.b_a - x0.b_a;
   d.segment<2>(E::kCurrent) = x1.c_n - x0.c_n;
-  d.segment<2>(E::kModelBias) = x1.b_m - x0.b_m;
+  d.segment<2>(E::kModelVel) = x1.nu_m - x0.nu_m;
+  d.segment<2>(E::kModelAccel) = x1.a_m - x0.a_m;
   d.segment<3>(E::kGyroZColumn) = x1.k_g - x0.k_g;
   return d;
 }
@@ -223,7 +227,7 @@ TEST(InsJacobians, TransitionMatchesTheMechanisation) {
   for (int i = 0; i < kTrials; ++i) {
     const InsState x = random_ins_state(rs, i);
     const Vector3d w = random_vec(rs, 1.0), f = random_vec(rs, 3.0) + Vector3d(0, 0, -9.81);
-    const InsCov Phi = ins_transition(x, w, f, dt, w_ie);
+    const InsCov Phi = ins_transition(x, w, f, dt, w_ie, Eigen::Matrix2d::Zero(), false);
     InsState x1 = x;
     ins_mechanise(x1, w, f, dt, g_n, w_ie);
     const InsJacobian<kInsErrorDim> N = numeric_jacobian<kInsErrorDim>(
@@ -251,11 +255,41 @@ TEST(InsModels, BlockCovariancePropagationIsTheDenseProduct) {
     for (int k = 0; k < L.size(); ++k)
       L.data()[k] = rs.uniform(-1.0, 1.0);
     InsCov P = L * L.transpose();
-    const InsCov Phi = ins_transition(x, w, f, 0.005, w_ie);
+    const Eigen::Matrix2d F =
+        -Eigen::Vector2d(rs.uniform(0.05, 0.5), rs.uniform(0.05, 0.5)).asDiagonal().toDenseMatrix();
+    const bool model = i % 2 == 0;
+    const InsCov Phi = ins_transition(x, w, f, 0.005, w_ie, F, model);
     const InsCov dense = Phi * P * Phi.transpose();
-    ins_propagate_covariance(P, x, w, f, 0.005, w_ie);
+    ins_propagate_covariance(P, x, w, f, 0.005, w_ie, F, model);
     // Rounding only: the entries are sums of ~15 terms of order |P| ~ 15.
     ASSERT_LT((P - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff()) << i;
+  }
+}
+
+// The model's Jacobian against central differences of the hull model's surge and sway
+// acceleration (vessel/dynamics.h) at zero rates, where it is exact.
+TEST(InsJacobians, ModelDampingAtZeroRate) {
+  const vessel::VesselParams p = vessel::falcon360t_defaults();
+  const vessel::Dynamics dyn(p);
+  core::RandomStream rs(50);
+  for (int i = 0; i < kTrials; ++i) {
+    const Vector2d nu_m(rs.uniform(-2.0, 2.0), rs.uniform(-0.5, 0.5));
+    const Vector6d tau = vessel::thrust_tau(p, {rs.uniform(0.0, 90.0), rs.uniform(-0.5, 0.5)});
+    auto acc = [&](const Vector2d& v) {
+      Vector6d nu = Vector6d::Zero();
+      nu.head<2>() = v;
+      return Vector2d(
+          dyn.nu_dot(Vector6d::Zero(), nu, tau, Vector3d::Zero(), Vector2d::Zero()).head<2>());
+    };
+    Eigen::Matrix2d N;
+    for (int k = 0; k < 2; ++k) {
+      const Vector2d d = Vector2d::Unit(k) * 1e-6;
+      N.col(k) = (acc(nu_m + d) - acc(nu_m - d)) / 2e-6;
+    }
+    const Eigen::Matrix2d F = ins_model_jacobian(p, nu_m);
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c)
+        ASSERT_NEAR(F(r, c), N(r, c), 1e-6 * std::max(1.0, std::abs(N(r, c)))) << i;
   }
 }
 

@@ -20,9 +20,9 @@ Ins::Ins(const EkfOptions& shared, const InsOptions& opt, const vessel::VesselPa
   noise_.q_a = sh_.accel_noise_m_s2 * std::sqrt(sh_.Ts_s);
   noise_.q_bg = sh_.gyro_bias_rw_rad_s_per_sqrt_s;
   noise_.q_ba = sh_.accel_bias_rw_m_s2_per_sqrt_s;
-  // Without model aiding the current and the model bias stay at zero with zero covariance.
+  // Without model aiding the current and the model's states stay at zero with zero covariance.
   noise_.q_c = opt_.model_aiding ? sh_.current_rw_m_s_per_sqrt_s : 0.0;
-  noise_.q_bm = opt_.model_aiding ? opt_.model_bias_rw_m_s_per_sqrt_s : 0.0;
+  noise_.q_am = opt_.model_aiding ? opt_.model_accel_bias_rw_m_s2_per_sqrt_s : 0.0;
   gate_model_ = chi2_gate(2, sh_.gate_probability_gnss);
   g_n_ = Vector3d(0.0, 0.0, sh_.gravity_m_s2);
   P_ = initial_covariance();
@@ -45,7 +45,9 @@ InsCov Ins::initial_covariance() const {
   s.segment<3>(E::kGyroBias).setConstant(sh_.init_sigma_gyro_bias_rad_s);
   s.segment<3>(E::kAccelBias).setConstant(sh_.init_sigma_accel_bias_m_s2);
   s.segment<2>(E::kCurrent).setConstant(opt_.model_aiding ? sh_.init_sigma_current_m_s : 0.0);
-  s.segment<2>(E::kModelBias).setConstant(opt_.model_aiding ? opt_.init_sigma_model_bias_m_s : 0.0);
+  // The model's velocity starts when the thruster input does (restart_model).
+  s.segment<2>(E::kModelAccel)
+      .setConstant(opt_.model_aiding ? opt_.init_sigma_model_accel_bias_m_s2 : 0.0);
   s.segment<3>(E::kGyroZColumn).setConstant(opt_.init_sigma_gyro_z_column);
   return s.array().square().matrix().asDiagonal();
 }
@@ -168,16 +170,56 @@ Status Ins::gated_update(const Eigen::Matrix<double, M, 1>& y, const InsJacobian
   return Status::kApplied;
 }
 
-void Ins::propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double dt) {
+void Ins::propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double dt,
+                    const vessel::ThrusterInput& u, bool model) {
   // The 200 Hz samples are means centred on their time stamps: the mean of two neighbours is
   // the interval's mean rate and specific force to second order.
   const Vector3d w = 0.5 * (prev.gyro_rad_s + m.gyro_rad_s);
   const Vector3d f = 0.5 * (prev.accel_m_s2 + m.accel_m_s2);
-  ins_propagate_covariance(P_, x_, w, f, dt, sh_.earth_rate_n_rad_s); // about the prior state
+  Eigen::Matrix2d F_model = Eigen::Matrix2d::Zero();
+  Vector2d nu_m_dot = Vector2d::Zero();
+  if (model)
+    nu_m_dot = model_acceleration(w, u, F_model);
+  ins_propagate_covariance(P_, x_, w, f, dt, sh_.earth_rate_n_rad_s, F_model, model); // prior
   ins_mechanise(x_, w, f, dt, g_n_, sh_.earth_rate_n_rad_s);
-  P_ += ins_process_noise(noise_, dt);
+  x_.nu_m += nu_m_dot * dt;
+  InsNoise q = noise_;
+  q.q_m = model ? opt_.model_accel_noise_m_s_per_sqrt_s : 0.0;
+  P_ += ins_process_noise(q, dt);
   P_ = (0.5 * (P_ + P_.transpose())).eval(); // the blocks' rounding differs across the diagonal
   ++counters_.predict_steps;
+}
+
+Vector2d Ins::model_acceleration(const Vector3d& w_ib, const vessel::ThrusterInput& u,
+                                 Eigen::Matrix2d& F) const {
+  // The hull model (vessel/dynamics.h) in surge and sway through the water (no current in the
+  // model: it acts on nu_r), with the INS's attitude, heave velocity and body rates, plus the
+  // acceleration bias; F its Jacobian (ins_model_jacobian).
+  const Matrix3d R = x_.R_nb();
+  const Vector3d w = x_.rate(w_ib) - R.transpose() * sh_.earth_rate_n_rad_s;
+  const Vector3d v_r = R.transpose() * (x_.v_n - Vector3d(x_.c_n(0), x_.c_n(1), 0.0));
+  Vector6d eta = Vector6d::Zero();
+  eta.tail<3>() = core::euler_from_R(R);
+  Vector6d nu;
+  nu << x_.nu_m(0), x_.nu_m(1), v_r(2), w;
+  const Vector6d nu_dot =
+      dyn_.nu_dot(eta, nu, vessel::thrust_tau(vessel_, u), Vector3d::Zero(), Vector2d::Zero());
+  F = ins_model_jacobian(vessel_, x_.nu_m);
+  return nu_dot.head<2>() + x_.a_m;
+}
+
+void Ins::restart_model(const ImuMeasurement& m) {
+  // The model's velocity from the INS's own (the CG's, through the water), with the INS's
+  // uncertainty of it and no correlation: a fresh start after the input came back.
+  const Matrix3d R = x_.R_nb();
+  const Vector3d w = x_.rate(m.gyro_rad_s);
+  const Vector3d v_r = R.transpose() * (x_.v_n - Vector3d(x_.c_n(0), x_.c_n(1), 0.0)) -
+                       w.cross(sh_.imu_lever_arm_b_m);
+  x_.nu_m = v_r.head<2>();
+  P_.middleRows<2>(E::kModelVel).setZero();
+  P_.middleCols<2>(E::kModelVel).setZero();
+  const double s = sh_.init_sigma_vel_m_s;
+  P_(E::kModelVel, E::kModelVel) = P_(E::kModelVel + 1, E::kModelVel + 1) = s * s;
 }
 
 Status Ins::process(const ImuMeasurement& m) {
@@ -200,24 +242,34 @@ Status Ins::process(const ImuMeasurement& m) {
   if (dt_full > 1.5 * sh_.Ts_s)
     ++counters_.imu_gaps;
   const double dt = std::min(dt_full, std::max(sh_.Ts_s, sh_.max_prediction_gap_s));
-  propagate(last_imu_, m, dt);
+  // The model runs while thruster inputs arrive (and starts again from the INS's velocity
+  // after a lapse).
+  const bool model = opt_.model_aiding && have_thruster_ &&
+                     ns_to_s(m.t_ns - last_thruster_t_) <= opt_.model_max_input_age_s;
+  propagate(last_imu_, m, dt, u_, model_running_ && model);
   t_ = m.t_ns;
   clear_epoch_outputs();
-  step_model(m, dt);
+  const bool restart = model && !model_running_;
+  if (restart) {
+    restart_model(m);
+    last_model_t_ = t_;
+  }
+  model_running_ = model;
   Epoch& e = push_epoch();
   e.t = t_;
   e.x_prior = x_;
   e.P_prior = P_;
   e.imu = m;
   e.dt = dt;
+  e.u = u_;
+  e.model_running = model;
   last_imu_ = m;
   ++counters_.imu.applied;
   const TimeNs half = s_to_ns(sh_.Ts_s) / 2;
-  if (model_running_ && t_ - last_model_t_ >= s_to_ns(opt_.model_interval_s) - half) {
+  if (model && !restart && t_ - last_model_t_ >= s_to_ns(opt_.model_interval_s) - half) {
     e.has_model = true;
-    e.model_v = model_v_;
     last_model_t_ = t_;
-    apply_model(e.model_v, m, true);
+    apply_model(m, true);
   }
   apply_due_pending();
   update_mode(dt_full);
@@ -454,13 +506,16 @@ void Ins::replay_from(int i, bool late_is_incl) {
       x_ = e.x_prior;
       P_ = e.P_prior;
     } else {
-      propagate(epoch(j - 1).imu, e.imu, e.dt);
+      const Epoch& prev = epoch(j - 1);
+      // The model ran over this step if it ran at both ends (a restart is in the prior of
+      // the epoch where it happened, which the replay does not recompute from the step before).
+      propagate(prev.imu, e.imu, e.dt, prev.u, prev.model_running && e.model_running);
       e.x_prior = x_;
       e.P_prior = P_;
     }
     const bool here = j == i;
     if (e.has_model)
-      apply_model(e.model_v, e.imu, false);
+      apply_model(e.imu, false);
     if (e.has_incl) {
       const bool first = here && late_is_incl;
       const Status s = apply_incl(e.incl, e.imu, first);
@@ -523,39 +578,11 @@ Status Ins::process(const ThrusterMeasurement& m) {
   return Status::kApplied;
 }
 
-void Ins::step_model(const ImuMeasurement& m, double dt) {
-  if (!opt_.model_aiding)
-    return;
-  const bool input_fresh =
-      have_thruster_ && ns_to_s(t_ - last_thruster_t_) <= opt_.model_max_input_age_s;
-  const Matrix3d R = x_.R_nb();
-  const Vector3d w = x_.rate(m.gyro_rad_s) - R.transpose() * sh_.earth_rate_n_rad_s;
-  const Vector3d v_r_b = R.transpose() * (x_.v_n - Vector3d(x_.c_n(0), x_.c_n(1), 0.0)) -
-                         w.cross(sh_.imu_lever_arm_b_m); // the CG's, through the water
-  if (!input_fresh) {
-    model_running_ = false;
-    return;
-  }
-  if (!model_running_) { // (re)start from the INS's own velocity, less its model bias
-    model_v_ = v_r_b.head<2>() - x_.b_m;
-    model_running_ = true;
-    last_model_t_ = t_;
-    return;
-  }
-  // The hull model (vessel/dynamics.h) in surge and sway, through the water (no current in
-  // the model: it acts on nu_r), with the INS's attitude, heave velocity and body rates.
-  Vector6d eta = Vector6d::Zero();
-  eta.tail<3>() = core::euler_from_R(R);
-  Vector6d nu;
-  nu << model_v_(0), model_v_(1), v_r_b(2), w;
-  const Vector6d nu_dot =
-      dyn_.nu_dot(eta, nu, vessel::thrust_tau(vessel_, u_), Vector3d::Zero(), Vector2d::Zero());
-  model_v_ += nu_dot.head<2>() * dt;
-}
-
-Status Ins::apply_model(const Vector2d& model_v, const ImuMeasurement& imu, bool first) {
+Status Ins::apply_model(const ImuMeasurement& imu, bool first) {
+  if (first)
+    ++counters_.vessel_model.received;
   InsJacobian<2> H;
-  const Vector2d y = model_v - ins_h_model_velocity(x_, sh_.imu_lever_arm_b_m, imu.gyro_rad_s, &H);
+  const Vector2d y = -ins_h_model_velocity(x_, sh_.imu_lever_arm_b_m, imu.gyro_rad_s, &H);
   const double s = opt_.model_velocity_sigma_m_s;
   const Eigen::Matrix2d R = Eigen::Vector2d::Constant(s * s).asDiagonal();
   double nis = kNaN;
@@ -563,7 +590,7 @@ Status Ins::apply_model(const Vector2d& model_v, const ImuMeasurement& imu, bool
   return gated_update<2>(y, H, R, gate_model_, counters_.vessel_model, ch_model_, first, nis,
                          innovation, [this](const Vector2d& yy) {
                            for (int i = 0; i < 2; ++i)
-                             P_(E::kModelBias + i, E::kModelBias + i) += yy.squaredNorm();
+                             P_(E::kModelVel + i, E::kModelVel + i) += yy.squaredNorm();
                          });
 }
 

@@ -79,8 +79,9 @@ private:
     InclinometerMeasurement incl;
     int n_gnss = 0;
     std::array<GnssMeasurement, 2> gnss;
-    bool has_model = false;
-    Vector2d model_v = Vector2d::Zero(); // the model's surge, sway through the water
+    vessel::ThrusterInput u;    // the thruster input from this epoch on
+    bool model_running = false; // the model ran up to this epoch
+    bool has_model = false;     // the model aiding's measurement was applied here
   };
   enum class UpdateResult { kAccepted, kGated, kNumerical };
 
@@ -96,13 +97,17 @@ private:
                       const Eigen::Matrix<double, M, M>& R, double gate, ChannelCounters& cnt,
                       ChannelState& ch, bool first, double& nis_out,
                       Eigen::Matrix<double, M, 1>& innovation_out, Inflate inflate);
-  void propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double dt);
+  // Mechanisation and covariance over dt, and the model's velocity when `model`.
+  void propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double dt,
+                 const vessel::ThrusterInput& u, bool model);
   Status apply_incl(const InclinometerMeasurement& m, const ImuMeasurement& imu, bool first);
   Status apply_gnss(const GnssMeasurement& m, const Epoch& e, bool first);
-  Status apply_model(const Vector2d& model_v, const ImuMeasurement& imu, bool first);
-  // One step of dt of the model's surge and sway through the water, with the INS's attitude,
-  // heave velocity and rates (restarted from the INS's velocity after a lapse of the input).
-  void step_model(const ImuMeasurement& m, double dt);
+  Status apply_model(const ImuMeasurement& imu, bool first);
+  // The model's surge and sway acceleration through the water and its Jacobian F.
+  Vector2d model_acceleration(const Vector3d& w_ib, const vessel::ThrusterInput& u,
+                              Eigen::Matrix2d& F) const;
+  // The model's velocity from the INS's (when the thruster input starts or comes back).
+  void restart_model(const ImuMeasurement& m);
   Status route_incl(const InclinometerMeasurement& m);
   Status route_gnss(const GnssMeasurement& m);
   void apply_due_pending();
@@ -124,7 +129,6 @@ private:
   vessel::ThrusterInput u_;
   TimeNs last_thruster_t_ = 0, last_model_t_ = 0;
   bool have_thruster_ = false, model_running_ = false;
-  Vector2d model_v_ = Vector2d::Zero();
   ChannelState ch_model_;
   double gate_model_;
   bool initialised_ = false;

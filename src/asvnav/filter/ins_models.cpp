@@ -29,7 +29,7 @@ void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double 
 }
 
 InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
-                      const Vector3d& w_ie_n) {
+                      const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model, bool model) {
   const Matrix3d R = x.R_nb();
   const Vector3d w = x.rate(w_ib);
   const Vector3d fb = f - x.b_a;
@@ -41,11 +41,16 @@ InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f
   A.block<3, 3>(E::kAtt, E::kAtt) = -skew(w);
   A.block<3, 3>(E::kAtt, E::kGyroBias) = -Matrix3d::Identity();
   A.block<3, 3>(E::kAtt, E::kGyroZColumn) = -w_ib.z() * Matrix3d::Identity();
+  if (model) {
+    A.block<2, 2>(E::kModelVel, E::kModelVel) = F_model;
+    A.block<2, 2>(E::kModelVel, E::kModelAccel) = Eigen::Matrix2d::Identity();
+  }
   return InsCov::Identity() + A * dt;
 }
 
 void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib, const Vector3d& f,
-                              double dt, const Vector3d& w_ie_n) {
+                              double dt, const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model,
+                              bool model) {
   // The nonzero blocks of A dt (ins_transition): Phi = I + A dt.
   const Matrix3d R = x.R_nb();
   const Matrix3d vv = -2.0 * dt * skew(w_ie_n);
@@ -61,9 +66,15 @@ void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib
   Eigen::Matrix<double, 3, kInsErrorDim> Mth =
       P.middleRows<3>(E::kAtt) + thth * P.middleRows<3>(E::kAtt) -
       dt * P.middleRows<3>(E::kGyroBias) - wz_dt * P.middleRows<3>(E::kGyroZColumn);
+  const Eigen::Matrix2d mm = model ? Eigen::Matrix2d(dt * F_model) : Eigen::Matrix2d::Zero();
+  const double ma = model ? dt : 0.0;
+  const Eigen::Matrix<double, 2, kInsErrorDim> Mm = P.middleRows<2>(E::kModelVel) +
+                                                    mm * P.middleRows<2>(E::kModelVel) +
+                                                    ma * P.middleRows<2>(E::kModelAccel);
   P.middleRows<3>(E::kPos) += dt * P.middleRows<3>(E::kVel);
   P.middleRows<3>(E::kVel) = Mv;
   P.middleRows<3>(E::kAtt) = Mth;
+  P.middleRows<2>(E::kModelVel) = Mm;
   // P' = M Phi^T, column blocks alike.
   const Eigen::Matrix<double, kInsErrorDim, 3> Cv =
       P.middleCols<3>(E::kVel) + P.middleCols<3>(E::kVel) * vv.transpose() +
@@ -71,9 +82,20 @@ void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib
   const Eigen::Matrix<double, kInsErrorDim, 3> Cth =
       P.middleCols<3>(E::kAtt) + P.middleCols<3>(E::kAtt) * thth.transpose() -
       dt * P.middleCols<3>(E::kGyroBias) - wz_dt * P.middleCols<3>(E::kGyroZColumn);
+  const Eigen::Matrix<double, kInsErrorDim, 2> Cm = P.middleCols<2>(E::kModelVel) +
+                                                    P.middleCols<2>(E::kModelVel) * mm.transpose() +
+                                                    ma * P.middleCols<2>(E::kModelAccel);
   P.middleCols<3>(E::kPos) += dt * P.middleCols<3>(E::kVel);
   P.middleCols<3>(E::kVel) = Cv;
   P.middleCols<3>(E::kAtt) = Cth;
+  P.middleCols<2>(E::kModelVel) = Cm;
+}
+
+Eigen::Matrix2d ins_model_jacobian(const vessel::VesselParams& p, const Vector2d& nu_m) {
+  Eigen::Matrix2d F = Eigen::Matrix2d::Zero();
+  F(0, 0) = -(p.d_x_per_s + 2.0 * p.d_x_nl_per_m * std::abs(nu_m(0)));
+  F(1, 1) = -p.d_y_per_s;
+  return F;
 }
 
 InsCov ins_process_noise(const InsNoise& q, double dt) {
@@ -84,7 +106,8 @@ InsCov ins_process_noise(const InsNoise& q, double dt) {
   d.segment<3>(E::kGyroBias).setConstant(q.q_bg * q.q_bg * dt);
   d.segment<3>(E::kAccelBias).setConstant(q.q_ba * q.q_ba * dt);
   d.segment<2>(E::kCurrent).setConstant(q.q_c * q.q_c * dt);
-  d.segment<2>(E::kModelBias).setConstant(q.q_bm * q.q_bm * dt);
+  d.segment<2>(E::kModelVel).setConstant(q.q_m * q.q_m * dt);
+  d.segment<2>(E::kModelAccel).setConstant(q.q_am * q.q_am * dt);
   return d.asDiagonal();
 }
 
@@ -96,7 +119,8 @@ InsCov ins_inject(InsState& x, const InsErrorVector& dx) {
   x.b_g += dx.segment<3>(E::kGyroBias);
   x.b_a += dx.segment<3>(E::kAccelBias);
   x.c_n += dx.segment<2>(E::kCurrent);
-  x.b_m += dx.segment<2>(E::kModelBias);
+  x.nu_m += dx.segment<2>(E::kModelVel);
+  x.a_m += dx.segment<2>(E::kModelAccel);
   x.k_g += dx.segment<3>(E::kGyroZColumn);
   InsCov G = InsCov::Identity();
   G.block<3, 3>(E::kAtt, E::kAtt) -= skew(0.5 * dth);
@@ -195,9 +219,9 @@ Vector2d ins_h_model_velocity(const InsState& x, const Vector3d& l_imu, const Ve
     H->block<2, 3>(0, E::kGyroBias) = -skew(l_imu).topRows<2>();
     H->block<2, 3>(0, E::kGyroZColumn) = w_ib.z() * H->block<2, 3>(0, E::kGyroBias);
     H->block<2, 2>(0, E::kCurrent) = -R.transpose().topLeftCorner<2, 2>();
-    H->block<2, 2>(0, E::kModelBias).setIdentity();
+    H->block<2, 2>(0, E::kModelVel) = -Eigen::Matrix2d::Identity();
   }
-  return v_b.head<2>() + x.b_m;
+  return v_b.head<2>() - x.nu_m;
 }
 
 Vector2d ins_h_inclinometer_accel(const InsState& x, const Vector3d& f, InsJacobian<2>* H) {

@@ -6,10 +6,12 @@
 // Frames: {n} the local NED frame of the GNSS origin (flat Earth: its transport rate, v / R of
 // about 1e-6 of the Earth rate for a boat, is left out), {b} the body frame; the nominal
 // position and velocity are the IMU's. The error state is
-//   dx = [dp (3, {n}), dv (3, {n}), dtheta (3, {b}), db_g (3), db_a (3), dc (2), db_m (2),
-//         dk_g (3)],
-// dc and db_m the water current (north, east) and the bias of the vessel model's surge and
-// sway velocity through the water, both random walks used by the model aiding only, and k_g
+//   dx = [dp (3, {n}), dv (3, {n}), dtheta (3, {b}), db_g (3), db_a (3), dc (2), dnu_m (2),
+//         da_m (2), dk_g (3)],
+// dc the water current (north, east, a random walk), nu_m the vessel model's surge and sway
+// velocity through the water, integrated by the hull model inside the filter, and a_m the
+// model's acceleration bias (a random walk: payload, drag, thrust errors), all three used by
+// the model aiding only, and k_g
 // the gyro's error per unit of its z rate (its scale factor error on z and the misalignment of
 // z into x and y: the column of the gyro's error matrix that a turn excites),
 // with the attitude error a rotation vector on the body side: R_nb = R_hat Exp(dtheta)
@@ -19,10 +21,11 @@
 #include <Eigen/Geometry>
 
 #include "asvnav/core/types.h"
+#include "asvnav/vessel/params.h"
 
 namespace asvnav::filter {
 
-inline constexpr int kInsErrorDim = 22;
+inline constexpr int kInsErrorDim = 24;
 /// Offsets into the INS error state.
 struct InsErrorID {
   enum : int {
@@ -32,8 +35,9 @@ struct InsErrorID {
     kGyroBias = 9,
     kAccelBias = 12,
     kCurrent = 15,     ///< water current north, east in {n} [m/s]
-    kModelBias = 17,   ///< vessel model's surge, sway velocity bias [m/s]
-    kGyroZColumn = 19, ///< gyro error per unit z rate (scale on z, misalignment into x, y) [-]
+    kModelVel = 17,    ///< vessel model's surge, sway through the water [m/s]
+    kModelAccel = 19,  ///< vessel model's surge, sway acceleration bias [m/s^2]
+    kGyroZColumn = 21, ///< gyro error per unit z rate (scale on z, misalignment into x, y) [-]
   };
 };
 using InsErrorVector = Eigen::Matrix<double, kInsErrorDim, 1>;
@@ -48,8 +52,9 @@ struct InsState {
   Vector3d b_g = Vector3d::Zero();                          ///< gyro bias [rad/s]
   Vector3d b_a = Vector3d::Zero();                          ///< accelerometer bias [m/s^2]
   Vector2d c_n = Vector2d::Zero();                          ///< water current north, east [m/s]
-  Vector2d b_m = Vector2d::Zero(); ///< the model's surge, sway velocity bias [m/s]
-  Vector3d k_g = Vector3d::Zero(); ///< gyro error per unit of its z rate [-]
+  Vector2d nu_m = Vector2d::Zero(); ///< the model's surge, sway through the water [m/s]
+  Vector2d a_m = Vector2d::Zero();  ///< the model's surge, sway acceleration bias [m/s^2]
+  Vector3d k_g = Vector3d::Zero();  ///< gyro error per unit of its z rate [-]
   Matrix3d R_nb() const { return q_nb.toRotationMatrix(); }
   /// The corrected angular rate w_ib - b_g - k_g w_z of a gyro reading.
   Vector3d rate(const Vector3d& w_ib) const { return w_ib - b_g - k_g * w_ib.z(); }
@@ -68,18 +73,27 @@ void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double 
                    const Vector3d& g_n, const Vector3d& w_ie_n);
 
 /// The error state's transition over the same step, Phi = I + A dt, with the continuous
+///   d(dnu_m)/dt = F_model dnu_m + da_m   (F_model: ins_model_jacobian; both terms only while
+///                                          the model runs, `model`),
 ///   d(dp)/dt = dv,
 ///   d(dv)/dt = -R [f_hat x] dtheta - R db_a - 2 [w_ie x] dv,
 ///   d(dtheta)/dt = -[w_hat x] dtheta - db_g - w_ib,z dk_g,
 /// (f_hat = f - b_a, w_hat = x.rate(w_ib); the biases, the current and the model bias are
 /// random walks, k_g a constant). `x` is the state at the start of the step.
 InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
-                      const Vector3d& w_ie_n);
+                      const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model, bool model);
 
 /// P <- Phi P Phi^T for the Phi of ins_transition, by blocks: Phi is the identity but for six
 /// 3x3 blocks, so the product costs a sixth of the dense one (the same result to rounding).
 void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib, const Vector3d& f,
-                              double dt, const Vector3d& w_ie_n);
+                              double dt, const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model,
+                              bool model);
+
+/// The hull model's d(nu_dot)/d(nu) in surge and sway at the model velocity nu_m: the linear
+/// and quadratic damping of vessel/dynamics.h, -diag(d_x + 2 d_x,nl |u|, d_y). The Coriolis
+/// and centripetal coupling, proportional to the yaw rate (a tenth of the damping at the
+/// survey's turn rates), is left out: the derivative is exact at zero rate.
+Eigen::Matrix2d ins_model_jacobian(const vessel::VesselParams& p, const Vector2d& nu_m);
 
 /// Densities of the INS's process noise.
 struct InsNoise {
@@ -88,7 +102,8 @@ struct InsNoise {
   double q_bg = 0.0; ///< gyro bias random walk [rad/s/sqrt(s)]
   double q_ba = 0.0; ///< accelerometer bias random walk [m/s^2/sqrt(s)]
   double q_c = 0.0;  ///< current random walk [m/s/sqrt(s)]
-  double q_bm = 0.0; ///< model velocity bias random walk [m/s/sqrt(s)]
+  double q_m = 0.0;  ///< the model's white acceleration noise [m/s/sqrt(s)]
+  double q_am = 0.0; ///< the model's acceleration bias random walk [m/s^2/sqrt(s)]
 };
 
 /// The process noise of one step of dt, discretised as Q = G Qc G^T dt, which does not
@@ -119,9 +134,10 @@ double ins_h_heading(const InsState& x, InsJacobian<1>* H);
 /// waves) are noise.
 Vector2d ins_h_inclinometer(const InsState& x, const Vector3d& w_ib, double g, InsJacobian<2>* H);
 
-/// The vessel model's aiding: the CG's surge and sway velocity through the water,
-/// [R^T (v_n - c_n) - w x l_imu]_{x, y} + b_m, with l_imu the IMU from the CG in {b} and
-/// w = x.rate(w_ib) (the CG's velocity is the IMU's less the lever arm's rotation).
+/// The vessel model's aiding, a pseudo-measurement of zero: the CG's surge and sway velocity
+/// through the water less the model's, [R^T (v_n - c_n) - w x l_imu]_{x, y} - nu_m, with
+/// l_imu the IMU from the CG in {b} and w = x.rate(w_ib) (the CG's velocity is the IMU's less
+/// the lever arm's rotation).
 Vector2d ins_h_model_velocity(const InsState& x, const Vector3d& l_imu, const Vector3d& w_ib,
                               InsJacobian<2>* H);
 

@@ -207,22 +207,25 @@ struct InsOptions {
   double inclinometer_acceleration_sigma_m_s2 = 0.3;
 
   // ---- The vessel model as aiding (docs/filter.md, "Vessel-model aiding"): the hull model of
-  // the vessel file, driven by the thruster encoders and the INS's attitude and rates, predicts
-  // the surge and sway velocity through the water; the INS takes it as a measurement of its
-  // velocity less the current (two states), plus a model bias (two states) that absorbs the
-  // model's slow errors (payload, drag). Its current and its random walk are the EKF's
-  // (init_sigma_current_m_s, current_rw_m_s_per_sqrt_s).
-  bool model_aiding = false;
+  // the vessel file, driven by the thruster encoders and the INS's attitude and rates,
+  // integrates the surge and sway velocity through the water as two states of the filter; a
+  // pseudo-measurement ties the INS's velocity less the current (two states) to it, and an
+  // acceleration bias (two states) takes up the model's steady errors (payload, drag, thrust).
+  // The current's initial sigma and random walk are the EKF's.
+  bool model_aiding = true;
   /// One model measurement per this interval [s]: the model's error is correlated over the
   /// hull's damping time (seconds), so a faster rate would count it as more information.
   double model_interval_s = 1.0;
-  /// 1-sigma error of the model's velocity about its bias [m/s] (waves, short-term input).
+  /// 1-sigma difference of the vessel's and the model's velocity at one measurement [m/s]
+  /// (wave-driven surge and sway the model does not see).
   double model_velocity_sigma_m_s = 0.05;
-  /// Initial sigma of the model bias [m/s]: the speed error of a payload in 130-600 kg and
-  /// drag coefficients within 20 % (the honest-evaluation ranges) at survey speed.
-  double init_sigma_model_bias_m_s = 0.3;
-  /// Random walk of the model bias [m/s/sqrt(s)].
-  double model_bias_rw_m_s_per_sqrt_s = 0.002;
+  /// White acceleration noise of the model [m/s/sqrt(s)].
+  double model_accel_noise_m_s_per_sqrt_s = 0.02;
+  /// Initial sigma of the acceleration bias [m/s^2]: thrust over mass for a payload in
+  /// 130-600 kg and drag within 20 % (the honest-evaluation ranges) at survey speed.
+  double init_sigma_model_accel_bias_m_s2 = 0.05;
+  /// Random walk of the acceleration bias [m/s^2/sqrt(s)].
+  double model_accel_bias_rw_m_s2_per_sqrt_s = 2e-4;
   /// The model stops (and restarts from the INS's velocity) when no thruster input has come
   /// for this long [s].
   double model_max_input_age_s = 1.0;
