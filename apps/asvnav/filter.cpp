@@ -229,14 +229,14 @@ io::Json run_summary(const Options& o, const nav::Pipeline& p, double wall,
   j["replays"] = c.replays;
   j["replayed_epochs"] = c.replayed_epochs;
   j["covariance_repairs"] = c.covariance_repairs;
-  if (p.options().estimator == nav::EstimatorKind::kEkf) {
-    // The EKF's water current at the end (north, east in {n}) and its sigma.
+  {
+    // The water current at the end (north, east in {n}) and its sigma (the INS estimates it
+    // with its model aiding only; without, it stays at zero with zero sigma).
     using S = filter::StateID;
-    const filter::StateVector& x = p.ekf().x();
-    const filter::StateCov& P = p.ekf().P();
-    j["water_current_n_m_per_s"] = io::Json::array({x(S::kCurrent), x(S::kCurrent + 1)});
-    j["water_current_sigma_m_per_s"] = io::Json::array(
-        {std::sqrt(P(S::kCurrent, S::kCurrent)), std::sqrt(P(S::kCurrent + 1, S::kCurrent + 1))});
+    const filter::Estimate e = p.navigation().estimate();
+    j["water_current_n_m_per_s"] = io::Json::array({e.x(S::kCurrent), e.x(S::kCurrent + 1)});
+    j["water_current_sigma_m_per_s"] =
+        io::Json::array({e.sigma(S::kCurrent), e.sigma(S::kCurrent + 1)});
   }
   j["updates"] = io::Json{{"imu", channel_json(c.imu)},
                           {"inclinometer", channel_json(c.inclinometer)},

@@ -45,7 +45,10 @@ int filter_with_stderr(const std::string& d, std::string& err) {
 
 TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
   const std::string out = tmp_path("disturbed_out");
-  ASSERT_EQ(run("filter --recording " + disturbed_recording() + "/recording --out " + out).rc, 0);
+  ASSERT_EQ(
+      run("filter --recording " + disturbed_recording() + "/recording --estimator ekf --out " + out)
+          .rc,
+      0);
   const auto s = load_json(out + "/summary.json");
   ASSERT_TRUE(s.contains("roll_error_p95_deg")) << "no truth comparison";
   // Issue 4 section 8: the EKF's 95th-percentile roll and pitch errors are smaller than the
@@ -83,8 +86,8 @@ TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
   // config.used.yaml is a valid --config and gives the same estimates (to the rounding of the
   // degree-valued keys written in it).
   const std::string again = tmp_path("again");
-  ASSERT_EQ(run("filter --recording " + disturbed_recording() + "/recording --config " + out +
-                "/config.used.yaml --out " + again)
+  ASSERT_EQ(run("filter --recording " + disturbed_recording() +
+                "/recording --estimator ekf --config " + out + "/config.used.yaml --out " + again)
                 .rc,
             0);
   const auto s2 = load_json(again + "/summary.json");
@@ -102,6 +105,42 @@ TEST(FilterCli, EkfBeatsComplementaryOnReferenceDisturbed) {
   // Each replay re-runs the epochs from its fix's time to the present, at least the receiver's
   // 20 ms latency (config/sensors/mb-two.yaml) of 5 ms epochs and the fix's own.
   EXPECT_GE(s["replayed_epochs"].get<double>(), 5.0 * s["replays"].get<double>());
+}
+
+// The strapdown INS (`--estimator ins`) on the same recording: the same bounds from the
+// sensors, the current found by its model aiding, and its own updates counted.
+TEST(FilterCli, InsOnReferenceDisturbed) {
+  const std::string out = tmp_path("disturbed_ins");
+  ASSERT_EQ(
+      run("filter --recording " + disturbed_recording() + "/recording --estimator ins --out " + out)
+          .rc,
+      0);
+  const auto s = load_json(out + "/summary.json");
+  EXPECT_EQ(s["estimator"], "ins");
+  // The RTK bound of the EKF's test: the p95 of the fixes' own horizontal error (Rayleigh).
+  EXPECT_LT(s["horizontal_error_p95_m"].get<double>(), 2.4477 * 0.024);
+  // Better than the complementary filter in roll and pitch, as the EKF is.
+  EXPECT_LT(s["roll_error_p95_deg"].get<double>(),
+            s["complementary_roll_error_p95_deg"].get<double>());
+  EXPECT_LT(s["pitch_error_p95_deg"].get<double>(),
+            s["complementary_pitch_error_p95_deg"].get<double>());
+  const auto& pos = s["updates"]["gnss_position"];
+  EXPECT_LT(pos["rejected_gate"].get<double>(), 0.01 * pos["received"].get<double>());
+  // The model aiding ran once a second (120 s) and found the scenario's current, (0.3, 0.2, 0)
+  // m/s, within 3 sigma.
+  EXPECT_GT(s["updates"]["vessel_model"]["applied"].get<double>(), 100.0);
+  const double truth_current[2] = {0.3, 0.2};
+  for (int i = 0; i < 2; ++i) {
+    const double c = s["water_current_n_m_per_s"][i].get<double>();
+    const double sc = s["water_current_sigma_m_per_s"][i].get<double>();
+    EXPECT_LT(std::abs(c - truth_current[i]), 3.0 * sc) << i << ": " << c << " +- " << sc;
+    EXPECT_LT(sc, 0.5) << i;
+  }
+  // An unknown estimator is a configuration error.
+  EXPECT_EQ(run("filter --recording " + disturbed_recording() + "/recording --estimator kf --out " +
+                out + "_bad")
+                .rc,
+            2);
 }
 
 // The real-time heave target (issue's section 4, the usual marine INS specification): RMS error
