@@ -42,7 +42,7 @@ using S = filter::StateID;
 
 struct Options {
   std::string recording, config, vessel, stim300, gnss, out;
-  std::string estimator = "ekf";
+  std::string estimator = "ins";
   int decimate = 1;
 };
 
@@ -520,7 +520,7 @@ app::Registrar
           sub.add_option("--vessel", o->vessel, "vessel parameter YAML");
           sub.add_option("--stim300", o->stim300, "STIM300 sensor YAML");
           sub.add_option("--gnss", o->gnss, "GNSS sensor YAML");
-          sub.add_option("--estimator", o->estimator, "navigation estimator: ekf (default) or ins");
+          sub.add_option("--estimator", o->estimator, "navigation estimator: ins (default) or ekf");
           sub.add_option("--decimate", o->decimate, "write every n-th epoch")
               ->check(CLI::PositiveNumber);
           sub.add_option("--out", o->out, "output folder")->required();

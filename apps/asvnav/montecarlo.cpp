@@ -198,6 +198,9 @@ int run(const Options& o) {
   const std::size_t runs = o.run_index ? 1 : o.runs;
 
   eval::MonteCarloSetup setup;
+  // The INS decides the verdict unless the configuration says otherwise: it is the estimator
+  // that measures better (docs/filter.md, "Which estimator").
+  setup.study.verdict_estimator = "ins";
   setup.vessel = o.vessel.empty() ? vessel::falcon360t_defaults() : io::load_vessel_file(o.vessel);
   setup.scenario = io::load_scenario_file(o.scenario);
   const auto stim =

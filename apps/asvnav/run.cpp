@@ -100,7 +100,7 @@ int run(const Options& o) {
   const std::string stim_file = relative_to(o.config, m.get_string("stim300_file", ""));
   const std::string gnss_file = relative_to(o.config, m.get_string("gnss_file", ""));
   const std::string filter_file = relative_to(o.config, m.get_string("filter_file", ""));
-  const std::string estimator = m.get_string("estimator", "ekf");
+  const std::string estimator = m.get_string("estimator", "ins");
   std::map<std::string, std::string> uris; // device name -> URI text, in role order
   if (auto d = m.get_map_optional("devices")) {
     for (const DeviceRole& r : kRoles) {
@@ -230,7 +230,7 @@ app::Registrar reg("run", "Run the onboard system: live devices -> estimation ->
                                     "FORMAT=URI[@RATE_HZ] (nmea, tss1, em3000, jsonl); adds");
                      sub.add_option("--record", o->record, "record every input byte here");
                      sub.add_option("--estimator", o->estimator,
-                                    "navigation estimator: ekf (default) or ins");
+                                    "navigation estimator: ins (default) or ekf");
                      sub.add_option("--duration", o->duration_s, "stop after S seconds")
                          ->check(CLI::NonNegativeNumber);
                      sub.add_flag("--stim300-init", o->stim300_init,

@@ -5,7 +5,7 @@ vessel_file: ../vessels/falcon360t.yaml
 stim300_file: ../sensors/stim300.yaml
 gnss_file: ../sensors/mb-two.yaml
 filter_file: ../filter/default.yaml
-estimator: ekf                      # the navigation estimator: ekf or ins (docs/filter.md)
+estimator: ins                      # the navigation estimator: ins or ekf (docs/filter.md)
 devices:
   # assumed: the USB serial adapters of the vessel computer (thesis app. C: STIM300 at
   # 921600 Bd over RS-422, the Trimble MB-Two at 115200 Bd)

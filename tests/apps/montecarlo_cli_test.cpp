@@ -61,13 +61,15 @@ TEST(MonteCarloCli, TableProducedAndEkfBeatsRawSensors) {
         "ekf_roll_error_p95_deg", "ekf_pitch_error_p95_deg", "ekf_heading_error_p95_deg",
         "ekf_horizontal_error_p95_m", "nees_fraction_inside"})
     EXPECT_TRUE(s[k].is_number()) << k;
-  // The EKF is the first full estimator and, by default, the verdict's; its consistency is
-  // also under its prefix.
+  // The EKF is the first full estimator, the INS the second and, by default, the verdict's;
+  // the unprefixed consistency figures are the verdict estimator's.
   ASSERT_TRUE(s["estimators"].is_array());
   EXPECT_EQ(s["estimators"][0], "ekf");
-  EXPECT_EQ(s["verdict_estimator"], "ekf");
-  EXPECT_EQ(s["ekf_nees_fraction_inside"], s["nees_fraction_inside"]);
-  EXPECT_EQ(s["ekf_nees"], s["nees"]);
+  EXPECT_EQ(s["estimators"][1], "ins");
+  EXPECT_EQ(s["verdict_estimator"], "ins");
+  EXPECT_EQ(s["ins_nees_fraction_inside"], s["nees_fraction_inside"]);
+  EXPECT_EQ(s["ins_nees"], s["nees"]);
+  EXPECT_TRUE(s["ekf_nees"].is_array());
   // Per state, the EKF's rmse over its predicted sigma (1 = consistent).
   ASSERT_FALSE(s["ekf_states"].empty());
   for (const auto& st : s["ekf_states"]) {
@@ -180,13 +182,13 @@ TEST_P(MonteCarloConsistency, NeesAndNisChiSquareOverFiveSeedsOnTheReferenceScen
     const auto s = load(out + "/summary.json");
     ASSERT_EQ(s["runs"], kRunsPerSeed);
     const double t0 = s["convergence_time_s"].get<double>();
-    for (const auto& e : s["nees"]) {
+    for (const auto& e : s["ekf_nees"]) { // this test is the EKF's (csv/nees.csv too)
       Pooled& p = nees[e["block"].get<std::string>()];
       p.dim = e["dim"].get<int>();
       p.sum += e["mean"].get<double>() * e["samples"].get<double>();
       p.samples += e["samples"].get<double>();
     }
-    for (const auto& e : s["nis"]) {
+    for (const auto& e : s["ekf_nis"]) {
       Pooled& p = nis[e["sensor"].get<std::string>()];
       p.dim = e["dim"].get<int>();
       p.sum += e["mean"].get<double>() * e["samples"].get<double>();
