@@ -64,7 +64,7 @@ constexpr FullEstimator kFullEstimators[] = {
     {"ins", &nav::PipelineEpoch::ins, &nav::PipelineOptions::run_both,
      [](const nav::Pipeline& p) { return p.ins().initialised(); }},
 };
-constexpr std::size_t kEkfIndex = 0;
+constexpr std::size_t kEkfIndex = 0, kInsIndex = 1;
 
 } // namespace
 
@@ -288,6 +288,10 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
     // next IMU epoch clears it: take it now. `e` is the EKF's estimate.
     ev.add_nis(kEkfIndex, m.t_ns,
                {NAN, NAN, e.nis_gnss_position, e.nis_gnss_heading, e.nis_gnss_velocity});
+    // The INS's, likewise (it processed the fix too, before this sink).
+    const filter::Estimate ei = pipe.ins().estimate();
+    ev.add_nis(kInsIndex, m.t_ns,
+               {NAN, NAN, ei.nis_gnss_position, ei.nis_gnss_heading, ei.nis_gnss_velocity});
     if (g.p_n)
       ev.add_raw_position(g.t_ns, *g.p_n);
     if (g.heading_rad)

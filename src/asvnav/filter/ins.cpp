@@ -328,14 +328,30 @@ Status Ins::process(const InclinometerMeasurement& m) {
   return route_incl(m);
 }
 
-Status Ins::apply_incl(const InclinometerMeasurement& m, const ImuMeasurement& imu, bool first) {
+Vector3d Ins::delayed_accel(int i) {
+  // The inclinometer's low pass delays its reading by EkfOptions::inclinometer_delay_s (the
+  // sensor file's time constant): compare it with the accelerometer's specific force that much
+  // earlier, interpolated between the buffered samples (the oldest one if the buffer is short).
+  const TimeNs t = epoch(i).t - s_to_ns(sh_.inclinometer_delay_s);
+  int j = i;
+  while (j > 0 && epoch(j - 1).t > t)
+    --j;
+  if (j == 0 || epoch(j).t <= t)
+    return epoch(j).imu.accel_m_s2;
+  const Epoch &a = epoch(j - 1), &b = epoch(j);
+  const double w = static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
+  return (1.0 - w) * a.imu.accel_m_s2 + w * b.imu.accel_m_s2;
+}
+
+Status Ins::apply_incl(const InclinometerMeasurement& m, const Vector3d& f_incl,
+                       const ImuMeasurement& imu, bool first) {
   InsJacobian<2> H;
   // The variance of the angles: the inclinometer's noise and, to first order (an angle of a
   // specific force of about g changes by df / g), the specific force's uncertainty in the
   // prediction: the accelerometer's noise, or the accelerations the centripetal model leaves
   // out.
   const bool accel = opt_.inclinometer_from_accelerometer;
-  const Vector2d h = accel ? ins_h_inclinometer_accel(x_, imu.accel_m_s2, &H)
+  const Vector2d h = accel ? ins_h_inclinometer_accel(x_, f_incl, &H)
                            : ins_h_inclinometer(x_, imu.gyro_rad_s, sh_.gravity_m_s2, &H);
   const Vector2d y(core::wrap_angle(m.roll_rad - h(0)), m.pitch_rad - h(1));
   const double s_a =
@@ -345,11 +361,11 @@ Status Ins::apply_incl(const InclinometerMeasurement& m, const ImuMeasurement& i
   return gated_update<2>(y, H, R, gate_incl_, counters_.inclinometer, ch_incl_, first,
                          out_.nis_inclinometer, out_.innovation_inclinometer,
                          [this, accel](const Vector2d& yy) {
-                           // The states the model observes: the accelerometer bias (an angle
-                           // of g changes by db / g) or the attitude.
+                           // The states the model observes most: the accelerometer bias across
+                           // gravity (an angle of g changes by db / g), or roll and pitch.
                            const double g2 = accel ? sh_.gravity_m_s2 * sh_.gravity_m_s2 : 1.0;
                            const int first = accel ? E::kAccelBias : E::kAtt;
-                           for (int i = 0; i < 3; ++i)
+                           for (int i = 0; i < 2; ++i)
                              P_(first + i, first + i) += yy.squaredNorm() * g2;
                          });
 }
@@ -377,7 +393,7 @@ Status Ins::route_incl(const InclinometerMeasurement& m) {
   e.has_incl = true;
   e.incl = m;
   if (static_cast<std::size_t>(i) + 1 == size_)
-    return apply_incl(m, e.imu, true);
+    return apply_incl(m, delayed_accel(i), e.imu, true);
   late_ = true;
   replay_from(i, true);
   late_ = false;
@@ -518,7 +534,7 @@ void Ins::replay_from(int i, bool late_is_incl) {
       apply_model(e.imu, false);
     if (e.has_incl) {
       const bool first = here && late_is_incl;
-      const Status s = apply_incl(e.incl, e.imu, first);
+      const Status s = apply_incl(e.incl, delayed_accel(j), e.imu, first);
       if (first)
         last_late_status_ = s;
     }

@@ -31,7 +31,8 @@ public:
   /// Mechanises from the previous sample's time to m.t_ns with the mean of the two samples and
   /// propagates the error covariance; then applies the measurements that became due.
   Status process(const ImuMeasurement& m) override;
-  /// Roll and pitch as the direction of the specific force (ins_h_inclinometer), at most once
+  /// Roll and pitch against the angles of the accelerometer's specific force at the
+  /// inclinometer's delay (ins_h_inclinometer_accel; or ins_h_inclinometer), at most once
   /// per InsOptions::inclinometer_interval_s (kIgnored in between).
   Status process(const InclinometerMeasurement& m) override;
   /// Position (with the antenna's lever arm), horizontal velocity and heading, each a gated
@@ -100,7 +101,10 @@ private:
   // Mechanisation and covariance over dt, and the model's velocity when `model`.
   void propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double dt,
                  const vessel::ThrusterInput& u, bool model);
-  Status apply_incl(const InclinometerMeasurement& m, const ImuMeasurement& imu, bool first);
+  Status apply_incl(const InclinometerMeasurement& m, const Vector3d& f_incl,
+                    const ImuMeasurement& imu, bool first);
+  // The accelerometer's specific force at epoch i's time less the inclinometer's delay.
+  Vector3d delayed_accel(int i);
   Status apply_gnss(const GnssMeasurement& m, const Epoch& e, bool first);
   Status apply_model(const ImuMeasurement& imu, bool first);
   // The model's surge and sway acceleration through the water and its Jacobian F.
