@@ -1,0 +1,53 @@
+// The INS's covariance covers the error of the STIM300 draw only with the states chosen for it
+// (docs/filter.md, "The gyro's z column"): on a survey with turns and the truth perturbation
+// on, its attitude NEES leaves the 95 % bounds on most epochs when the gyro's error per unit z
+// rate is not estimated, and stays inside when it is. The check fails when the remedy is
+// missing: that is the first half of the test.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "asvnav/eval/mc_run.h"
+#include "asvnav/eval/study.h"
+#include "default_setup.h"
+
+using namespace asvnav;
+using namespace asvnav::eval;
+
+namespace {
+
+// Four runs of the first 180 s of survey-lines (two turns) with the scenario's truth
+// perturbation; the fraction of epochs after the convergence time with the INS's run-averaged
+// attitude NEES inside its 95 % bounds.
+double ins_attitude_nees_fraction(double init_sigma_gyro_z_column) {
+  MonteCarloSetup S = asvnav::testing::default_setup(
+      (std::filesystem::path(ASVNAV_SOURCE_DIR) / "config/scenarios/survey-lines.yaml").string());
+  S.scenario.duration_s = 180.0;
+  S.ins.init_sigma_gyro_z_column = init_sigma_gyro_z_column;
+  const std::size_t runs = 4;
+  StudyAccumulator acc(S.study, montecarlo_epochs(S), runs);
+  for (std::size_t i = 0; i < runs; ++i)
+    acc.add(i, montecarlo_run(S, i, false));
+  const StudyResult R = acc.finish();
+  for (const EstimatorResult& e : R.estimators)
+    if (e.name == "ins")
+      for (const ConsistencyResult& c : e.nees)
+        if (c.name == "attitude")
+          return c.fraction_inside;
+  ADD_FAILURE() << "no attitude NEES of the ins estimator";
+  return 0.0;
+}
+
+} // namespace
+
+// Bound: a consistent filter has 95 % of its epochs inside; its epochs are correlated over
+// about 10 s (the attitude's correction time), so the 170 s after convergence are some 17
+// independent samples, whose fraction has a binomial sigma of sqrt(0.95 * 0.05 / 17) = 0.053:
+// 0.79 is 3 sigma below 0.95.
+TEST(InsConsistency, TheGyroZColumnStatesCoverTheStim300Draw) {
+  const double without = ins_attitude_nees_fraction(0.0);
+  const double with = ins_attitude_nees_fraction(1e-3);
+  EXPECT_LT(without, 0.79) << "the model error is covered without the remedy";
+  EXPECT_GE(with, 0.79);
+}
