@@ -523,9 +523,10 @@ void Ins::replay_from(int i, bool late_is_incl) {
       P_ = e.P_prior;
     } else {
       const Epoch& prev = epoch(j - 1);
-      // The model ran over this step if it ran at both ends (a restart is in the prior of
-      // the epoch where it happened, which the replay does not recompute from the step before).
+      // The model ran over this step if it ran at both ends, and started here if only here.
       propagate(prev.imu, e.imu, e.dt, prev.u, prev.model_running && e.model_running);
+      if (e.model_running && !prev.model_running)
+        restart_model(e.imu);
       e.x_prior = x_;
       e.P_prior = P_;
     }
