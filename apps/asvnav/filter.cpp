@@ -229,6 +229,7 @@ io::Json run_summary(const Options& o, const nav::Pipeline& p, double wall,
   j["replays"] = c.replays;
   j["replayed_epochs"] = c.replayed_epochs;
   j["covariance_repairs"] = c.covariance_repairs;
+  j["restarts"] = c.restarts;
   {
     // The water current at the end (north, east in {n}) and its sigma (the INS estimates it
     // with its model aiding only; without, it stays at zero with zero sigma).

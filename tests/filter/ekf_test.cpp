@@ -754,5 +754,35 @@ TEST(Ekf, AdaptiveWaveNoiseFallsInCalmWaterAndStaysInWaves) {
   EXPECT_EQ(f.wave_noise_scale(), 1.0);
 }
 
+// A state at the Euler angles' singularity (pitch 90 deg) cannot be predicted: the EKF drops
+// the estimate, counts a restart and starts again from the next fix with a heading, as at
+// power-up, instead of stopping the system.
+TEST(Ekf, PitchAtNinetyDegreesRestartsTheFilter) {
+  const EkfOptions o = test::matched_options();
+  Ekf f(vessel::falcon360t_defaults(), o);
+  StateVector x0 = StateVector::Zero();
+  x0(S::kPitch) = 0.5 * kPi;
+  const TimeNs t0 = s_to_ns(1.0);
+  f.initialise(t0, x0, f.initial_covariance());
+  ImuMeasurement m;
+  m.t_ns = t0 + s_to_ns(o.Ts_s);
+  m.accel_m_s2 = Vector3d(0.0, 0.0, -o.gravity_m_s2);
+  EXPECT_EQ(f.process(m), Status::kRejectedInvalid);
+  EXPECT_FALSE(f.initialised());
+  EXPECT_EQ(f.counters().restarts, 1u);
+  // Level again: an inclinometer sample and a fix with heading initialise it.
+  m.t_ns += s_to_ns(o.Ts_s);
+  EXPECT_EQ(f.process(m), Status::kNotInitialised);
+  EXPECT_EQ(f.process(InclinometerMeasurement{m.t_ns, 0.0, 0.0}), Status::kNotInitialised);
+  GnssMeasurement g;
+  g.t_ns = m.t_ns;
+  g.quality = FixQuality::kRtkFixed;
+  g.has_position = g.has_heading = true;
+  g.heading_rad = 0.3;
+  EXPECT_EQ(f.process(g), Status::kApplied);
+  EXPECT_TRUE(f.initialised());
+  EXPECT_TRUE(f.estimate().x.allFinite());
+}
+
 } // namespace
 } // namespace asvnav::filter

@@ -371,6 +371,7 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
       {"ekf_gnss_velocity_rejected_gate", double(c.gnss_velocity.rejected_gate)},
       {"ekf_outages", double(c.outages)},
       {"ekf_covariance_repairs", double(c.covariance_repairs)},
+      {"ekf_restarts", double(c.restarts)},
       {"stim300_crc_failures", double(pipe.stim300_driver().framer_stats().crc_failures)},
       {"gnss_epochs", double(pipe.gnss_driver().stats().epochs)},
   };

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "asvnav/core/error.h"
 #include "asvnav/core/rotation.h"
 #include "asvnav/filter/gating.h"
 #include "asvnav/filter/gnss_noise.h"
@@ -342,8 +343,12 @@ Status Ekf::process(const ImuMeasurement& m) {
   const auto max_steps = static_cast<long long>(opt_.max_prediction_gap_s / opt_.Ts_s);
   nsteps = std::clamp(nsteps, 1LL, std::max(1LL, max_steps));
   adapt_wave_noise(static_cast<double>(nsteps) * opt_.Ts_s);
-  for (long long k = 0; k < nsteps; ++k)
-    model_.predict(x_, P_, u_); // thesis eq. 4.11-4.12
+  try {
+    for (long long k = 0; k < nsteps; ++k)
+      model_.predict(x_, P_, u_); // thesis eq. 4.11-4.12
+  } catch (const DomainError&) {
+    return restart_after_divergence(m);
+  }
   counters_.predict_steps += static_cast<std::uint64_t>(nsteps);
   t_ = m.t_ns;
   clear_epoch_outputs();
@@ -357,11 +362,31 @@ Status Ekf::process(const ImuMeasurement& m) {
   e.has_imu = true;
   e.imu = m;
   const Status s = apply_imu(m, true);
-  apply_due_pending();
+  try {
+    apply_due_pending();
+  } catch (const DomainError&) { // a replay's prediction left the model's domain
+    return restart_after_divergence(m);
+  }
   update_mode(ns_to_s(dt));
   last_imu_ = m;
   have_imu_ = true;
   return s;
+}
+
+Status Ekf::restart_after_divergence(const ImuMeasurement& m) {
+  // The state left the process model's domain (the pitch reached 90 deg, where the Euler-angle
+  // kinematics have no solution): the estimate is lost. Start again from the next fix, as at
+  // power-up, rather than stop the system.
+  initialised_ = false;
+  mode_ = Mode::kUninitialised;
+  size_ = 0;
+  head_ = 0;
+  pending_incl_.clear();
+  pending_gnss_.clear();
+  last_imu_ = m;
+  have_imu_ = true;
+  ++counters_.restarts;
+  return Status::kRejectedInvalid;
 }
 
 void Ekf::clear_epoch_outputs() {
@@ -411,7 +436,11 @@ Status Ekf::process(const InclinometerMeasurement& m) {
   have_incl_ = true;
   if (!initialised_)
     return Status::kNotInitialised;
-  return route_incl(m);
+  try {
+    return route_incl(m);
+  } catch (const DomainError&) {
+    return restart_after_divergence(last_imu_);
+  }
 }
 
 Status Ekf::route_incl(const InclinometerMeasurement& m) {
@@ -470,7 +499,11 @@ Status Ekf::process(const GnssMeasurement& m) {
       return Status::kApplied;
     return Status::kNotInitialised;
   }
-  return route_gnss(v);
+  try {
+    return route_gnss(v);
+  } catch (const DomainError&) {
+    return restart_after_divergence(last_imu_);
+  }
 }
 
 Status Ekf::route_gnss(const GnssMeasurement& m) {

@@ -114,6 +114,9 @@ private:
   void replay_from(int i);
   bool try_initialise(const GnssMeasurement& m);
   void update_mode(double dt_s);
+  // Drops the estimate after a prediction left the model's domain (Counters::restarts); the
+  // next usable fix initialises the filter again. Returns kRejectedInvalid.
+  Status restart_after_divergence(const ImuMeasurement& m);
   // One step of the sea-state estimate from the current (posterior) state over dt_s, and the
   // process noise it sets for the next prediction (EkfOptions::adaptive_wave_noise).
   void adapt_wave_noise(double dt_s);

@@ -102,6 +102,9 @@ struct Counters {
   std::uint64_t replays = 0;            ///< buffer replays for late measurements
   std::uint64_t replayed_epochs = 0;    ///< epochs those replays re-ran (from their start)
   std::uint64_t covariance_repairs = 0; ///< updates undone because P lost definiteness
+  /// Estimates dropped because the state left the process model's domain (the EKF's pitch at
+  /// 90 deg); the filter initialises again from the next fix.
+  std::uint64_t restarts = 0;
 };
 
 /// Per-epoch output of an estimator.
