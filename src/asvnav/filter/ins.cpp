@@ -113,11 +113,15 @@ Ins::UpdateResult Ins::try_update(const Eigen::Matrix<double, M, 1>& y, const In
     return UpdateResult::kGated;
   const MatNM K = llt.solve(PHt.transpose()).transpose(); // P H^T S^-1
   const InsErrorVector dx = K * y;
-  const InsCov IKH = InsCov::Identity() - K * H;
-  InsCov P = IKH * P_ * IKH.transpose() + K * R * K.transpose(); // Joseph form
+  // Joseph form (I - K H) P (I - K H)^T + K R K^T, expanded as in the EKF: with U = P H^T and
+  // V = U - K S / 2 it is P - (K V^T + V K^T), exact for any gain, O(n^2 M).
+  const MatNM V = PHt - 0.5 * K * Sm;
+  InsCov P = P_ - K * V.transpose() - V * K.transpose();
   InsState x = x_;
-  const InsCov G = ins_inject(x, dx);
-  P = G * P * G.transpose();
+  // The reset G P G^T: G is the identity but for its attitude block.
+  const Matrix3d Ga = ins_inject(x, dx).block<3, 3>(E::kAtt, E::kAtt);
+  P.middleRows<3>(E::kAtt) = (Ga * P.middleRows<3>(E::kAtt)).eval();
+  P.middleCols<3>(E::kAtt) = (P.middleCols<3>(E::kAtt) * Ga.transpose()).eval();
   P = (0.5 * (P + P.transpose())).eval(); // eval: the transpose aliases P
   if (!P.allFinite() || !x.p_n.allFinite() || !x.v_n.allFinite())
     return UpdateResult::kNumerical;
