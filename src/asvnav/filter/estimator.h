@@ -1,6 +1,6 @@
 #pragma once
-// The common interface of the EKF and the complementary filter, so every evaluation can run
-// them side by side. The IMU sample drives time: process(imu) advances the estimate to the
+// The common interface of the EKF, the INS and the complementary filter, so every evaluation can
+// run them side by side. The IMU sample drives time: process(imu) advances the estimate to the
 // sample's time; other measurements are applied at their own time stamps.
 #include <string_view>
 

@@ -1,11 +1,12 @@
 #pragma once
 // The estimation pipeline the boat runs (module nav, DESIGN.md): raw byte chunks of each device
 // with their host receive times -> framing and decoding (STIM300, NMEA, encoder lines) -> 200 Hz
-// averaging and inclinometer roll/pitch (sensors drivers) -> filter measurements -> EKF and
-// complementary filter. Used by `asvnav filter` on recordings and by the Monte Carlo runner on
-// in-memory streams; feeding the same chunks in the same order gives bit-identical estimates.
-// Every sample is fused the moment it is decoded; a GNSS fix that completes after later IMU
-// samples is applied at its time of validity through the EKF's buffer (filter/ekf.h), so the
+// averaging and inclinometer roll/pitch (sensors drivers) -> filter measurements -> the
+// navigation estimator (the EKF or the INS, or both side by side) and the complementary filter.
+// Used by `asvnav filter` and `asvnav run` and by the Monte Carlo runner on in-memory streams;
+// feeding the same chunks in the same order gives bit-identical estimates. Every sample is fused
+// the moment it is decoded; a GNSS fix that completes after later IMU samples is applied at its
+// time of validity through the estimators' buffers (filter/ekf.h, filter/ins.h), so the
 // estimates are never held back. The pipeline is two stages: the decoder (bytes ->
 // PipelineEvents, in arrival order) and the estimators (events -> estimates). feed() runs both
 // in turn; run_threaded() runs the decoder on a second thread, with the same events in the same
