@@ -359,33 +359,40 @@ TEST(MonteCarloCli, RunReplayedAloneGivesItsRowOfTheStudy) {
   EXPECT_EQ(load(b + "/summary.json")["runs"], 1);
 }
 
+namespace {
+
+// One run of the test scenario with `yaml` as its --config: the exit status, and the standard
+// error in `err_text`.
+int run_with_config(const std::string& name, const std::string& yaml, std::string& err_text) {
+  const std::string cfg = tmp(name + ".yaml");
+  std::ofstream(cfg) << yaml;
+  const std::string out = tmp(name);
+  const std::string err = out + ".stderr";
+  const int rc = run("--scenario " + kScenario + " --runs 1 --no-figures --quiet --config " + cfg +
+                         " --out " + out,
+                     "/dev/null", err);
+  std::ifstream e(err);
+  err_text.assign((std::istreambuf_iterator<char>(e)), {});
+  return rc;
+}
+
+} // namespace
+
 // The verdict estimator must be one of the evaluated estimators: anything else is a
 // configuration error (exit 2) naming the key, before any run.
 TEST(MonteCarloCli, UnknownVerdictEstimatorExitsWithTwo) {
-  const std::string cfg = tmp("bad_verdict.yaml");
-  std::ofstream(cfg) << "evaluation:\n  verdict_estimator: no_such_estimator\n";
-  const std::string out = tmp("bad_verdict");
-  const std::string err = out + ".stderr";
-  EXPECT_EQ(run("--scenario " + kScenario + " --runs 1 --no-figures --quiet --config " + cfg +
-                    " --out " + out,
-                "/dev/null", err),
-            2);
-  std::ifstream e(err);
-  const std::string text((std::istreambuf_iterator<char>(e)), {});
+  std::string text;
+  EXPECT_EQ(
+      run_with_config("bad_verdict", "evaluation:\n  verdict_estimator: no_such_estimator\n", text),
+      2);
   EXPECT_NE(text.find("evaluation.verdict_estimator"), std::string::npos) << text;
 }
 
 TEST(MonteCarloCli, ConfigTruthPerturbationIsCheckedLikeTheScenario) {
-  const std::string cfg = tmp("bad_perturbation.yaml");
-  std::ofstream(cfg) << "truth_perturbation:\n  payload_kg: [600, 130]\n";
-  const std::string out = tmp("bad_perturbation");
-  const std::string err = out + ".stderr";
-  EXPECT_EQ(run("--scenario " + kScenario + " --runs 1 --no-figures --quiet --config " + cfg +
-                    " --out " + out,
-                "/dev/null", err),
-            2);
-  std::ifstream e(err);
-  const std::string text((std::istreambuf_iterator<char>(e)), {});
+  std::string text;
+  EXPECT_EQ(
+      run_with_config("bad_perturbation", "truth_perturbation:\n  payload_kg: [600, 130]\n", text),
+      2);
   EXPECT_NE(text.find("truth_perturbation.payload_kg"), std::string::npos) << text;
 }
 

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "asvnav/eval/mc_run.h"
+#include "asvnav/eval/study.h"
 #include "asvnav/io/filter_config.h"
 #include "asvnav/io/scenario_config.h"
 #include "asvnav/io/sensor_config.h"
@@ -26,6 +27,23 @@ inline eval::MonteCarloSetup default_setup(const std::string& scenario_path) {
   s.seed = s.scenario.seed;
   s.study.estimators = eval::montecarlo_estimator_names(); // as run_study does
   return s;
+}
+
+/// The study of runs 0..runs-1 of S, in order, on this thread.
+inline eval::StudyResult run_study_here(const eval::MonteCarloSetup& S, std::size_t runs) {
+  eval::StudyAccumulator acc(S.study, eval::montecarlo_epochs(S), runs);
+  for (std::size_t i = 0; i < runs; ++i)
+    acc.add(i, eval::montecarlo_run(S, i, false));
+  return acc.finish();
+}
+
+/// The result of the full estimator `name` in R, or nullptr.
+inline const eval::EstimatorResult* estimator_result(const eval::StudyResult& R,
+                                                     const std::string& name) {
+  for (const eval::EstimatorResult& e : R.estimators)
+    if (e.name == name)
+      return &e;
+  return nullptr;
 }
 
 } // namespace asvnav::testing

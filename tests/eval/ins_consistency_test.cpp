@@ -25,16 +25,11 @@ double ins_attitude_nees_fraction(double init_sigma_gyro_z_column) {
       (std::filesystem::path(ASVNAV_SOURCE_DIR) / "config/scenarios/survey-lines.yaml").string());
   S.scenario.duration_s = 180.0;
   S.ins.init_sigma_gyro_z_column = init_sigma_gyro_z_column;
-  const std::size_t runs = 4;
-  StudyAccumulator acc(S.study, montecarlo_epochs(S), runs);
-  for (std::size_t i = 0; i < runs; ++i)
-    acc.add(i, montecarlo_run(S, i, false));
-  const StudyResult R = acc.finish();
-  for (const EstimatorResult& e : R.estimators)
-    if (e.name == "ins")
-      for (const ConsistencyResult& c : e.nees)
-        if (c.name == "attitude")
-          return c.fraction_inside;
+  const StudyResult R = asvnav::testing::run_study_here(S, 4);
+  if (const EstimatorResult* ins = asvnav::testing::estimator_result(R, "ins"))
+    for (const ConsistencyResult& c : ins->nees)
+      if (c.name == "attitude")
+        return c.fraction_inside;
   ADD_FAILURE() << "no attitude NEES of the ins estimator";
   return 0.0;
 }

@@ -27,16 +27,13 @@ double ins_outage_drift_p95(bool model_aiding) {
   S.scenario.gnss_outages = {{60.0, 90.0}};
   S.study.gnss_outages = S.scenario.gnss_outages;
   S.ins.model_aiding = model_aiding;
-  const std::size_t runs = 6;
-  StudyAccumulator acc(S.study, montecarlo_epochs(S), runs);
-  for (std::size_t i = 0; i < runs; ++i)
-    acc.add(i, montecarlo_run(S, i, false));
-  const StudyResult R = acc.finish();
-  for (const EstimatorResult& e : R.estimators)
-    if (e.name == "ins")
-      return e.outage_drift_p95_m;
-  ADD_FAILURE() << "no ins estimator in the study";
-  return kNaN;
+  const StudyResult R = asvnav::testing::run_study_here(S, 6);
+  const EstimatorResult* ins = asvnav::testing::estimator_result(R, "ins");
+  if (!ins) {
+    ADD_FAILURE() << "no ins estimator in the study";
+    return kNaN;
+  }
+  return ins->outage_drift_p95_m;
 }
 
 } // namespace

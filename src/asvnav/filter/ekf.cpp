@@ -475,25 +475,13 @@ Status Ekf::route_incl(const InclinometerMeasurement& m) {
 }
 
 Status Ekf::process(const GnssMeasurement& m) {
-  auto count_all = [&](auto member) {
-    if (m.has_position)
-      ++(counters_.gnss_position.*member);
-    if (m.has_heading)
-      ++(counters_.gnss_heading.*member);
-    if (m.has_velocity)
-      ++(counters_.gnss_velocity.*member);
-  };
-  count_all(&ChannelCounters::received);
-  if (have_gnss_t_ && m.t_ns <= last_gnss_t_) {
-    count_all(&ChannelCounters::rejected_time);
-    return Status::kRejectedTime;
-  }
-  last_gnss_t_ = m.t_ns;
-  have_gnss_t_ = true;
   // Validate each part once, here; invalid parts are dropped and counted.
-  const GnssMeasurement v = usable_gnss_parts(m, opt_, counters_);
-  if (!v.has_position && !v.has_heading && !v.has_velocity)
-    return Status::kRejectedInvalid;
+  Status why = Status::kRejectedInvalid;
+  const std::optional<GnssMeasurement> admitted =
+      admit_gnss_epoch(m, opt_, last_gnss_t_, counters_, why);
+  if (!admitted)
+    return why;
+  const GnssMeasurement& v = *admitted;
   if (!initialised_) {
     if (try_initialise(v))
       return Status::kApplied;
@@ -519,12 +507,7 @@ Status Ekf::route_gnss(const GnssMeasurement& m) {
   const int i = find_epoch(m.t_ns);
   Epoch* e = i >= 0 ? &epoch(i) : nullptr;
   if (!e || e->n_gnss >= static_cast<int>(e->gnss.size())) {
-    if (m.has_position)
-      ++counters_.gnss_position.rejected_too_late;
-    if (m.has_heading)
-      ++counters_.gnss_heading.rejected_too_late;
-    if (m.has_velocity)
-      ++counters_.gnss_velocity.rejected_too_late;
+    count_gnss_parts(m, &ChannelCounters::rejected_too_late, counters_);
     return Status::kRejectedTooLate;
   }
   e->gnss[static_cast<std::size_t>(e->n_gnss++)] = m;

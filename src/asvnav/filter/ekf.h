@@ -6,6 +6,7 @@
 // epochs after it are run again (exact replay). docs/filter.md describes it in full.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -133,9 +134,9 @@ private:
   Mode mode_ = Mode::kUninitialised;
   double wave_moment_ = 0.0; // running mean of e^2 + P_ee, roll and pitch model error
   TimeNs last_fix_t_ = 0;
-  TimeNs last_gnss_t_ = 0;
+  std::optional<TimeNs> last_gnss_t_;
   TimeNs last_thruster_t_ = 0;
-  bool have_incl_ = false, have_imu_ = false, have_gnss_t_ = false, have_thruster_t_ = false;
+  bool have_incl_ = false, have_imu_ = false, have_thruster_t_ = false;
   InclinometerMeasurement last_incl_;
   ImuMeasurement last_imu_;
   Counters counters_;

@@ -10,6 +10,34 @@ bool gnss_fix_usable(const GnssMeasurement& m, const EkfOptions& o) {
          static_cast<int>(m.quality) >= static_cast<int>(o.gnss_min_quality);
 }
 
+void count_gnss_parts(const GnssMeasurement& m, std::uint64_t ChannelCounters::*member,
+                      Counters& c) {
+  if (m.has_position)
+    ++(c.gnss_position.*member);
+  if (m.has_heading)
+    ++(c.gnss_heading.*member);
+  if (m.has_velocity)
+    ++(c.gnss_velocity.*member);
+}
+
+std::optional<GnssMeasurement> admit_gnss_epoch(const GnssMeasurement& m, const EkfOptions& o,
+                                                std::optional<TimeNs>& last_t_ns, Counters& c,
+                                                Status& why) {
+  count_gnss_parts(m, &ChannelCounters::received, c);
+  if (last_t_ns && m.t_ns <= *last_t_ns) {
+    count_gnss_parts(m, &ChannelCounters::rejected_time, c);
+    why = Status::kRejectedTime;
+    return std::nullopt;
+  }
+  last_t_ns = m.t_ns;
+  const GnssMeasurement v = usable_gnss_parts(m, o, c);
+  if (!v.has_position && !v.has_heading && !v.has_velocity) {
+    why = Status::kRejectedInvalid;
+    return std::nullopt;
+  }
+  return v;
+}
+
 GnssMeasurement usable_gnss_parts(const GnssMeasurement& m, const EkfOptions& o, Counters& c) {
   GnssMeasurement v = m;
   const bool fix = gnss_fix_usable(m, o);

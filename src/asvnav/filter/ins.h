@@ -7,6 +7,7 @@
 // are applied at their own epoch and the epochs after it run again from a buffer, as in the EKF, so
 // the output is never held back. docs/filter.md, "The strapdown INS".
 #include <array>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -140,8 +141,9 @@ private:
   InsState x_;
   InsCov P_;
   Mode mode_ = Mode::kUninitialised;
-  TimeNs last_fix_t_ = 0, last_gnss_t_ = 0, last_incl_used_t_ = 0;
-  bool have_imu_ = false, have_incl_ = false, have_gnss_t_ = false, have_incl_used_ = false;
+  TimeNs last_fix_t_ = 0, last_incl_used_t_ = 0;
+  std::optional<TimeNs> last_gnss_t_;
+  bool have_imu_ = false, have_incl_ = false, have_incl_used_ = false;
   ImuMeasurement last_imu_;
   InclinometerMeasurement last_incl_;
   Counters counters_;
