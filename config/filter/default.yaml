@@ -79,3 +79,7 @@ ins:
     init_sigma_accel_bias_m_s2: 0.05   # payload 130-600 kg, drag within 20 % at survey speed
     accel_bias_rw_m_s2_per_sqrt_s: 0.0002
     max_input_age_s: 1.0               # no thruster input for this long: the model stops
+  # asvnav smooth: a node of the backward pass (and a smoothed epoch) per interval, about
+  # 7.5 kB of the forward pass on disk per node
+  smoother:
+    node_interval_s: 0.1

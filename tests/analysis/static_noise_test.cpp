@@ -10,12 +10,12 @@
 #include "asvnav/analysis/static_noise.h"
 #include "asvnav/core/error.h"
 #include "asvnav/core/random.h"
+#include "asvnav/core/units.h"
 
 using namespace asvnav;
 using namespace asvnav::analysis;
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 double wrapped_diff(double a, double b) {
   return std::remainder(a - b, 2.0 * std::numbers::pi);
 }
@@ -43,23 +43,24 @@ TEST(AxisStats, BadInput) {
 }
 
 TEST(CircularStats, MeanOf359And1IsZero) {
-  const std::vector<double> a = {359.0 * kDeg, 1.0 * kDeg};
+  const std::vector<double> a = {359.0 * kDegToRad, 1.0 * kDegToRad};
   const auto s = circular_stats(a);
   EXPECT_NEAR(wrapped_diff(s.mean_rad, 0.0), 0.0, 1e-12);
   EXPECT_GE(s.mean_rad, 0.0);
   EXPECT_LT(s.mean_rad, 2.0 * std::numbers::pi);
   // deviations -1 and +1 deg: sd = sqrt(2 / 1) deg
-  EXPECT_NEAR(s.sd_rad, std::sqrt(2.0) * kDeg, 1e-12);
-  EXPECT_NEAR(s.resultant_length, std::cos(1.0 * kDeg), 1e-12);
-  EXPECT_NEAR(s.max_abs_deviation_rad, 1.0 * kDeg, 1e-12);
+  EXPECT_NEAR(s.sd_rad, std::sqrt(2.0) * kDegToRad, 1e-12);
+  EXPECT_NEAR(s.resultant_length, std::cos(1.0 * kDegToRad), 1e-12);
+  EXPECT_NEAR(s.max_abs_deviation_rad, 1.0 * kDegToRad, 1e-12);
   const auto d = wrapped_deviations(a, s.mean_rad);
-  EXPECT_NEAR(d[0], -1.0 * kDeg, 1e-12);
-  EXPECT_NEAR(d[1], 1.0 * kDeg, 1e-12);
+  EXPECT_NEAR(d[0], -1.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(d[1], 1.0 * kDegToRad, 1e-12);
   // The same angles given as -1 and 361 deg.
-  const auto s2 = circular_stats(std::vector<double>{-1.0 * kDeg, 361.0 * kDeg});
+  const auto s2 = circular_stats(std::vector<double>{-1.0 * kDegToRad, 361.0 * kDegToRad});
   EXPECT_NEAR(wrapped_diff(s2.mean_rad, 0.0), 0.0, 1e-12);
-  EXPECT_NEAR(circular_stats(std::vector<double>{350 * kDeg, 10 * kDeg, 0.0}).mean_rad, 0.0, 1e-12);
-  EXPECT_NEAR(circular_stats(std::vector<double>{179 * kDeg, -179 * kDeg}).mean_rad,
+  EXPECT_NEAR(circular_stats(std::vector<double>{350 * kDegToRad, 10 * kDegToRad, 0.0}).mean_rad,
+              0.0, 1e-12);
+  EXPECT_NEAR(circular_stats(std::vector<double>{179 * kDegToRad, -179 * kDegToRad}).mean_rad,
               std::numbers::pi, 1e-12);
 }
 
@@ -72,7 +73,7 @@ TEST(CircularStats, UndefinedMeanAndBadInput) {
 TEST(CircularStats, SeededSmallSpreadAroundNorth) {
   // Heading 359.98 deg with sigma 0.05 deg: about half of the samples wrap past 360.
   core::RandomStream rs(2024);
-  const double mu = 359.98 * kDeg, sigma = 0.05 * kDeg;
+  const double mu = 359.98 * kDegToRad, sigma = 0.05 * kDegToRad;
   const std::size_t n = 5000;
   std::vector<double> a(n);
   for (auto& v : a)

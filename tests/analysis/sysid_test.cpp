@@ -10,6 +10,7 @@
 
 #include "asvnav/core/error.h"
 #include "asvnav/core/random.h"
+#include "asvnav/core/units.h"
 #include "asvnav/sim/truth.h"
 #include "asvnav/vessel/params.h"
 
@@ -17,8 +18,6 @@ using namespace asvnav;
 using namespace asvnav::analysis;
 
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct Series {
   std::vector<double> t, y;
@@ -88,7 +87,7 @@ TEST(Sysid, GradientsMatchCentralDifferences) {
 TEST(Sysid, RollAndPitchDecaysRecoverTheirCoefficients) {
   const auto p = vessel::falcon360t_defaults();
   Vector6d eta0 = Vector6d::Zero();
-  eta0[3] = 2.0 * kDeg; // small amplitude: restoring and damping stay in their linear range
+  eta0[3] = 2.0 * kDegToRad; // small amplitude: restoring and damping stay in their linear range
   const auto roll =
       decay(eta0, Vector6d::Zero(), 8.0, [](const sim::TruthSample& x) { return x.eta[3]; });
   const auto fr = fit_decay(DecayModel::kOscillator, roll.t, roll.y);
@@ -97,7 +96,7 @@ TEST(Sysid, RollAndPitchDecaysRecoverTheirCoefficients) {
   EXPECT_NEAR(coef(cr, "B_phi_per_s2"), p.B_phi_per_s2, 0.02 * p.B_phi_per_s2);
 
   eta0 = Vector6d::Zero();
-  eta0[4] = 1.0 * kDeg;
+  eta0[4] = 1.0 * kDegToRad;
   const auto pitch =
       decay(eta0, Vector6d::Zero(), 8.0, [](const sim::TruthSample& x) { return x.eta[4]; });
   const auto cp =
@@ -136,11 +135,11 @@ TEST(Sysid, WithSensorNoiseEachCoefficientIsWithinTwoReportedSigma) {
   const auto p = vessel::falcon360t_defaults();
   core::RandomStream rs(2026);
   Vector6d eta0 = Vector6d::Zero();
-  eta0[3] = 3.0 * kDeg;
+  eta0[3] = 3.0 * kDegToRad;
   auto roll =
       decay(eta0, Vector6d::Zero(), 8.0, [](const sim::TruthSample& x) { return x.eta[3]; });
   for (auto& v : roll.y)
-    v += 0.05 * kDeg * rs.normal(); // integrated-gyro-like angle noise
+    v += 0.05 * kDegToRad * rs.normal(); // integrated-gyro-like angle noise
   const auto cr = coefficients_for_axis("roll", fit_decay(DecayModel::kOscillator, roll.t, roll.y));
   double se = 0.0;
   double v = coef(cr, "d_phi_per_s", &se);

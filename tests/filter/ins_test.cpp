@@ -12,6 +12,7 @@
 #include "asvnav/core/units.h"
 #include "asvnav/filter/ins.h"
 #include "asvnav/filter/ins_models.h"
+#include "asvnav/filter/smoother.h"
 #include "asvnav/geo/normal_gravity.h"
 #include "asvnav/vessel/actuation.h"
 #include "asvnav/vessel/dynamics.h"
@@ -96,12 +97,12 @@ template <int M> void expect_close(const InsJacobian<M>& A, const InsJacobian<M>
           << "trial " << trial << " row " << r << " col " << c;
 }
 
-constexpr int kTrials = 60;
+constexpr int kJacobianTrials = 60;
 const Vector3d kLever(0.4, -0.6, -1.2);
 
 TEST(InsJacobians, Position) {
   core::RandomStream rs(41);
-  for (int i = 0; i < kTrials; ++i) {
+  for (int i = 0; i < kJacobianTrials; ++i) {
     const InsState x = random_ins_state(rs, i);
     InsJacobian<3> H;
     ins_h_position(x, kLever, &H);
@@ -114,7 +115,7 @@ TEST(InsJacobians, Position) {
 
 TEST(InsJacobians, Velocity) {
   core::RandomStream rs(42);
-  for (int i = 0; i < kTrials; ++i) {
+  for (int i = 0; i < kJacobianTrials; ++i) {
     const InsState x = random_ins_state(rs, i);
     const Vector3d w = random_vec(rs, 0.5);
     InsJacobian<2> H;
@@ -129,7 +130,7 @@ TEST(InsJacobians, Velocity) {
 
 TEST(InsJacobians, Heading) {
   core::RandomStream rs(43);
-  for (int i = 0; i < kTrials; ++i) {
+  for (int i = 0; i < kJacobianTrials; ++i) {
     const InsState x = random_ins_state(rs, i);
     InsJacobian<1> H;
     ins_h_heading(x, &H);
@@ -145,7 +146,7 @@ TEST(InsJacobians, Heading) {
 
 TEST(InsJacobians, Inclinometer) {
   core::RandomStream rs(44);
-  for (int i = 0; i < kTrials; ++i) {
+  for (int i = 0; i < kJacobianTrials; ++i) {
     const InsState x = random_ins_state(rs, i);
     const Vector3d w = random_vec(rs, 0.5);
     InsJacobian<2> H;
@@ -161,7 +162,7 @@ TEST(InsJacobians, Inclinometer) {
 TEST(InsJacobians, ModelVelocity) {
   core::RandomStream rs(49);
   const Vector3d l_imu(0.3, 0.1, -0.4);
-  for (int i = 0; i < kTrials; ++i) {
+  for (int i = 0; i < kJacobianTrials; ++i) {
     const InsState x = random_ins_state(rs, i);
     const Vector3d w = random_vec(rs, 0.5);
     InsJacobian<2> H;
@@ -189,7 +190,7 @@ TEST(InsModels, ModelVelocityIsTheSurgeAndSwayThroughTheWater) {
 
 TEST(InsJacobians, InclinometerAgainstTheAccelerometer) {
   core::RandomStream rs(47);
-  for (int i = 0; i < kTrials; ++i) {
+  for (int i = 0; i < kJacobianTrials; ++i) {
     const InsState x = random_ins_state(rs, i);
     const Vector3d f = random_vec(rs, 3.0) + Vector3d(0, 0, -9.81);
     InsJacobian<2> H;
@@ -224,7 +225,7 @@ TEST(InsJacobians, TransitionMatchesTheMechanisation) {
   core::RandomStream rs(45);
   const double dt = 1e-3;
   const Vector3d g_n(0, 0, 9.81), w_ie = geo::earth_rate_ned_rad_s(57.0);
-  for (int i = 0; i < kTrials; ++i) {
+  for (int i = 0; i < kJacobianTrials; ++i) {
     const InsState x = random_ins_state(rs, i);
     const Vector3d w = random_vec(rs, 1.0), f = random_vec(rs, 3.0) + Vector3d(0, 0, -9.81);
     const InsCov Phi = ins_transition(x, w, f, dt, w_ie, Eigen::Matrix2d::Zero(), false);
@@ -247,7 +248,7 @@ TEST(InsJacobians, TransitionMatchesTheMechanisation) {
 
 TEST(InsModels, BlockCovariancePropagationIsTheDenseProduct) {
   core::RandomStream rs(48);
-  for (int i = 0; i < kTrials; ++i) {
+  for (int i = 0; i < kJacobianTrials; ++i) {
     const InsState x = random_ins_state(rs, i);
     const Vector3d w = random_vec(rs, 1.0), f = random_vec(rs, 3.0) + Vector3d(0, 0, -9.81);
     const Vector3d w_ie = geo::earth_rate_ned_rad_s(57.0);
@@ -272,7 +273,7 @@ TEST(InsJacobians, ModelDampingAtZeroRate) {
   const vessel::VesselParams p = vessel::falcon360t_defaults();
   const vessel::Dynamics dyn(p);
   core::RandomStream rs(50);
-  for (int i = 0; i < kTrials; ++i) {
+  for (int i = 0; i < kJacobianTrials; ++i) {
     const Vector2d nu_m(rs.uniform(-2.0, 2.0), rs.uniform(-0.5, 0.5));
     const Vector6d tau = vessel::thrust_tau(p, {rs.uniform(0.0, 90.0), rs.uniform(-0.5, 0.5)});
     auto acc = [&](const Vector2d& v) {
@@ -297,7 +298,7 @@ TEST(InsJacobians, ModelDampingAtZeroRate) {
 // first order; check G against the difference of x [+] (dx + e) and (x [+] dx) [+] G e.
 TEST(InsJacobians, ResetJacobian) {
   core::RandomStream rs(46);
-  for (int i = 0; i < kTrials; ++i) {
+  for (int i = 0; i < kJacobianTrials; ++i) {
     const InsState x = random_ins_state(rs, i);
     InsErrorVector dx;
     for (int k = 0; k < kInsErrorDim; ++k)
@@ -384,7 +385,7 @@ struct Truth {
 // A level table: IMU samples at 200 Hz, inclinometer with them, GNSS at 5 Hz; the fix is
 // delivered `gnss_delay_s` after its time of validity. Returns the filter after T seconds.
 void run_table(Ins& ins, const EkfOptions& o, const Truth& tr, std::uint64_t seed, double T,
-               double gnss_delay_s) {
+               double gnss_delay_s, const std::function<void()>& after_imu = {}) {
   core::RandomStream rs(seed);
   const Matrix3d R = core::R_nb(tr.euler);
   const Vector3d g_n(0, 0, o.gravity_m_s2);
@@ -402,6 +403,8 @@ void run_table(Ins& ins, const EkfOptions& o, const Truth& tr, std::uint64_t see
     m.gyro_rad_s += R.transpose() * o.earth_rate_n_rad_s + tr.b_g;
     m.accel_m_s2 += -R.transpose() * g_n + tr.b_a;
     ins.process(m);
+    if (after_imu)
+      after_imu();
     InclinometerMeasurement c;
     c.t_ns = t;
     c.roll_rad = tr.euler(0) + rs.normal(0.0, o.inclinometer_noise_rad);
@@ -494,6 +497,133 @@ TEST(Ins, LateFixesGiveTheSameEstimateAsFixesOnTime) {
     EXPECT_NEAR(a.x(i), b.x(i), 1e-9 * std::max(1.0, std::abs(a.x(i)))) << i;
   EXPECT_GT(late.counters().gnss_position.applied_late, 100u);
   EXPECT_EQ(late.counters().gnss_position.rejected_too_late, 0u);
+}
+
+// ---- The smoother's forward pass (filter/smoother.h; its algebra: smoother_test.cpp) -------
+
+struct SmoothedRun {
+  std::vector<SmootherNode> nodes;
+  std::vector<SmoothedError> smoothed;
+  std::vector<Estimate> filtered; // the filter's output at each epoch
+  InsState x_end;
+  InsCov P_end;
+};
+
+SmoothedRun smoothed_table(const EkfOptions& o, const Truth& tr, std::uint64_t seed, double T,
+                           double gnss_delay_s) {
+  SmoothedRun r;
+  Ins ins(o);
+  ins.enable_smoothing([&r](const SmootherNode& n) { r.nodes.push_back(n); });
+  run_table(ins, o, tr, seed, T, gnss_delay_s, [&] {
+    if (ins.initialised())
+      r.filtered.push_back(ins.estimate());
+  });
+  ins.finish_smoothing();
+  r.smoothed = rts_smooth(r.nodes);
+  r.x_end = ins.state();
+  r.P_end = ins.P();
+  return r;
+}
+
+Estimate smoothed_estimate(const SmoothedRun& r, std::size_t i, const EkfOptions& o) {
+  InsState x;
+  InsCov P;
+  smoothed_state(r.nodes[i], r.smoothed[i], x, P);
+  Estimate e;
+  ins_estimate(x, P, r.nodes[i].imu, o, e);
+  return e;
+}
+
+// A late fix is applied at its own epoch and the epochs after it run again (the replay): the
+// nodes they close are closed again, so the nodes are those of the fixes on time.
+TEST(Ins, SmootherNodesAreTheSameWithLateFixes) {
+  const EkfOptions o = table_options();
+  Truth tr;
+  tr.b_g = Vector3d(1e-5, -2e-5, 3e-5);
+  tr.b_a = Vector3d(1e-3, 2e-3, -1e-3);
+  const SmoothedRun a = smoothed_table(o, tr, 7, 20.0, 0.0);
+  const SmoothedRun b = smoothed_table(o, tr, 7, 20.0, 0.12);
+  // A node every 0.1 s from the start, the node followed at the end and the last node.
+  ASSERT_GE(a.nodes.size(), 190u);
+  ASSERT_EQ(a.nodes.size(), b.nodes.size());
+  for (std::size_t i = 0; i < a.nodes.size(); ++i) {
+    ASSERT_EQ(a.nodes[i].t_ns, b.nodes[i].t_ns) << i;
+    EXPECT_LT((a.nodes[i].dx - b.nodes[i].dx).norm(), 1e-9 * (1.0 + a.nodes[i].dx.norm())) << i;
+    EXPECT_LT((a.nodes[i].G - b.nodes[i].G).norm(), 1e-7 * (1.0 + a.nodes[i].G.norm())) << i;
+    EXPECT_LT((a.nodes[i].D - b.nodes[i].D).norm(), 1e-9 * a.nodes[i].D.norm()) << i;
+    EXPECT_LT((a.smoothed[i].dx - b.smoothed[i].dx).norm(), 1e-7 * (1.0 + a.smoothed[i].dx.norm()));
+  }
+}
+
+// The smoothed covariance is never larger than the filter's at the same epoch (the smoother
+// has all the data the filter had, and more), and at the last epoch the smoothed state is the
+// filter's.
+TEST(Ins, SmoothedSigmasAreNeverLargerAndTheLastNodeIsTheFilter) {
+  const EkfOptions o = table_options();
+  Truth tr;
+  tr.b_g = Vector3d(2e-5, 1e-5, -3e-5);
+  tr.b_a = Vector3d(-1e-3, 1e-3, 2e-3);
+  const SmoothedRun r = smoothed_table(o, tr, 11, 30.0, 0.05);
+  std::size_t f = 0, compared = 0;
+  for (std::size_t i = 0; i < r.nodes.size(); ++i) {
+    while (f < r.filtered.size() && r.filtered[f].t_ns < r.nodes[i].t_ns)
+      ++f;
+    if (f == r.filtered.size() || r.filtered[f].t_ns != r.nodes[i].t_ns)
+      continue;
+    const Estimate s = smoothed_estimate(r, i, o);
+    for (int k : {int{S::kPos}, S::kPos + 2, int{S::kRoll}, int{S::kPitch}, int{S::kYaw},
+                  S::kGyroBias + 2, S::kAccelBias + 2})
+      EXPECT_LE(s.sigma(k), r.filtered[f].sigma(k) * (1.0 + 1e-9)) << "node " << i << " " << k;
+    ++compared;
+  }
+  EXPECT_GT(compared, 250u);
+  InsState x;
+  InsCov P;
+  smoothed_state(r.nodes.back(), r.smoothed.back(), x, P);
+  EXPECT_EQ(r.nodes.back().t_ns, r.nodes.back().t_next_ns); // the last node
+  EXPECT_EQ(r.nodes[r.nodes.size() - 2].t_next_ns, r.nodes.back().t_ns);
+  EXPECT_EQ((x.p_n - r.x_end.p_n).norm(), 0.0);
+  EXPECT_EQ(x.q_nb.angularDistance(r.x_end.q_nb), 0.0);
+  EXPECT_EQ((x.b_g - r.x_end.b_g).norm(), 0.0);
+  EXPECT_EQ((P - r.P_end).norm(), 0.0);
+}
+
+// Early in the run the smoother knows what the filter learns later: the gyro biases' sigmas at
+// 20 s are smaller than the filter's, and the smoothed roll, pitch and gyro-bias errors are
+// inside their sigmas: over 8 seeds the 5 normalised errors each (40) exceed 3 sigma with
+// probability 0.0027 each for a consistent smoother; P(2 or more of 40) = 0.5 %.
+TEST(Ins, SmoothedErrorsEarlyInTheRunAreInsideSmallerSigmas) {
+  const EkfOptions o = table_options();
+  int outside = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    core::RandomStream rb(2000 + seed);
+    Truth tr;
+    for (int i = 0; i < 3; ++i) {
+      tr.b_g(i) = rb.normal(0.0, o.init_sigma_gyro_bias_rad_s);
+      tr.b_a(i) = rb.normal(0.0, o.init_sigma_accel_bias_m_s2);
+    }
+    const SmoothedRun r = smoothed_table(o, tr, seed, 120.0, 0.0);
+    std::size_t i = 0;
+    while (i < r.nodes.size() && ns_to_s(r.nodes[i].t_ns) < 20.0)
+      ++i;
+    ASSERT_LT(i, r.nodes.size());
+    std::size_t f = 0;
+    while (f < r.filtered.size() && r.filtered[f].t_ns < r.nodes[i].t_ns)
+      ++f;
+    ASSERT_LT(f, r.filtered.size());
+    const Estimate s = smoothed_estimate(r, i, o);
+    const Estimate& fe = r.filtered[f];
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LT(s.sigma(S::kGyroBias + k), 0.9 * fe.sigma(S::kGyroBias + k)) << seed << " " << k;
+    const double err[5] = {s.x(S::kRoll) - tr.euler(0), s.x(S::kPitch) - tr.euler(1),
+                           s.x(S::kGyroBias) - tr.b_g(0), s.x(S::kGyroBias + 1) - tr.b_g(1),
+                           s.x(S::kGyroBias + 2) - tr.b_g(2)};
+    const double sig[5] = {s.sigma(S::kRoll), s.sigma(S::kPitch), s.sigma(S::kGyroBias),
+                           s.sigma(S::kGyroBias + 1), s.sigma(S::kGyroBias + 2)};
+    for (int k = 0; k < 5; ++k)
+      outside += std::abs(err[k]) > 3.0 * sig[k];
+  }
+  EXPECT_LE(outside, 1);
 }
 
 TEST(Ins, BadInputIsRejectedAndCounted) {

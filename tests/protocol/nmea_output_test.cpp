@@ -140,10 +140,10 @@ TEST(Pashr, Rejections) {
 
 // ---- gpsd logs, byte for byte ----
 
-const std::string kDir = std::string(ASVNAV_TEST_DATA_DIR) + "/gpsd/";
+const std::string kGpsdDir = std::string(ASVNAV_TEST_DATA_DIR) + "/gpsd/";
 
 std::vector<std::string> sentences_of(const std::string& file, const std::string& type) {
-  std::ifstream in(kDir + file, std::ios::binary);
+  std::ifstream in(kGpsdDir + file, std::ios::binary);
   EXPECT_TRUE(in) << file;
   std::vector<std::string> out;
   std::string l;

@@ -71,6 +71,55 @@ void Ins::initialise(TimeNs t_ns, const InsState& x0, const InsCov& P0) {
   e.imu = last_imu_;
   e.imu.t_ns = t_ns;
   e.dt = 0.0;
+  if (smoothing_) {
+    // A new start ends the smoother's chain: the node followed so far keeps the estimate of its
+    // error from the data up to here (zero gain to the next).
+    if (track_.active) {
+      SmootherNode n = last_smoother_node(track_.t_ns, track_.mode, track_.x, track_.imu, track_.P);
+      n.dx = track_.dx;
+      done_.push_back(n);
+    }
+    track_.start(t_, mode_, x_, e.imu, P_);
+    track_ring_[slot(0)] = track_;
+  }
+}
+
+void Ins::enable_smoothing(std::function<void(const SmootherNode&)> sink) {
+  smoothing_ = true;
+  node_sink_ = std::move(sink);
+  track_ring_.resize(ring_.size());
+}
+
+void Ins::smoothing_epoch(TimeNs t, const ImuMeasurement& imu) {
+  const TimeNs half = s_to_ns(sh_.Ts_s) / 2;
+  if (track_.active && t - track_.t_ns < s_to_ns(opt_.smoother_node_interval_s) - half)
+    return;
+  if (track_.active)
+    done_.push_back(track_.close(t, P_));
+  track_.start(t, mode_, x_, imu, P_);
+}
+
+void Ins::hand_on_nodes() {
+  // A replay starts at the oldest buffered epoch at the earliest: nodes closed by then are final.
+  const TimeNs oldest = size_ > 0 ? ring_[head_].t : t_;
+  while (!done_.empty() && done_.front().t_next_ns <= oldest) {
+    node_sink_(done_.front());
+    done_.pop_front();
+  }
+}
+
+void Ins::finish_smoothing() {
+  if (!smoothing_)
+    return;
+  if (track_.active) {
+    done_.push_back(track_.close(t_, P_));
+    done_.push_back(last_smoother_node(t_, mode_, x_, last_imu_, P_));
+    track_.active = false;
+  }
+  while (!done_.empty()) {
+    node_sink_(done_.front());
+    done_.pop_front();
+  }
 }
 
 Ins::Epoch& Ins::push_epoch() {
@@ -125,6 +174,10 @@ Ins::UpdateResult Ins::try_update(const Eigen::Matrix<double, M, 1>& y, const In
   P = (0.5 * (P + P.transpose())).eval(); // eval: the transpose aliases P
   if (!P.allFinite() || !x.p_n.allFinite() || !x.v_n.allFinite())
     return UpdateResult::kNumerical;
+  if (smoothing_ && track_.active) {
+    track_.update<M>(y, H, PHt, llt);
+    track_.reset(Ga);
+  }
   x_ = x;
   P_ = P;
   return UpdateResult::kAccepted;
@@ -184,6 +237,8 @@ void Ins::propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double 
   Vector2d nu_m_dot = Vector2d::Zero();
   if (model)
     nu_m_dot = model_acceleration(w, u, F_model);
+  if (smoothing_ && track_.active)
+    track_.predict(ins_transition(x_, w, f, dt, sh_.earth_rate_n_rad_s, F_model, model));
   ins_propagate_covariance(P_, x_, w, f, dt, sh_.earth_rate_n_rad_s, F_model, model); // prior
   ins_mechanise(x_, w, f, dt, g_n_, sh_.earth_rate_n_rad_s);
   x_.nu_m += nu_m_dot * dt;
@@ -224,6 +279,8 @@ void Ins::restart_model(const ImuMeasurement& m) {
   P_.middleCols<2>(E::kModelVel).setZero();
   const double s = sh_.init_sigma_vel_m_s;
   P_(E::kModelVel, E::kModelVel) = P_(E::kModelVel + 1, E::kModelVel + 1) = s * s;
+  if (smoothing_ && track_.active)
+    track_.restart(E::kModelVel, 2);
 }
 
 Status Ins::process(const ImuMeasurement& m) {
@@ -267,6 +324,10 @@ Status Ins::process(const ImuMeasurement& m) {
   e.dt = dt;
   e.u = u_;
   e.model_running = model;
+  if (smoothing_) {
+    smoothing_epoch(t_, m);
+    track_ring_[slot(static_cast<int>(size_) - 1)] = track_;
+  }
   last_imu_ = m;
   ++counters_.imu.applied;
   const TimeNs half = s_to_ns(sh_.Ts_s) / 2;
@@ -277,6 +338,8 @@ Status Ins::process(const ImuMeasurement& m) {
   }
   apply_due_pending();
   update_mode(dt_full);
+  if (smoothing_)
+    hand_on_nodes();
   return Status::kApplied;
 }
 
@@ -509,6 +572,12 @@ void Ins::replay_from(int i, bool late_is_incl) {
     if (j == i) {
       x_ = e.x_prior;
       P_ = e.P_prior;
+      if (smoothing_) {
+        // The nodes closed after this epoch are closed again on the way.
+        track_ = track_ring_[slot(j)];
+        while (!done_.empty() && done_.back().t_next_ns > e.t)
+          done_.pop_back();
+      }
     } else {
       const Epoch& prev = epoch(j - 1);
       // The model ran over this step if it ran at both ends, and started here if only here.
@@ -517,6 +586,10 @@ void Ins::replay_from(int i, bool late_is_incl) {
         restart_model(e.imu);
       e.x_prior = x_;
       e.P_prior = P_;
+      if (smoothing_) {
+        smoothing_epoch(e.t, e.imu);
+        track_ring_[slot(j)] = track_;
+      }
     }
     const bool here = j == i;
     if (e.has_model)
@@ -639,22 +712,28 @@ void Ins::estimate(Estimate& e) const {
   e.time_since_fix_s = kNaN;
   if (!initialised_)
     return;
-  const Matrix3d R = x_.R_nb();
-  const Vector3d l = sh_.imu_lever_arm_b_m; // the IMU from the CG
+  ins_estimate(x_, P_, last_imu_, sh_, e);
+  e.time_since_fix_s = ns_to_s(t_ - last_fix_t_);
+}
+
+void ins_estimate(const InsState& x, const InsCov& P, const ImuMeasurement& imu,
+                  const EkfOptions& sh, Estimate& e) {
+  const Matrix3d R = x.R_nb();
+  const Vector3d l = sh.imu_lever_arm_b_m; // the IMU from the CG
   // The body rate of {b} relative to {n}, and the IMU's body velocity and acceleration.
-  const Vector3d w = x_.rate(last_imu_.gyro_rad_s) - R.transpose() * sh_.earth_rate_n_rad_s;
-  const Vector3d v_b = R.transpose() * x_.v_n;
-  const Vector3d a_n = R * (last_imu_.accel_m_s2 - x_.b_a) + g_n_;
+  const Vector3d w = x.rate(imu.gyro_rad_s) - R.transpose() * sh.earth_rate_n_rad_s;
+  const Vector3d v_b = R.transpose() * x.v_n;
+  const Vector3d a_n = R * (imu.accel_m_s2 - x.b_a) + Vector3d(0.0, 0.0, sh.gravity_m_s2);
   const Vector3d att = core::euler_from_R(R);
-  e.x.segment<3>(S::kPos) = x_.p_n - R * l;
+  e.x.segment<3>(S::kPos) = x.p_n - R * l;
   e.x.segment<3>(S::kAtt) = att;
   e.x.segment<3>(S::kVel) = v_b - w.cross(l);
   e.x.segment<3>(S::kRate) = w;
   e.x.segment<3>(S::kAcc) = R.transpose() * a_n - w.cross(v_b); // d/dt of v_b
-  e.x.segment<3>(S::kGyroBias) = x_.b_g;
-  e.x.segment<3>(S::kAccelBias) = x_.b_a;
-  e.x.segment<2>(S::kCurrent) = x_.c_n;
-  e.sigma.segment<2>(S::kCurrent) = P_.diagonal().segment<2>(E::kCurrent).cwiseMax(0.0).cwiseSqrt();
+  e.x.segment<3>(S::kGyroBias) = x.b_g;
+  e.x.segment<3>(S::kAccelBias) = x.b_a;
+  e.x.segment<2>(S::kCurrent) = x.c_n;
+  e.sigma.segment<2>(S::kCurrent) = P.diagonal().segment<2>(E::kCurrent).cwiseMax(0.0).cwiseSqrt();
   // Covariances in the estimate's parametrisation, to first order:
   //   CG position: dp + R [l x] dtheta;  Euler angles: T_nb dtheta (the body-rate map);
   //   body velocity: R^T dv + [(R^T v_n) x] dtheta.
@@ -667,22 +746,21 @@ void Ins::estimate(Estimate& e) const {
   Eigen::Matrix<double, 3, kInsErrorDim> Jv = Eigen::Matrix<double, 3, kInsErrorDim>::Zero();
   Jv.block<3, 3>(0, E::kVel) = R.transpose();
   Jv.block<3, 3>(0, E::kAtt) = core::skew(v_b);
-  e.P_pos = Jp * P_ * Jp.transpose();
-  e.P_att = Ja * P_ * Ja.transpose();
-  e.P_vel = Jv * P_ * Jv.transpose();
+  e.P_pos = Jp * P * Jp.transpose();
+  e.P_att = Ja * P * Ja.transpose();
+  e.P_vel = Jv * P * Jv.transpose();
   e.sigma.segment<3>(S::kPos) = e.P_pos.diagonal().cwiseMax(0.0).cwiseSqrt();
   e.sigma.segment<3>(S::kAtt) = e.P_att.diagonal().cwiseMax(0.0).cwiseSqrt();
   e.sigma.segment<3>(S::kVel) = e.P_vel.diagonal().cwiseMax(0.0).cwiseSqrt();
   // The rate's error: its bias's and one sample's noise.
   e.sigma.segment<3>(S::kRate) =
-      (P_.diagonal().segment<3>(E::kGyroBias).array() + sh_.gyro_noise_rad_s * sh_.gyro_noise_rad_s)
+      (P.diagonal().segment<3>(E::kGyroBias).array() + sh.gyro_noise_rad_s * sh.gyro_noise_rad_s)
           .sqrt()
           .matrix();
   e.sigma.segment<3>(S::kGyroBias) =
-      P_.diagonal().segment<3>(E::kGyroBias).cwiseMax(0.0).cwiseSqrt();
+      P.diagonal().segment<3>(E::kGyroBias).cwiseMax(0.0).cwiseSqrt();
   e.sigma.segment<3>(S::kAccelBias) =
-      P_.diagonal().segment<3>(E::kAccelBias).cwiseMax(0.0).cwiseSqrt();
-  e.time_since_fix_s = ns_to_s(t_ - last_fix_t_);
+      P.diagonal().segment<3>(E::kAccelBias).cwiseMax(0.0).cwiseSqrt();
 }
 
 } // namespace asvnav::filter

@@ -2,11 +2,13 @@
 // A strapdown inertial navigation system with an error-state Kalman filter, beside the thesis's
 // EKF behind the same interface: the IMU drives the mechanisation (filter/ins_models.h) and
 // GNSS position, velocity and dual-antenna heading, the inclinometer and the vessel model's
-// velocity through the water correct it through a 19-state error filter (position, velocity,
+// velocity through the water correct it through a 24-state error filter (position, velocity,
 // attitude on SO(3), gyro and accelerometer biases, water current, model bias). Late measurements
 // are applied at their own epoch and the epochs after it run again from a buffer, as in the EKF, so
 // the output is never held back. docs/filter.md, "The strapdown INS".
 #include <array>
+#include <deque>
+#include <functional>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -14,6 +16,7 @@
 #include "asvnav/filter/estimator.h"
 #include "asvnav/filter/ins_models.h"
 #include "asvnav/filter/options.h"
+#include "asvnav/filter/smoother.h"
 #include "asvnav/vessel/dynamics.h"
 #include "asvnav/vessel/params.h"
 
@@ -65,6 +68,16 @@ public:
   Mode mode() const { return mode_; }
   const EkfOptions& shared_options() const { return sh_; }
   const InsOptions& options() const { return opt_; }
+
+  /// Makes the forward pass of the fixed-interval smoother (filter/smoother.h): a node every
+  /// InsOptions::smoother_node_interval_s from the initialisation on, each handed to `sink` once
+  /// no late measurement can change it any more (about EkfOptions::buffer_s after its epoch).
+  /// Call before the first sample.
+  void enable_smoothing(std::function<void(const SmootherNode&)> sink);
+  /// Ends the forward pass: hands on the nodes still held, the node being followed and the last
+  /// node, the filter's state now (the same epoch as the one before it when a node fell on the
+  /// last epoch).
+  void finish_smoothing();
 
 private:
   struct ChannelState {
@@ -123,6 +136,11 @@ private:
   bool try_initialise(const GnssMeasurement& m);
   void update_mode(double dt_s);
   void clear_epoch_outputs();
+  // The smoother's node at epoch time t (its prior): closes the node followed so far and starts
+  // the next one when the node interval has passed.
+  void smoothing_epoch(TimeNs t, const ImuMeasurement& imu);
+  void hand_on_nodes();
+  std::size_t slot(int i) const { return (head_ + static_cast<std::size_t>(i)) % ring_.size(); }
 
   EkfOptions sh_;
   InsOptions opt_;
@@ -156,6 +174,19 @@ private:
   std::size_t head_ = 0, size_ = 0;
   std::vector<InclinometerMeasurement> pending_incl_;
   std::vector<GnssMeasurement> pending_gnss_;
+  // The smoother's forward pass: the node followed, its state at each buffered epoch (for the
+  // replay), and the nodes closed but still within reach of a replay.
+  bool smoothing_ = false;
+  std::function<void(const SmootherNode&)> node_sink_;
+  FixedPointTrack track_;
+  std::vector<FixedPointTrack> track_ring_;
+  std::deque<SmootherNode> done_;
 };
+
+/// The INS's estimate in the EKF's parametrisation (Ins::estimate) from a nominal state, its error
+/// covariance and the IMU sample of its epoch: x, sigma and the NEES blocks of e; the other fields
+/// are left as they are.
+void ins_estimate(const InsState& x, const InsCov& P, const ImuMeasurement& imu,
+                  const EkfOptions& shared, Estimate& e);
 
 } // namespace asvnav::filter

@@ -313,6 +313,8 @@ const OptionKey<I> kInsKeys[] = {
      "random walk of the model's acceleration bias [m/s^2/sqrt(s)]"},
     {"model_aiding.max_input_age_s", "model_max_input_age_s", ins<&I::model_max_input_age_s>, kSi,
      closed(0.01, 60.0), "the model stops without thruster input for this long [s]"},
+    {"smoother.node_interval_s", "smoother_node_interval_s", ins<&I::smoother_node_interval_s>, kSi,
+     closed(0.005, 60.0), "asvnav smooth: a node of the backward pass per interval [s]"},
 };
 
 // Why the value of key k in o is not allowed; empty if it is. Every component of a vector.

@@ -229,6 +229,11 @@ struct InsOptions {
   /// The model stops (and restarts from the INS's velocity) when no thruster input has come
   /// for this long [s].
   double model_max_input_age_s = 1.0;
+
+  /// `asvnav smooth` (filter/smoother.h): a node of the backward pass per this interval [s],
+  /// on the 200 Hz epochs; the smoothed solution is written at the nodes. Each node the forward
+  /// pass stores is about 7.5 kB.
+  double smoother_node_interval_s = 0.1;
 };
 
 // ---- Configuration keys -------------------------------------------------------------------
