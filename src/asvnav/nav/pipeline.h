@@ -211,6 +211,9 @@ public:
   /// The estimators (one that does not run stays uninitialised).
   const filter::Ekf& ekf() const { return ekf_; }
   const filter::Ins& ins() const { return ins_; }
+  /// The INS itself, for its smoother's forward pass (filter::Ins::enable_smoothing before the
+  /// first event, finish_smoothing after finish()).
+  filter::Ins& ins() { return ins_; }
   /// The navigation estimator (PipelineOptions::estimator).
   const filter::Estimator& navigation() const;
   const filter::ComplementaryFilter& complementary() const { return cf_; }
