@@ -34,95 +34,30 @@
 #include "asvnav/nav/pipeline.h"
 #include "asvnav/nav/solution.h"
 #include "command.h"
+#include "filter_support.h"
 
 namespace {
 
 using namespace asvnav;
+using app::estimate_columns;
+using app::kColCf;
+using app::kColEta;
+using app::kColHeave;
+using app::kColT;
+using app::kRow;
+using app::percentile;
+using app::read_truth;
+using app::rmse;
+using app::Truth;
+using app::truth_at;
 using S = filter::StateID;
 
 struct Options {
-  std::string recording, config, vessel, stim300, gnss, out;
+  std::string recording, out;
+  app::PipelineFiles files;
   std::string estimator = "ins";
   int decimate = 1;
 };
-
-// Truth rows (t, eta) from truth.csv (columns t_s, x_n_m, ..., psi_rad first): the table's own
-// columns, not copies (copies would first-touch as much fresh memory again).
-struct Truth {
-  std::optional<io::NumericTable> tab;
-  std::size_t rows() const { return tab ? tab->rows() : 0; }
-  const std::vector<double>& col(std::size_t k) const { return tab->column(index[k]); }
-  std::array<std::size_t, 7> index{}; ///< of t_s, x_n_m, ..., psi_rad in the table
-};
-
-Truth read_truth(const std::string& path) {
-  // Strict: a missing column, a non-numeric or non-finite cell, or a time that does not
-  // increase is a FileError naming the file and line (io::NumericTable), for the columns read:
-  // the time and eta (a truth file has many more, which are counted but not parsed).
-  static const std::vector<std::string> cols = {"t_s",     "x_n_m",     "y_n_m",  "z_n_m",
-                                                "phi_rad", "theta_rad", "psi_rad"};
-  Truth tr;
-  tr.tab.emplace(io::NumericTable::read(path, cols));
-  const std::vector<std::string>& names = tr.tab->names();
-  for (std::size_t k = 0; k < cols.size(); ++k) {
-    tr.tab->column(cols[k]); // throws FileError for a missing column
-    tr.index[k] =
-        static_cast<std::size_t>(std::find(names.begin(), names.end(), cols[k]) - names.begin());
-  }
-  io::check_time_column(*tr.tab, tr.col(0), 0.0);
-  return tr;
-}
-
-// Truth eta at time t by linear interpolation (angles through wrap_angle); false outside. The
-// rows j - 1, j that hold t are found from `hint`, the previous call's j, by stepping on (the
-// epochs' times increase, so it is the same row or the next), or by binary search when t lies
-// before it; either way j is the first row after t (the last row for t at the end).
-bool truth_at(const Truth& tr, double t, Vector6d& out, std::size_t& hint) {
-  const std::size_t n = tr.rows();
-  if (n < 2)
-    return false;
-  const std::vector<double>& ts = tr.col(0);
-  if (t < ts.front() || t > ts.back())
-    return false;
-  std::size_t j = hint;
-  if (j < 1 || j >= n || ts[j - 1] > t)
-    j = std::min<std::size_t>(
-        static_cast<std::size_t>(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin()), n - 1);
-  else
-    while (j + 1 < n && ts[j] <= t)
-      ++j;
-  hint = j;
-  const std::size_t i = j - 1;
-  const double a = (t - ts[i]) / std::max(1e-12, ts[j] - ts[i]);
-  for (std::size_t k = 0; k < 6; ++k) {
-    const double* c = tr.col(k + 1).data();
-    const double d = k >= 3 ? core::wrap_angle(c[j] - c[i]) : c[j] - c[i];
-    out(static_cast<int>(k)) = c[i] + a * d;
-  }
-  return true;
-}
-
-// Linear interpolation between order statistics (two partial sorts, not a full sort).
-double percentile(std::vector<double> v, double p) {
-  if (v.empty())
-    return std::nan("");
-  const double r = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(r));
-  const auto at = v.begin() + static_cast<std::ptrdiff_t>(lo);
-  std::nth_element(v.begin(), at, v.end());
-  const double v_lo = *at;
-  const double v_hi = lo + 1 < v.size() ? *std::min_element(at + 1, v.end()) : v_lo;
-  return v_lo + (r - static_cast<double>(lo)) * (v_hi - v_lo);
-}
-
-double rmse(const std::vector<double>& v) {
-  if (v.empty())
-    return std::nan("");
-  double s = 0.0;
-  for (double x : v)
-    s += x * x;
-  return std::sqrt(s / static_cast<double>(v.size()));
-}
 
 io::Json channel_json(const filter::ChannelCounters& c) {
   return io::Json{{"received", c.received},
@@ -142,9 +77,6 @@ struct RowBlock {
   std::size_t n = 0;      ///< values written
   std::optional<geo::GeodeticPoint> gnss_ref; ///< the GNSS driver's {n} reference, once known
 };
-
-// Layout of one estimates.csv row (and of the rows handed to the output thread).
-constexpr std::size_t kColT = 0, kColEta = 1, kColCf = 32, kColHeave = 35, kRow = 36;
 
 // The errors against the truth, epoch after epoch, kCols values each.
 struct Errors {
@@ -170,30 +102,6 @@ struct Errors {
     return v;
   }
 };
-
-// The columns of estimates.csv, in the order of the rows (kRow values, kColCf the first
-// complementary filter column).
-std::vector<std::string> estimate_columns() {
-  std::vector<std::string> cols = {"t_s"};
-  const char* eta_names[6] = {"x_n_m", "y_n_m", "z_n_m", "phi_rad", "theta_rad", "psi_rad"};
-  const char* nu_names[6] = {"u_m_per_s",   "v_m_per_s",   "w_m_per_s",
-                             "p_rad_per_s", "q_rad_per_s", "r_rad_per_s"};
-  for (auto n : eta_names)
-    cols.push_back(n);
-  for (auto n : nu_names)
-    cols.push_back(n);
-  for (auto n : eta_names)
-    cols.push_back(std::string("sigma_") + n);
-  for (auto n : nu_names)
-    cols.push_back(std::string("sigma_") + n);
-  for (auto n : {"mode", "time_since_fix_s", "nis_imu", "nis_inclinometer", "nis_gnss_position",
-                 "nis_gnss_heading", "nis_gnss_velocity", "cf_phi_rad", "cf_theta_rad",
-                 "cf_psi_rad", "heave_m"})
-    cols.push_back(n);
-  if (cols.size() != kRow || cols[kColCf] != "cf_phi_rad" || cols[kColHeave] != "heave_m")
-    throw Error("asvnav filter: estimates.csv layout out of step with its columns");
-  return cols;
-}
 
 // summary.json without the truth comparison: the run's duration, times, counters of the
 // pipeline and of each estimator channel, and the water current at the end.
@@ -293,24 +201,8 @@ void add_truth_errors(io::Json& j, const Errors& err) {
 
 int run(const Options& o) {
   const auto wall0 = std::chrono::steady_clock::now();
-  nav::PipelineOptions po;
-  const io::Stim300Config stim_cfg =
-      o.stim300.empty() ? io::default_stim300_config() : io::load_stim300_config(o.stim300);
-  const io::GnssConfig gnss_cfg =
-      o.gnss.empty() ? io::default_gnss_config() : io::load_gnss_config(o.gnss);
-  po.stim300 = stim_cfg.driver;
-  po.gnss = gnss_cfg.driver;
-  // Noise and geometry from the sensor files; the filter file overrides what it sets.
-  io::FilterConfig fc = io::filter_defaults_from_sensors(stim_cfg, gnss_cfg);
-  if (!o.config.empty())
-    fc = io::load_filter_config(o.config, fc);
-  po.ekf = fc.ekf;
-  po.complementary = fc.complementary;
-  po.ins = fc.ins;
-  po.estimator = nav::estimator_from_name(o.estimator);
-  if (!o.vessel.empty())
-    po.vessel = io::load_vessel_file(o.vessel);
-  nav::check_lever_arm_owners(po); // a configuration error before any output
+  io::FilterConfig fc;
+  const nav::PipelineOptions po = app::pipeline_options(o.files, o.estimator, fc);
 
   // The index's full check runs on the output thread (below), not here before decoding starts.
   io::RecordingReader rec(o.recording, io::RecordingReader::IndexCheck::kDeferred);
@@ -373,10 +265,7 @@ int run(const Options& o) {
       err.rows.reserve((truth.rows() + 16) * Errors::kCols);
       io::make_dir(o.out);
       io::write_text(o.out + "/config.used.yaml",
-                     "# asvnav filter on " + o.recording +
-                         "\n# vessel: " + (o.vessel.empty() ? "defaults" : o.vessel) +
-                         ", stim300: " + (o.stim300.empty() ? "defaults" : o.stim300) +
-                         ", gnss: " + (o.gnss.empty() ? "defaults" : o.gnss) + "\n" +
+                     app::config_used_header("filter", o.recording, o.files) +
                          io::filter_config_to_yaml(fc));
       io::CsvWriter csv(o.out + "/estimates.csv", cols);
       // The GNSS driver's {n} to the simulation's, once the reference is known (exact: both
@@ -517,10 +406,10 @@ app::Registrar
         [](CLI::App& sub) {
           auto o = std::make_shared<Options>();
           sub.add_option("--recording", o->recording, "recording folder")->required();
-          sub.add_option("--config", o->config, "filter configuration YAML");
-          sub.add_option("--vessel", o->vessel, "vessel parameter YAML");
-          sub.add_option("--stim300", o->stim300, "STIM300 sensor YAML");
-          sub.add_option("--gnss", o->gnss, "GNSS sensor YAML");
+          sub.add_option("--config", o->files.config, "filter configuration YAML");
+          sub.add_option("--vessel", o->files.vessel, "vessel parameter YAML");
+          sub.add_option("--stim300", o->files.stim300, "STIM300 sensor YAML");
+          sub.add_option("--gnss", o->files.gnss, "GNSS sensor YAML");
           sub.add_option("--estimator", o->estimator, "navigation estimator: ins (default) or ekf");
           sub.add_option("--decimate", o->decimate, "write every n-th epoch")
               ->check(CLI::PositiveNumber);
