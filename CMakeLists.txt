@@ -25,6 +25,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Boost REQUIRED)  # header-only Boost.Math: chi-square, normal quantiles
 
+include(GNUInstallDirs)
+
 set(ASVNAV_WARNINGS -Wall -Wextra -Wpedantic -Werror)
 if(ASVNAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -43,3 +45,5 @@ endif()
 if(ASVNAV_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+# cmake --install, find_package(asvnav), pkg-config and the Debian package (docs/library.md).
+include(cmake/packaging.cmake)

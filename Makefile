@@ -4,7 +4,7 @@ BIN := build/release/bin/asvnav
 OUT ?= out
 
 .PHONY: all deps build build-asan build-fuzz run test test-release test-asan bench fuzz format \
-	format-check lint clean
+	format-check lint clean install deb
 
 all: build
 
@@ -36,6 +36,16 @@ test-release: build build-fuzz
 # (-g0, CMakePresets.json): a report names the functions; rebuild with -g for file and line.
 test-asan: build-asan
 	@ctest --preset asan -j $(JOBS)
+
+# cmake --install of the release build into PREFIX (default /usr/local; docs/library.md).
+PREFIX ?= /usr/local
+install: build
+	@cmake --install build/release --prefix $(PREFIX)
+
+# The Debian package (docs/library.md): build/release/asvnav_VERSION_ARCH.deb, installable with
+# apt install ./build/release/asvnav_*.deb.
+deb: build
+	@cd build/release && cpack -G DEB
 
 bench: build
 	@scripts/run-bench build/release/bench

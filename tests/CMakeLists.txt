@@ -35,6 +35,13 @@ endforeach()
 add_test(NAME layer_rules
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers ${PROJECT_SOURCE_DIR}/src/asvnav)
 
+# The installed library, program and Debian package (scripts/test-package, docs/library.md).
+if(NOT ASVNAV_SANITIZER_SUITE)
+  add_test(NAME package_install
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-package ${CMAKE_BINARY_DIR})
+  set_tests_properties(package_install PROPERTIES TIMEOUT 300)
+endif()
+
 # Short seeded libFuzzer run of fuzz/*.cpp (needs the fuzz preset build: `make build-fuzz`,
 # which `make test` does first; skipped otherwise). Not repeated in the sanitizer suite: the
 # fuzz build has ASan and UBSan already.

@@ -14,7 +14,17 @@ namespace asvnav::app {
 std::string python_dir() {
   if (const char* e = std::getenv("ASVNAV_PYTHON_DIR"); e && *e)
     return e;
-  return ASVNAV_PYTHON_DIR;
+  // An installed asvnav (cmake --install, the Debian package): PREFIX/bin/asvnav and
+  // PREFIX/share/asvnav/python.
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed =
+        exe.parent_path().parent_path() / "share" / "asvnav" / "python";
+    if (std::filesystem::exists(installed / "plot_montecarlo.py", ec))
+      return installed.string();
+  }
+  return ASVNAV_PYTHON_DIR; // the source tree's
 }
 
 namespace {

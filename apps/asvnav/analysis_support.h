@@ -7,7 +7,8 @@
 
 namespace asvnav::app {
 
-/// Folder of the matplotlib scripts: $ASVNAV_PYTHON_DIR, else the source tree's python/.
+/// Folder of the matplotlib scripts: $ASVNAV_PYTHON_DIR, else PREFIX/share/asvnav/python of
+/// an installed asvnav, else the source tree's python/.
 std::string python_dir();
 
 /// Runs `/usr/bin/python3 <python_dir>/<script> args...`. Figures are an extra: if the

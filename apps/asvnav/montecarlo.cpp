@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "analysis_support.h"
 #include "asvnav/analysis/whiteness.h"
 #include "asvnav/core/error.h"
 #include "asvnav/eval/mc_run.h"
@@ -74,8 +75,9 @@ std::vector<io::WhitenessRow> whiteness_rows(const std::vector<eval::ResidualSer
 }
 
 std::string find_plot_script() {
-  for (const char* p : {"python/plot_montecarlo.py", ASVNAV_PYTHON_DIR "/plot_montecarlo.py"})
-    if (::access(p, R_OK) == 0)
+  for (const std::string& p :
+       {std::string("python/plot_montecarlo.py"), app::python_dir() + "/plot_montecarlo.py"})
+    if (::access(p.c_str(), R_OK) == 0)
       return p;
   return {};
 }

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "analysis_support.h"
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/units.h"
 #include "asvnav/io/output.h"
@@ -35,16 +36,10 @@ struct Options {
   bool figures = true;
 };
 
-std::string python_dir() {
-  if (const char* e = std::getenv("ASVNAV_PYTHON_DIR"))
-    return e;
-  return ASVNAV_PYTHON_DIR;
-}
-
 /// Runs the figure script; returns an empty string on success, else the reason.
 std::string draw_figures(const std::string& out) {
   const std::string py = "/usr/bin/python3";
-  const std::string script = python_dir() + "/plot_verify_model.py";
+  const std::string script = app::python_dir() + "/plot_verify_model.py";
   if (access(py.c_str(), X_OK) != 0)
     return py + " not found";
   if (access(script.c_str(), R_OK) != 0)
