@@ -602,7 +602,7 @@ TEST(Ins, SmoothedErrorsEarlyInTheRunAreInsideSmallerSigmas) {
       tr.b_g(i) = rb.normal(0.0, o.init_sigma_gyro_bias_rad_s);
       tr.b_a(i) = rb.normal(0.0, o.init_sigma_accel_bias_m_s2);
     }
-    const SmoothedRun r = smoothed_table(o, tr, seed, 120.0, 0.0);
+    const SmoothedRun r = smoothed_table(o, tr, seed, 60.0, 0.0);
     std::size_t i = 0;
     while (i < r.nodes.size() && ns_to_s(r.nodes[i].t_ns) < 20.0)
       ++i;
