@@ -14,6 +14,10 @@ option(ASVNAV_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 # modules are compiled as unity builds (one translation unit per 8 sources), and the program
 # and its CLI tests are left out (the release suite runs them). Keeps a CI run under 15 min.
 option(ASVNAV_SANITIZER_SUITE "Library unity build, no program or CLI tests (sanitizer preset)" OFF)
+# The Python module `asvnav` (pybind11, bindings/, docs/library.md "Python"). Off in the asan and
+# fuzz presets: the release suite tests it. Its static module libraries are then compiled as
+# position-independent code, to link into the extension.
+option(ASVNAV_BUILD_PYTHON "Build the Python module asvnav (pybind11)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
@@ -35,6 +39,9 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps)
+if(ASVNAV_BUILD_PYTHON)
+  add_subdirectory(bindings)
+endif()
 if(ASVNAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,5 +1,7 @@
 # Installation (docs/library.md): the module libraries with their headers, the asvnav program,
-# the configuration files and figure scripts under share/asvnav/, an exported CMake package
+# the configuration files and figure scripts under share/asvnav/, the Python module under
+# lib/python3/dist-packages/ (bindings/CMakeLists.txt; /usr/lib/python3/dist-packages in the
+# Debian package, on Debian's python3 path), an exported CMake package
 # (asvnav::<module> and asvnav::asvnav, with a version file), a pkg-config file and a man page
 # generated from the command-line help. `make deb` packs the same with CPack into a Debian
 # package.
@@ -86,6 +88,9 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-matplotlib, python3-numpy")
+if(ASVNAV_BUILD_PYTHON) # the module is built for one interpreter version's ABI
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "${CPACK_DEBIAN_PACKAGE_DEPENDS}, ${ASVNAV_PYTHON_DEPENDS}")
+endif()
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
   "libeigen3-dev, libgeographiclib-dev, libyaml-cpp-dev, libfmt-dev, nlohmann-json3-dev, libboost-dev")
 include(CPack)

@@ -9,6 +9,13 @@ function(asvnav_module name)
       $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_compile_options(asvnav_${name} PRIVATE ${ASVNAV_WARNINGS})
     target_link_libraries(asvnav_${name} PUBLIC ${M_DEPS})
+    if(ASVNAV_BUILD_PYTHON)
+      # Linked into the Python extension, a shared object. No semantic interposition: the
+      # library's functions inline and call each other as in the position-independent
+      # executables the program and tests are anyway.
+      set_target_properties(asvnav_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+      target_compile_options(asvnav_${name} PRIVATE -fno-semantic-interposition)
+    endif()
     if(ASVNAV_SANITIZER_SUITE)
       # A few unity files per module: a precompiled header would cost more than it saves.
       set_target_properties(asvnav_${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)

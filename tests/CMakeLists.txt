@@ -50,3 +50,17 @@ if(NOT ASVNAV_SANITIZE)
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/run-fuzz-short ${PROJECT_SOURCE_DIR}/build/fuzz/fuzz 10)
   set_tests_properties(fuzz_short PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
 endif()
+
+# The Python module (bindings/, docs/library.md "Python"): pytest, one ctest per file of
+# tests/python/ so that they run in parallel with the rest, with Debian's interpreter; the
+# module from its build folder, the program for the comparisons.
+if(ASVNAV_BUILD_PYTHON AND NOT ASVNAV_SANITIZER_SUITE)
+  file(GLOB py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(t ${py_tests})
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME python_${name}
+      COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${t})
+    set_tests_properties(python_${name} PROPERTIES TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;ASVNAV_BIN=$<TARGET_FILE:asvnav>;ASVNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

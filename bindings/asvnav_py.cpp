@@ -1,0 +1,1053 @@
+// The Python module `asvnav` (pybind11; docs/library.md, "Python"): the simulator, the STIM300
+// and NMEA decoders, the INS and the EKF stepwise, the Allan deviation, the whiteness tests and
+// the Monte Carlo study, with numpy arrays in and out. One translation unit, built on
+// pybind11's core and numpy and stl headers (no pybind11/eigen.h): the arrays
+// are copied element by element, which keeps the module's compile time small.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <thread>
+#include <variant>
+#include <vector>
+
+#include "asvnav/analysis/allan.h"
+#include "asvnav/analysis/whiteness.h"
+#include "asvnav/core/error.h"
+#include "asvnav/core/fix_quality.h"
+#include "asvnav/core/rotation.h"
+#include "asvnav/core/time.h"
+#include "asvnav/eval/mc_run.h"
+#include "asvnav/eval/montecarlo.h"
+#include "asvnav/eval/study.h"
+#include "asvnav/filter/ekf.h"
+#include "asvnav/filter/ins.h"
+#include "asvnav/io/filter_config.h"
+#include "asvnav/io/montecarlo_config.h"
+#include "asvnav/io/montecarlo_output.h"
+#include "asvnav/io/recording.h"
+#include "asvnav/io/scenario_config.h"
+#include "asvnav/io/sensor_config.h"
+#include "asvnav/io/vessel_config.h"
+#include "asvnav/io/yaml_reader.h"
+#include "asvnav/nav/pipeline.h"
+#include "asvnav/protocol/nmea.h"
+#include "asvnav/protocol/stim300_framer.h"
+#include "asvnav/sim/truth.h"
+
+namespace py = pybind11;
+using namespace asvnav;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// ---- numpy helpers ----
+
+py::array_t<double> matrix_array(const double* col_major, py::ssize_t rows, py::ssize_t cols) {
+  py::array_t<double> a({rows, cols});
+  auto r = a.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < rows; ++i)
+    for (py::ssize_t j = 0; j < cols; ++j)
+      r(i, j) = col_major[j * rows + i];
+  return a;
+}
+
+template <class Derived> py::array_t<double> to_array(const Eigen::MatrixBase<Derived>& m) {
+  const Eigen::Matrix<double, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime> c = m;
+  if (Derived::ColsAtCompileTime == 1) {
+    py::array_t<double> a(static_cast<py::ssize_t>(c.rows()));
+    std::copy(c.data(), c.data() + c.size(), a.mutable_data());
+    return a;
+  }
+  return matrix_array(c.data(), c.rows(), c.cols());
+}
+
+py::array_t<double> vector_array(const std::vector<double>& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+// A 1-D array of doubles (anything numpy converts); throws ValueError otherwise.
+std::vector<double> as_vector(const Array& a, const char* what) {
+  if (a.ndim() != 1)
+    throw py::value_error(std::string(what) + ": expected a 1-D array, got " +
+                          std::to_string(a.ndim()) + " dimensions");
+  return {a.data(), a.data() + a.size()};
+}
+
+Vector3d as_vec3(const Array& a, const char* what) {
+  if (a.ndim() != 1 || a.size() != 3)
+    throw py::value_error(std::string(what) + ": expected 3 values");
+  return {a.data()[0], a.data()[1], a.data()[2]};
+}
+
+// An N x 3 array of a sample field.
+template <class T, class Get> py::array_t<double> rows3(const std::vector<T>& v, Get get) {
+  py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}});
+  auto r = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Eigen::Vector3d& x = get(v[i]);
+    for (int j = 0; j < 3; ++j)
+      r(static_cast<py::ssize_t>(i), j) = x(j);
+  }
+  return a;
+}
+
+template <class U, class T, class Get> py::array_t<U> column(const std::vector<T>& v, Get get) {
+  py::array_t<U> a(static_cast<py::ssize_t>(v.size()));
+  U* d = a.mutable_data();
+  for (std::size_t i = 0; i < v.size(); ++i)
+    d[i] = static_cast<U>(get(v[i]));
+  return a;
+}
+
+std::span<const std::uint8_t> byte_span(const py::bytes& b) {
+  char* p = nullptr;
+  Py_ssize_t n = 0;
+  PyBytes_AsStringAndSize(b.ptr(), &p, &n);
+  return {reinterpret_cast<const std::uint8_t*>(p), static_cast<std::size_t>(n)};
+}
+
+py::object json_to_python(const io::Json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+// ---- configuration files (as the CLI reads them) ----
+
+vessel::VesselParams vessel_from(const std::optional<std::string>& path) {
+  return path ? io::load_vessel_file(*path) : vessel::falcon360t_defaults();
+}
+
+// The estimator options: the sensor files' noise (filter_defaults_from_sensors), then the
+// filter file's keys over them (apps/asvnav/filter_support.cpp).
+io::FilterConfig filter_config_from(const std::optional<std::string>& config,
+                                    const std::optional<std::string>& stim300,
+                                    const std::optional<std::string>& gnss) {
+  const io::Stim300Config s =
+      stim300 ? io::load_stim300_config(*stim300) : io::default_stim300_config();
+  const io::GnssConfig g = gnss ? io::load_gnss_config(*gnss) : io::default_gnss_config();
+  io::FilterConfig fc = io::filter_defaults_from_sensors(s, g);
+  if (config)
+    fc = io::load_filter_config(*config, fc);
+  return fc;
+}
+
+// ---- 1. the simulator ----
+
+py::dict simulate(const std::string& scenario, const std::optional<std::string>& vessel,
+                  std::optional<std::uint64_t> seed, double output_rate_hz) {
+  const vessel::VesselParams p = vessel_from(vessel);
+  sim::Scenario sc = io::load_scenario_file(scenario);
+  if (seed)
+    sc.seed = *seed;
+  std::vector<sim::TruthSample> tr;
+  {
+    py::gil_scoped_release release;
+    tr = sim::simulate(p, sc, sc.seed, output_rate_hz);
+  }
+  const auto n = static_cast<py::ssize_t>(tr.size());
+  py::array_t<double> eta({n, py::ssize_t{6}}), nu({n, py::ssize_t{6}}),
+      nu_dot({n, py::ssize_t{6}});
+  auto e = eta.mutable_unchecked<2>();
+  auto v = nu.mutable_unchecked<2>();
+  auto a = nu_dot.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < n; ++i)
+    for (int j = 0; j < 6; ++j) {
+      const auto& s = tr[static_cast<std::size_t>(i)];
+      e(i, j) = s.eta(j);
+      v(i, j) = s.nu(j);
+      a(i, j) = s.nu_dot(j);
+    }
+  py::dict d;
+  d["t_ns"] = column<std::int64_t>(tr, [](const sim::TruthSample& s) { return s.t_ns; });
+  d["t"] = column<double>(tr, [](const sim::TruthSample& s) { return ns_to_s(s.t_ns); });
+  d["eta"] = eta;
+  d["nu"] = nu;
+  d["nu_dot"] = nu_dot;
+  d["thrust_N"] = column<double>(tr, [](const sim::TruthSample& s) { return s.u.f_N; });
+  d["thruster_angle_rad"] =
+      column<double>(tr, [](const sim::TruthSample& s) { return s.u.alpha_rad; });
+  d["throttle_lever_rad"] =
+      column<double>(tr, [](const sim::TruthSample& s) { return s.lever_rad; });
+  d["scenario"] = sc.name;
+  d["seed"] = sc.seed;
+  return d;
+}
+
+// ---- 2. the decoders ----
+
+protocol::Stim300Config stim300_config(int datagram, const std::string& gyro, int acc_range) {
+  protocol::Stim300Config c;
+  if (datagram < 0 || datagram > 0xFF || !protocol::stim300_layout(std::uint8_t(datagram)))
+    throw UsageError("datagram: unsupported identifier " + std::to_string(datagram) +
+                     " (0x90-0x94, 0xA5-0xA7)");
+  c.datagram = static_cast<protocol::Stim300Datagram>(datagram);
+  if (gyro == "rate")
+    c.gyro_output = protocol::Stim300GyroOutput::AngularRate;
+  else if (gyro == "angle")
+    c.gyro_output = protocol::Stim300GyroOutput::IncrementalAngle;
+  else
+    throw UsageError("gyro must be 'rate' or 'angle', not '" + gyro + "'");
+  switch (acc_range) {
+  case 5:
+  case 10:
+  case 30:
+  case 80:
+    c.acc_range = static_cast<protocol::Stim300AccRange>(acc_range);
+    break;
+  default:
+    throw UsageError("acc_range must be 5, 10, 30 or 80 (g)");
+  }
+  return c;
+}
+
+py::dict decode_stim300(const py::bytes& data, int datagram, const std::string& gyro,
+                        int acc_range) {
+  protocol::Stim300Framer framer(stim300_config(datagram, gyro, acc_range));
+  std::vector<protocol::Stim300Sample> s;
+  framer.feed(byte_span(data), 0, s);
+  framer.flush(s);
+  using S = protocol::Stim300Sample;
+  py::dict d;
+  d["counter"] = column<std::uint8_t>(s, [](const S& x) { return x.counter; });
+  d["latency_us"] = column<std::uint16_t>(s, [](const S& x) { return x.latency_us; });
+  d["valid"] = column<bool>(s, [](const S& x) { return x.valid; });
+  d["gyro"] = rows3(s, [](const S& x) -> const Eigen::Vector3d& { return x.gyro; });
+  d["status_gyro"] = column<std::uint8_t>(s, [](const S& x) { return x.status_gyro.raw; });
+  const auto layout = *protocol::stim300_layout(std::uint8_t(datagram));
+  if (layout.has_acc) {
+    d["acc"] = rows3(s, [](const S& x) -> const Eigen::Vector3d& { return x.acc; });
+    d["status_acc"] = column<std::uint8_t>(s, [](const S& x) { return x.status_acc.raw; });
+  }
+  if (layout.has_incl) {
+    d["incl"] = rows3(s, [](const S& x) -> const Eigen::Vector3d& { return x.incl; });
+    d["status_incl"] = column<std::uint8_t>(s, [](const S& x) { return x.status_incl.raw; });
+  }
+  if (layout.has_temp) {
+    d["temp_gyro"] = rows3(s, [](const S& x) -> const Eigen::Vector3d& { return x.temp_gyro; });
+    if (layout.has_acc)
+      d["temp_acc"] = rows3(s, [](const S& x) -> const Eigen::Vector3d& { return x.temp_acc; });
+    if (layout.has_incl)
+      d["temp_incl"] = rows3(s, [](const S& x) -> const Eigen::Vector3d& { return x.temp_incl; });
+  }
+  const auto& st = framer.stats();
+  py::dict stats;
+  stats["bytes_in"] = st.bytes_in;
+  stats["frames_accepted"] = st.frames_accepted;
+  stats["bytes_accepted"] = st.bytes_accepted;
+  stats["flagged_samples"] = st.flagged_samples;
+  stats["crc_failures"] = st.crc_failures;
+  stats["bytes_skipped"] = st.bytes_skipped;
+  stats["sync_losses"] = st.sync_losses;
+  stats["counter_gaps"] = st.counter_gaps;
+  stats["samples_lost"] = st.samples_lost;
+  d["stats"] = stats;
+  return d;
+}
+
+py::object opt(const std::optional<double>& v) {
+  return v ? py::object(py::float_(*v)) : py::object(py::none());
+}
+py::object opt(const std::optional<int>& v) {
+  return v ? py::object(py::int_(*v)) : py::object(py::none());
+}
+py::object opt(const std::optional<char>& v) {
+  return v ? py::object(py::str(std::string(1, *v))) : py::object(py::none());
+}
+
+// time_utc "hh:mm:ss.sss" (with the date "YYYY-MM-DDThh:mm:ss.sssZ") and time_utc_s, the keys
+// of `asvnav decode nmea --json` (docs/cli.md).
+void put_time(py::dict& d, const std::optional<double>& tod,
+              const std::optional<protocol::NmeaDate>& date = std::nullopt) {
+  if (!tod) {
+    d["time_utc"] = py::none();
+    return;
+  }
+  const long long ms = std::llround(*tod * 1000.0);
+  char b[48];
+  std::snprintf(b, sizeof b, "%02lld:%02lld:%02lld.%03lld", ms / 3'600'000, ms / 60'000 % 60,
+                ms / 1000 % 60, ms % 1000);
+  std::string t = b;
+  if (date) {
+    std::snprintf(b, sizeof b, "%04d-%02d-%02dT", date->year, date->month, date->day);
+    t = b + t + "Z";
+  }
+  d["time_utc"] = t;
+  d["time_utc_s"] = *tod;
+}
+
+// One sentence as a dict with the keys of `asvnav decode nmea --json`, PASHR's fields added.
+py::dict nmea_dict(const protocol::NmeaSentence& s) {
+  namespace pr = protocol;
+  py::dict j;
+  j["sentence"] = std::string(pr::sentence_name(s));
+  auto talker = [&j](const pr::NmeaTalker& t) { j["talker"] = std::string(t.data(), 2); };
+  auto quality = [&j](const std::optional<int>& q, FixQuality (*map)(int)) {
+    j["quality"] = opt(q);
+    if (q)
+      j["fix"] = fix_quality_name(map(*q));
+  };
+  if (const auto* g = std::get_if<pr::Gga>(&s)) {
+    talker(g->talker);
+    put_time(j, g->time_utc_s);
+    j["lat_deg"] = opt(g->lat_deg);
+    j["lon_deg"] = opt(g->lon_deg);
+    j["alt_msl_m"] = opt(g->alt_msl_m);
+    j["geoid_sep_m"] = opt(g->geoid_sep_m);
+    quality(g->quality, pr::fix_quality_from_gga);
+    j["satellites"] = opt(g->satellites);
+    j["hdop"] = opt(g->hdop);
+    j["dgps_age_s"] = opt(g->dgps_age_s);
+  } else if (const auto* r = std::get_if<pr::Rmc>(&s)) {
+    talker(r->talker);
+    put_time(j, r->time_utc_s, r->date);
+    j["status"] = opt(r->status);
+    j["lat_deg"] = opt(r->lat_deg);
+    j["lon_deg"] = opt(r->lon_deg);
+    j["speed_m_per_s"] = opt(r->speed_m_per_s);
+    j["course_deg"] = opt(r->course_deg);
+    j["magvar_deg"] = opt(r->magvar_deg);
+    j["mode"] = opt(r->mode);
+  } else if (const auto* v = std::get_if<pr::Vtg>(&s)) {
+    talker(v->talker);
+    j["speed_m_per_s"] = opt(v->speed_m_per_s);
+    j["course_deg"] = opt(v->course_deg);
+    j["course_mag_deg"] = opt(v->course_mag_deg);
+    j["mode"] = opt(v->mode);
+  } else if (const auto* h = std::get_if<pr::Hdt>(&s)) {
+    talker(h->talker);
+    j["heading_deg"] = opt(h->heading_deg);
+  } else if (const auto* q = std::get_if<pr::Gst>(&s)) {
+    talker(q->talker);
+    put_time(j, q->time_utc_s);
+    j["rms_m"] = opt(q->rms_m);
+    j["sigma_major_m"] = opt(q->sigma_major_m);
+    j["sigma_minor_m"] = opt(q->sigma_minor_m);
+    j["orientation_deg"] = opt(q->orientation_deg);
+    j["sigma_lat_m"] = opt(q->sigma_lat_m);
+    j["sigma_lon_m"] = opt(q->sigma_lon_m);
+    j["sigma_alt_m"] = opt(q->sigma_alt_m);
+  } else if (const auto* z = std::get_if<pr::Zda>(&s)) {
+    talker(z->talker);
+    put_time(j, z->time_utc_s, z->date);
+  } else if (const auto* a = std::get_if<pr::PtnlAvr>(&s)) {
+    put_time(j, a->time_utc_s);
+    j["heading_deg"] = opt(a->yaw_deg);
+    j["yaw_deg"] = opt(a->yaw_deg);
+    j["tilt_deg"] = opt(a->tilt_deg);
+    j["roll_deg"] = opt(a->roll_deg);
+    j["range_m"] = opt(a->range_m);
+    quality(a->quality, pr::fix_quality_from_trimble_avr);
+    j["pdop"] = opt(a->pdop);
+    j["satellites"] = opt(a->satellites);
+  } else if (const auto* vh = std::get_if<pr::PtnlVhd>(&s)) {
+    put_time(j, vh->time_utc_s, vh->date);
+    j["heading_deg"] = opt(vh->azimuth_deg);
+    j["azimuth_rate_deg_per_s"] = opt(vh->azimuth_rate_deg_per_s);
+    j["vertical_angle_deg"] = opt(vh->vertical_angle_deg);
+    j["range_m"] = opt(vh->range_m);
+    quality(vh->quality, pr::fix_quality_from_trimble_avr);
+    j["satellites"] = opt(vh->satellites);
+    j["pdop"] = opt(vh->pdop);
+  } else if (const auto* k = std::get_if<pr::PtnlGgk>(&s)) {
+    put_time(j, k->time_utc_s, k->date);
+    j["lat_deg"] = opt(k->lat_deg);
+    j["lon_deg"] = opt(k->lon_deg);
+    j["height_ellipsoid_m"] = opt(k->height_ellipsoid_m);
+    quality(k->quality, pr::fix_quality_from_trimble_ggk);
+    j["satellites"] = opt(k->satellites);
+    j["dop"] = opt(k->dop);
+  } else if (const auto* p = std::get_if<pr::Pashr>(&s)) {
+    put_time(j, p->time_utc_s);
+    j["heading_deg"] = opt(p->heading_deg);
+    j["roll_deg"] = opt(p->roll_deg);
+    j["pitch_deg"] = opt(p->pitch_deg);
+    j["heave_m"] = opt(p->heave_m);
+    j["roll_sigma_deg"] = opt(p->roll_sigma_deg);
+    j["pitch_sigma_deg"] = opt(p->pitch_sigma_deg);
+    j["heading_sigma_deg"] = opt(p->heading_sigma_deg);
+    j["gnss_quality"] = opt(p->gnss_quality);
+    j["ins_status"] = opt(p->ins_status);
+  }
+  return j;
+}
+
+const char* nmea_error_name(protocol::NmeaError e) {
+  switch (e) {
+  case protocol::NmeaError::Ok:
+    return "ok";
+  case protocol::NmeaError::Overlong:
+    return "overlong";
+  case protocol::NmeaError::NotSentence:
+    return "not_sentence";
+  case protocol::NmeaError::MissingChecksum:
+    return "missing_checksum";
+  case protocol::NmeaError::BadChecksum:
+    return "bad_checksum";
+  case protocol::NmeaError::Unknown:
+    return "unknown";
+  case protocol::NmeaError::Malformed:
+    return "malformed";
+  }
+  return "unknown";
+}
+
+py::dict decode_nmea(const py::bytes& data, std::size_t max_line) {
+  protocol::NmeaOptions o;
+  o.max_line_length = max_line;
+  protocol::NmeaDecoder dec(o);
+  py::list records;
+  auto sink = [&records](const protocol::NmeaRecord& r) { records.append(nmea_dict(r.sentence)); };
+  dec.feed(byte_span(data), 0, sink);
+  dec.flush(sink);
+  const auto& st = dec.stats();
+  py::dict stats;
+  stats["bytes_in"] = st.bytes_in;
+  stats["lines"] = st.lines;
+  stats["accepted"] = st.accepted;
+  stats["overlong"] = st.overlong;
+  stats["not_sentence"] = st.not_sentence;
+  stats["missing_checksum"] = st.missing_checksum;
+  stats["bad_checksum"] = st.bad_checksum;
+  stats["unknown"] = st.unknown;
+  stats["malformed"] = st.malformed;
+  py::dict d;
+  d["records"] = records;
+  d["stats"] = stats;
+  return d;
+}
+
+// One line -> its dict; ValueError naming the reason when it is not accepted.
+py::dict parse_nmea_line(const std::string& line, std::size_t max_line) {
+  protocol::NmeaOptions o;
+  o.max_line_length = max_line;
+  protocol::NmeaSentence s;
+  const protocol::NmeaError e = protocol::parse_nmea(line, s, o);
+  if (e != protocol::NmeaError::Ok)
+    throw py::value_error(std::string("parse_nmea: ") + nmea_error_name(e) + ": '" + line + "'");
+  return nmea_dict(s);
+}
+
+// ---- 3. the estimators ----
+
+const char* status_name(filter::Status s) {
+  switch (s) {
+  case filter::Status::kApplied:
+    return "applied";
+  case filter::Status::kPending:
+    return "pending";
+  case filter::Status::kAppliedLate:
+    return "applied_late";
+  case filter::Status::kNotInitialised:
+    return "not_initialised";
+  case filter::Status::kRejectedInvalid:
+    return "rejected_invalid";
+  case filter::Status::kRejectedTime:
+    return "rejected_time";
+  case filter::Status::kRejectedGate:
+    return "rejected_gate";
+  case filter::Status::kRejectedTooLate:
+    return "rejected_too_late";
+  case filter::Status::kIgnored:
+    return "ignored";
+  }
+  return "unknown";
+}
+
+const char* mode_name(filter::Mode m) {
+  switch (m) {
+  case filter::Mode::kUninitialised:
+    return "uninitialised";
+  case filter::Mode::kAided:
+    return "aided";
+  case filter::Mode::kDeadReckoning:
+    return "dead_reckoning";
+  case filter::Mode::kInitialising:
+    return "initialising";
+  }
+  return "unknown";
+}
+
+py::dict estimate_dict(const filter::Estimate& e) {
+  py::dict d;
+  d["t_ns"] = e.t_ns;
+  d["mode"] = mode_name(e.mode);
+  d["x"] = to_array(e.x);
+  d["sigma"] = to_array(e.sigma);
+  d["eta"] = to_array(e.x.segment<6>(filter::StateID::kPos));
+  d["nu"] = to_array(e.x.segment<6>(filter::StateID::kVel));
+  d["P_pos"] = to_array(e.P_pos);
+  d["P_att"] = to_array(e.P_att);
+  d["P_vel"] = to_array(e.P_vel);
+  d["time_since_fix_s"] = e.time_since_fix_s;
+  d["nis_imu"] = e.nis_imu;
+  d["nis_inclinometer"] = e.nis_inclinometer;
+  d["nis_gnss_position"] = e.nis_gnss_position;
+  d["nis_gnss_heading"] = e.nis_gnss_heading;
+  d["nis_gnss_velocity"] = e.nis_gnss_velocity;
+  return d;
+}
+
+py::dict channel_dict(const filter::ChannelCounters& c) {
+  py::dict d;
+  d["received"] = c.received;
+  d["applied"] = c.applied;
+  d["applied_late"] = c.applied_late;
+  d["rejected_invalid"] = c.rejected_invalid;
+  d["rejected_time"] = c.rejected_time;
+  d["rejected_gate"] = c.rejected_gate;
+  d["rejected_too_late"] = c.rejected_too_late;
+  d["reacquisitions"] = c.reacquisitions;
+  return d;
+}
+
+py::dict counters_dict(const filter::Counters& c) {
+  py::dict d;
+  d["imu"] = channel_dict(c.imu);
+  d["inclinometer"] = channel_dict(c.inclinometer);
+  d["gnss_position"] = channel_dict(c.gnss_position);
+  d["gnss_heading"] = channel_dict(c.gnss_heading);
+  d["gnss_velocity"] = channel_dict(c.gnss_velocity);
+  d["thruster"] = channel_dict(c.thruster);
+  d["vessel_model"] = channel_dict(c.vessel_model);
+  d["gnss_no_fix"] = c.gnss_no_fix;
+  d["outages"] = c.outages;
+  d["outage_time_s"] = c.outage_time_s;
+  d["predict_steps"] = c.predict_steps;
+  d["imu_gaps"] = c.imu_gaps;
+  d["replays"] = c.replays;
+  d["replayed_epochs"] = c.replayed_epochs;
+  d["covariance_repairs"] = c.covariance_repairs;
+  d["restarts"] = c.restarts;
+  return d;
+}
+
+filter::GnssMeasurement gnss_measurement(std::int64_t t_ns, const std::string& quality,
+                                         const std::optional<Array>& p_n,
+                                         std::optional<double> heading_rad,
+                                         const std::optional<Array>& v_n, double sigma_north_m,
+                                         double sigma_east_m, double sigma_down_m,
+                                         double sigma_heading_rad, double sigma_velocity_m_s) {
+  filter::GnssMeasurement m;
+  m.t_ns = t_ns;
+  const auto q = fix_quality_from_name(quality);
+  if (!q)
+    throw UsageError("quality must be none, autonomous, dgps, rtk_float or rtk_fixed, not '" +
+                     quality + "'");
+  m.quality = *q;
+  if (p_n) {
+    m.has_position = true;
+    m.p_n_m = as_vec3(*p_n, "p_n");
+  }
+  if (heading_rad) {
+    m.has_heading = true;
+    m.heading_rad = *heading_rad;
+  }
+  if (v_n) {
+    if (v_n->ndim() != 1 || v_n->size() != 2)
+      throw py::value_error("v_n: expected 2 values (north, east)");
+    m.has_velocity = true;
+    m.v_n_m_s = Vector2d(v_n->data()[0], v_n->data()[1]);
+  }
+  m.sigma_north_m = sigma_north_m;
+  m.sigma_east_m = sigma_east_m;
+  m.sigma_down_m = sigma_down_m;
+  m.sigma_heading_rad = sigma_heading_rad;
+  m.sigma_velocity_m_s = sigma_velocity_m_s;
+  return m;
+}
+
+// The INS and the EKF, each owning its estimator.
+struct PyIns {
+  filter::Ins f;
+  PyIns(const io::FilterConfig& fc, const vessel::VesselParams& v) : f(fc.ekf, fc.ins, v) {}
+};
+struct PyEkf {
+  filter::Ekf f;
+  PyEkf(const io::FilterConfig& fc, const vessel::VesselParams& v) : f(v, fc.ekf) {}
+};
+
+constexpr const char* kGnssDoc =
+    "One GNSS epoch: quality (none, autonomous, dgps, rtk_float, rtk_fixed), antenna position "
+    "p_n in the local NED frame [m], dual-antenna heading [rad], horizontal velocity v_n "
+    "(north, east) [m/s], each optional; receiver sigmas (NaN: the configured table). Returns "
+    "the status.";
+
+// process_imu, process_inclinometer, process_gnss, process_thruster, estimate, counters,
+// initialised, time_ns, mode: the methods the two estimators share.
+template <class W> void bind_estimator(py::class_<W>& c) {
+  c.def(py::init(
+            [](const std::optional<std::string>& config, const std::optional<std::string>& stim300,
+               const std::optional<std::string>& gnss, const std::optional<std::string>& vessel) {
+              return new W(filter_config_from(config, stim300, gnss), vessel_from(vessel));
+            }),
+        py::arg("config") = py::none(), py::arg("stim300") = py::none(),
+        py::arg("gnss") = py::none(), py::arg("vessel") = py::none(),
+        "Options from a filter YAML (asvnav filter --config) over those the sensor files give "
+        "(built-in STIM300 and MB-Two defaults unless given); the vessel file for the model "
+        "(default: the built-in Falcon 360T).")
+      .def(
+          "process_imu",
+          [](W& w, std::int64_t t_ns, const Array& gyro, const Array& accel) {
+            filter::ImuMeasurement m;
+            m.t_ns = t_ns;
+            m.gyro_rad_s = as_vec3(gyro, "gyro");
+            m.accel_m_s2 = as_vec3(accel, "accel");
+            return status_name(w.f.process(m));
+          },
+          py::arg("t_ns"), py::arg("gyro"), py::arg("accel"),
+          "One 200 Hz IMU sample: angular rate [rad/s] and specific force [m/s^2] in {b}. "
+          "Returns the status.")
+      .def(
+          "process_inclinometer",
+          [](W& w, std::int64_t t_ns, double roll_rad, double pitch_rad) {
+            return status_name(
+                w.f.process(filter::InclinometerMeasurement{t_ns, roll_rad, pitch_rad}));
+          },
+          py::arg("t_ns"), py::arg("roll_rad"), py::arg("pitch_rad"))
+      .def(
+          "process_gnss",
+          [](W& w, std::int64_t t_ns, const std::string& quality, const std::optional<Array>& p_n,
+             std::optional<double> heading_rad, const std::optional<Array>& v_n, double sn,
+             double se, double sd, double sh, double sv) {
+            return status_name(w.f.process(
+                gnss_measurement(t_ns, quality, p_n, heading_rad, v_n, sn, se, sd, sh, sv)));
+          },
+          py::arg("t_ns"), py::arg("quality") = "rtk_fixed", py::arg("p_n") = py::none(),
+          py::arg("heading_rad") = py::none(), py::arg("v_n") = py::none(),
+          py::arg("sigma_north_m") = kNaN, py::arg("sigma_east_m") = kNaN,
+          py::arg("sigma_down_m") = kNaN, py::arg("sigma_heading_rad") = kNaN,
+          py::arg("sigma_velocity_m_s") = kNaN, kGnssDoc)
+      .def(
+          "process_thruster",
+          [](W& w, std::int64_t t_ns, double f_N, double alpha_rad) {
+            return status_name(w.f.process(filter::ThrusterMeasurement{t_ns, f_N, alpha_rad}));
+          },
+          py::arg("t_ns"), py::arg("f_N"), py::arg("alpha_rad"))
+      .def(
+          "estimate", [](const W& w) { return estimate_dict(w.f.estimate()); },
+          "The estimate in the EKF's parametrisation (x, sigma: 37 states in StateID order; eta, "
+          "nu; the NEES blocks; the NIS of this epoch).")
+      .def("counters", [](const W& w) { return counters_dict(w.f.counters()); })
+      .def_property_readonly("initialised", [](const W& w) { return w.f.initialised(); })
+      .def_property_readonly("time_ns", [](const W& w) { return w.f.time_ns(); })
+      .def_property_readonly("mode", [](const W& w) { return mode_name(w.f.mode()); })
+      .def_property_readonly("name", [](const W& w) { return std::string(w.f.name()); });
+}
+
+py::dict ins_state_dict(const filter::InsState& x) {
+  py::dict d;
+  d["p_n"] = to_array(x.p_n);
+  d["v_n"] = to_array(x.v_n);
+  d["q_nb"] = to_array(Eigen::Vector4d(x.q_nb.w(), x.q_nb.x(), x.q_nb.y(), x.q_nb.z()));
+  d["R_nb"] = to_array(x.R_nb());
+  d["b_g"] = to_array(x.b_g);
+  d["b_a"] = to_array(x.b_a);
+  d["c_n"] = to_array(x.c_n);
+  d["nu_m"] = to_array(x.nu_m);
+  d["a_m"] = to_array(x.a_m);
+  d["k_g"] = to_array(x.k_g);
+  return d;
+}
+
+// The measurements the pipeline hands the estimators (nav/pipeline.cpp's conversions of the
+// drivers' samples), decoded from a recording by nav::PipelineDecoder with the drivers' options
+// of the sensor files: per IMU epoch the 200 Hz IMU sample and its inclinometer sample (NaN
+// when the block had no valid sample), the GNSS epochs (NaN for an absent part) and the
+// thruster inputs, and `order`, the kind of each event in arrival order (0 IMU and
+// inclinometer, 1 GNSS, 2 thruster), the order in which the pipeline processes them.
+py::dict recording_measurements(const std::string& recording,
+                                const std::optional<std::string>& stim300,
+                                const std::optional<std::string>& gnss,
+                                const std::optional<std::string>& vessel) {
+  nav::PipelineOptions po;
+  const io::Stim300Config s =
+      stim300 ? io::load_stim300_config(*stim300) : io::default_stim300_config();
+  const io::GnssConfig g = gnss ? io::load_gnss_config(*gnss) : io::default_gnss_config();
+  po.stim300 = s.driver;
+  po.gnss = g.driver;
+  po.vessel = vessel_from(vessel);
+  io::RecordingReader rec(recording);
+  std::vector<std::optional<nav::PipelineDevice>> input;
+  for (const io::RecordingDevice& d : rec.manifest().devices)
+    input.push_back(nav::pipeline_device_for_protocol(d.protocol));
+  nav::PipelineDecoder dec(po);
+  std::vector<nav::PipelineEvent> ev;
+  io::RecordingChunk rc;
+  while (rec.next(rc))
+    if (input[rc.device])
+      dec.feed(*input[rc.device], rc.bytes, rc.t_ns, ev);
+  dec.finish(ev);
+
+  std::vector<filter::ImuMeasurement> imu;
+  std::vector<filter::InclinometerMeasurement> incl;
+  std::vector<filter::GnssMeasurement> fixes;
+  std::vector<filter::ThrusterMeasurement> thr;
+  py::array_t<std::uint8_t> order(static_cast<py::ssize_t>(ev.size()));
+  std::uint8_t* kind = order.mutable_data();
+  for (const nav::PipelineEvent& e : ev) {
+    if (const auto* i = std::get_if<nav::ImuEvent>(&e)) {
+      *kind++ = 0;
+      filter::ImuMeasurement m;
+      m.t_ns = i->imu.t_ns;
+      m.gyro_rad_s = i->imu.valid() ? i->imu.gyro_b : Vector3d::Constant(kNaN);
+      m.accel_m_s2 = i->imu.valid() ? i->imu.accel_b : Vector3d::Constant(kNaN);
+      imu.push_back(m);
+      const bool ok = i->incl.n_valid > 0;
+      incl.push_back({i->incl.t_ns, ok ? i->incl.roll_rad : kNaN, ok ? i->incl.pitch_rad : kNaN});
+    } else if (const auto* f = std::get_if<sensors::GnssSample>(&e)) {
+      *kind++ = 1;
+      filter::GnssMeasurement m;
+      m.t_ns = f->t_ns;
+      m.quality = f->fix;
+      if (f->p_n) {
+        m.has_position = true;
+        m.p_n_m = *f->p_n;
+        m.sigma_north_m = f->sigma_p_n(0);
+        m.sigma_east_m = f->sigma_p_n(1);
+        m.sigma_down_m = f->sigma_p_n(2);
+      }
+      if (f->heading_rad) {
+        m.has_heading = true;
+        m.heading_rad = core::wrap_angle(*f->heading_rad);
+        if (f->heading_sigma_rad)
+          m.sigma_heading_rad = *f->heading_sigma_rad;
+      }
+      if (f->v_ne) {
+        m.has_velocity = true;
+        m.v_n_m_s = *f->v_ne;
+        if (f->v_sigma_m_per_s)
+          m.sigma_velocity_m_s = *f->v_sigma_m_per_s;
+      }
+      fixes.push_back(m);
+    } else {
+      *kind++ = 2;
+      thr.push_back(std::get<filter::ThrusterMeasurement>(e));
+    }
+  }
+  using I = filter::ImuMeasurement;
+  using C = filter::InclinometerMeasurement;
+  using G = filter::GnssMeasurement;
+  using T = filter::ThrusterMeasurement;
+  py::dict di, dc, dg, dt;
+  di["t_ns"] = column<std::int64_t>(imu, [](const I& m) { return m.t_ns; });
+  di["gyro"] = rows3(imu, [](const I& m) -> const Eigen::Vector3d& { return m.gyro_rad_s; });
+  di["accel"] = rows3(imu, [](const I& m) -> const Eigen::Vector3d& { return m.accel_m_s2; });
+  dc["t_ns"] = column<std::int64_t>(incl, [](const C& m) { return m.t_ns; });
+  dc["roll_rad"] = column<double>(incl, [](const C& m) { return m.roll_rad; });
+  dc["pitch_rad"] = column<double>(incl, [](const C& m) { return m.pitch_rad; });
+  const Vector3d nan3 = Vector3d::Constant(kNaN);
+  dg["t_ns"] = column<std::int64_t>(fixes, [](const G& m) { return m.t_ns; });
+  py::list quality;
+  for (const G& m : fixes)
+    quality.append(fix_quality_name(m.quality));
+  dg["quality"] = quality;
+  dg["p_n"] = rows3(fixes, [&nan3](const G& m) -> const Eigen::Vector3d& {
+    return m.has_position ? m.p_n_m : nan3;
+  });
+  dg["heading_rad"] =
+      column<double>(fixes, [](const G& m) { return m.has_heading ? m.heading_rad : kNaN; });
+  py::array_t<double> v({static_cast<py::ssize_t>(fixes.size()), py::ssize_t{2}});
+  auto vr = v.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < fixes.size(); ++k)
+    for (int j = 0; j < 2; ++j)
+      vr(static_cast<py::ssize_t>(k), j) = fixes[k].has_velocity ? fixes[k].v_n_m_s(j) : kNaN;
+  dg["v_n"] = v;
+  dg["sigma_north_m"] = column<double>(fixes, [](const G& m) { return m.sigma_north_m; });
+  dg["sigma_east_m"] = column<double>(fixes, [](const G& m) { return m.sigma_east_m; });
+  dg["sigma_down_m"] = column<double>(fixes, [](const G& m) { return m.sigma_down_m; });
+  dg["sigma_heading_rad"] = column<double>(fixes, [](const G& m) { return m.sigma_heading_rad; });
+  dg["sigma_velocity_m_s"] = column<double>(fixes, [](const G& m) { return m.sigma_velocity_m_s; });
+  dt["t_ns"] = column<std::int64_t>(thr, [](const T& m) { return m.t_ns; });
+  dt["f_N"] = column<double>(thr, [](const T& m) { return m.f_N; });
+  dt["alpha_rad"] = column<double>(thr, [](const T& m) { return m.alpha_rad; });
+  py::dict d;
+  d["imu"] = di;
+  d["inclinometer"] = dc;
+  d["gnss"] = dg;
+  d["thruster"] = dt;
+  d["order"] = order;
+  return d;
+}
+
+// ---- 4. Allan deviation and whiteness ----
+
+analysis::TauSpacing spacing_from(const std::string& s) {
+  return analysis::parse_tau_spacing(s);
+}
+
+py::dict allan(const Array& y, double tau0_s, const std::string& spacing,
+               const std::optional<std::vector<std::size_t>>& factors, double confidence,
+               std::optional<int> alpha, bool phase) {
+  std::vector<double> v = as_vector(y, "allan_deviation");
+  if (phase)
+    v = analysis::phase_to_rate(v, tau0_s);
+  analysis::AllanOptions o;
+  o.tau0_s = tau0_s;
+  o.spacing = spacing_from(spacing);
+  if (factors)
+    o.factors = *factors;
+  o.confidence = confidence;
+  o.alpha = alpha;
+  std::vector<analysis::AllanPoint> c;
+  {
+    py::gil_scoped_release release;
+    c = analysis::allan_deviation(std::span<const double>(v), o);
+  }
+  using P = analysis::AllanPoint;
+  py::dict d;
+  d["m"] = column<std::int64_t>(c, [](const P& p) { return p.m; });
+  d["tau_s"] = column<double>(c, [](const P& p) { return p.tau_s; });
+  d["n"] = column<std::int64_t>(c, [](const P& p) { return p.n; });
+  d["n_adev"] = column<std::int64_t>(c, [](const P& p) { return p.n_adev; });
+  d["adev"] = column<double>(c, [](const P& p) { return p.adev; });
+  d["oadev"] = column<double>(c, [](const P& p) { return p.oadev; });
+  d["alpha"] = column<std::int64_t>(c, [](const P& p) { return p.alpha; });
+  d["alpha_identified"] = column<bool>(c, [](const P& p) { return p.alpha_identified; });
+  d["edf"] = column<double>(c, [](const P& p) { return p.edf; });
+  d["oadev_lo"] = column<double>(c, [](const P& p) { return p.oadev_lo; });
+  d["oadev_hi"] = column<double>(c, [](const P& p) { return p.oadev_hi; });
+  const analysis::NoiseCoefficients k = analysis::noise_coefficients(c);
+  py::dict nc;
+  nc["quantization"] = opt(k.quantization);
+  nc["random_walk"] = opt(k.random_walk);
+  nc["rate_random_walk"] = opt(k.rate_random_walk);
+  nc["bias_instability_min"] = k.bias_instability_min;
+  nc["bias_instability_ieee"] = k.bias_instability_ieee;
+  nc["tau_bias_instability_s"] = k.tau_bias_instability_s;
+  d["coefficients"] = nc;
+  return d;
+}
+
+py::dict portmanteau(const analysis::PortmanteauResult& r) {
+  py::dict d;
+  d["lag"] = r.lag;
+  d["q"] = r.q;
+  d["df"] = r.df;
+  d["p"] = r.p;
+  return d;
+}
+
+py::dict whiteness(const Array& x, const std::vector<std::size_t>& lags, std::size_t acf_lags) {
+  const std::vector<double> v = as_vector(x, "whiteness");
+  const analysis::WhitenessReport r = analysis::whiteness(v, lags, acf_lags);
+  py::dict d;
+  d["n"] = r.n;
+  d["acf"] = vector_array(r.acf);
+  d["acf_bound"] = r.acf_bound;
+  py::list lb, bp;
+  for (const auto& p : r.ljung_box)
+    lb.append(portmanteau(p));
+  for (const auto& p : r.box_pierce)
+    bp.append(portmanteau(p));
+  d["ljung_box"] = lb;
+  d["box_pierce"] = bp;
+  py::dict mo;
+  mo["n"] = r.moments.n;
+  mo["mean"] = r.moments.mean;
+  mo["variance"] = r.moments.variance;
+  mo["skewness"] = r.moments.skewness;
+  mo["kurtosis"] = r.moments.kurtosis;
+  d["moments"] = mo;
+  py::dict jb;
+  jb["statistic"] = r.jarque_bera.statistic;
+  jb["p"] = r.jarque_bera.p;
+  d["jarque_bera"] = jb;
+  d["acf_outside_fraction"] = r.acf_outside_fraction;
+  return d;
+}
+
+// ---- 5. the Monte Carlo study ----
+
+// The study of `asvnav montecarlo` (apps/asvnav/montecarlo.cpp) without its files: the INS
+// decides the verdict unless the evaluation file says otherwise; returns summary.json's content
+// (without the residuals' whiteness table, which the command adds).
+py::object
+montecarlo(const std::string& scenario, std::size_t runs, std::optional<std::uint64_t> seed,
+           unsigned threads, const std::optional<std::string>& config,
+           const std::optional<std::string>& filter_file, const std::optional<std::string>& vessel,
+           const std::optional<std::string>& stim300, const std::optional<std::string>& gnss) {
+  if (runs == 0)
+    throw UsageError("runs must be at least 1");
+  eval::MonteCarloSetup setup;
+  setup.study.verdict_estimator = "ins";
+  setup.vessel = vessel_from(vessel);
+  setup.scenario = io::load_scenario_file(scenario);
+  const auto stim = stim300 ? io::load_stim300_config(*stim300) : io::default_stim300_config();
+  const auto gn = gnss ? io::load_gnss_config(*gnss) : io::default_gnss_config();
+  setup.sensors.stim300 = stim.emulator;
+  setup.sensors.gnss = gn.emulator;
+  setup.stim300_driver = stim.driver;
+  setup.gnss_driver = gn.driver;
+  if (config) {
+    auto m = io::YamlMap::load_file(*config);
+    io::read_study_options(m, setup.study);
+    if (auto t = m.get_map_optional("truth_perturbation"))
+      setup.scenario.truth_perturbation = io::read_truth_perturbation(*t);
+    m.finish();
+  }
+  io::FilterConfig fc = io::filter_defaults_from_sensors(stim, gn);
+  if (filter_file)
+    fc = io::load_filter_config(*filter_file, fc);
+  setup.ekf = fc.ekf;
+  setup.complementary = fc.complementary;
+  setup.ins = fc.ins;
+  setup.seed = seed ? *seed : setup.scenario.seed;
+  nav::check_lever_arm_owners(eval::montecarlo_pipeline_options(setup, {}));
+  eval::RunnerOptions ro;
+  ro.runs = runs;
+  ro.threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+  ro.label = "montecarlo " + setup.scenario.name;
+  io::MonteCarloMeta meta;
+  meta.scenario_name = setup.scenario.name;
+  meta.scenario_file = scenario;
+  meta.duration_s = setup.scenario.duration_s;
+  meta.seed = setup.seed;
+  meta.threads = ro.threads;
+  io::Json j;
+  {
+    py::gil_scoped_release release;
+    const eval::StudyResult R = eval::run_study(setup, 0, ro, &meta.statistics_wall_s);
+    j = io::montecarlo_summary(R, meta, {});
+  }
+  return json_to_python(j);
+}
+
+} // namespace
+
+PYBIND11_MODULE(asvnav, m) {
+  m.doc() = "asvnav: state estimation of an autonomous survey vessel (docs/library.md, Python)";
+  m.attr("__version__") = ASVNAV_VERSION;
+
+  // asvnav's exceptions, with the C++ message: Error (a RuntimeError) and its subclasses, each
+  // also a subclass of the Python exception of its kind.
+  static py::object error = py::reinterpret_steal<py::object>(
+      PyErr_NewException("asvnav.Error", PyExc_RuntimeError, nullptr));
+  auto sub = [&m](const char* name, PyObject* kind) {
+    py::object e = py::reinterpret_steal<py::object>(
+        PyErr_NewException((std::string("asvnav.") + name).c_str(),
+                           py::make_tuple(error, py::handle(kind)).ptr(), nullptr));
+    m.attr(name) = e;
+    return e;
+  };
+  m.attr("Error") = error;
+  static py::object config_error = sub("ConfigError", PyExc_ValueError);
+  static py::object usage_error = sub("UsageError", PyExc_ValueError);
+  static py::object file_error = sub("FileError", PyExc_OSError);
+  static py::object domain_error = sub("DomainError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p)
+        std::rethrow_exception(p);
+    } catch (const ConfigError& e) {
+      PyErr_SetString(config_error.ptr(), e.what());
+    } catch (const UsageError& e) {
+      PyErr_SetString(usage_error.ptr(), e.what());
+    } catch (const FileError& e) {
+      PyErr_SetString(file_error.ptr(), e.what());
+    } catch (const DomainError& e) {
+      PyErr_SetString(domain_error.ptr(), e.what());
+    } catch (const Error& e) {
+      PyErr_SetString(error.ptr(), e.what());
+    }
+  });
+
+  m.def("simulate", &simulate, py::arg("scenario"), py::arg("vessel") = py::none(),
+        py::arg("seed") = py::none(), py::arg("output_rate_hz") = 200.0,
+        "The truth of a scenario file as asvnav simulate integrates it (full 6-DOF model, RK4 "
+        "at the scenario rate), at output_rate_hz: dict of t [s], t_ns, eta (N x 6) [m, rad], "
+        "nu (N x 6) [m/s, rad/s], nu_dot (N x 6), thrust_N, thruster_angle_rad, "
+        "throttle_lever_rad (the columns of truth.csv), scenario, seed.");
+
+  m.def("decode_stim300", &decode_stim300, py::arg("data"), py::arg("datagram") = 0x93,
+        py::arg("gyro") = "rate", py::arg("acc_range") = 10,
+        "STIM300 normal-mode datagrams in a byte string (asvnav decode stim300): dict of "
+        "counter, latency_us, valid, gyro (N x 3) [rad/s or rad], status_gyro, acc, incl "
+        "(N x 3) [m/s^2] with their status, temperatures [deg C] where the datagram has them, "
+        "and the framer's stats.");
+  m.def("decode_nmea", &decode_nmea, py::arg("data"),
+        py::arg("max_line") = protocol::NmeaOptions{}.max_line_length,
+        "NMEA 0183 sentences in a byte string (asvnav decode nmea): dict of records (a list of "
+        "dicts with the keys of decode nmea --json) and stats (accepted, rejected by reason).");
+  m.def("parse_nmea", &parse_nmea_line, py::arg("line"),
+        py::arg("max_line") = protocol::NmeaOptions{}.max_line_length,
+        "One NMEA sentence -> dict; ValueError with the reason when it is not accepted.");
+
+  py::class_<PyIns> ins(m, "Ins", "The strapdown INS with its 24-state error filter, stepwise.");
+  bind_estimator(ins);
+  ins.def(
+         "state", [](const PyIns& w) { return ins_state_dict(w.f.state()); },
+         "The nominal state: p_n, v_n (IMU) [m, m/s], q_nb (w, x, y, z), R_nb, b_g, b_a, c_n, "
+         "nu_m, a_m, k_g.")
+      .def(
+          "P", [](const PyIns& w) { return to_array(w.f.P()); },
+          "The error covariance (24 x 24, in the order of filter::InsErrorID).");
+
+  py::class_<PyEkf> ekf(m, "Ekf", "The thesis's EKF (37 states), stepwise.");
+  bind_estimator(ekf);
+  ekf.def(
+         "state", [](const PyEkf& w) { return to_array(w.f.x()); },
+         "The state vector (37, in the order of filter::StateID).")
+      .def(
+          "P", [](const PyEkf& w) { return to_array(w.f.P()); }, "The covariance (37 x 37).");
+
+  m.def("recording_measurements", &recording_measurements, py::arg("recording"),
+        py::arg("stim300") = py::none(), py::arg("gnss") = py::none(),
+        py::arg("vessel") = py::none(),
+        "The estimators' inputs decoded from a recording folder as asvnav filter decodes it: "
+        "dict of imu (t_ns, gyro, accel), inclinometer (t_ns, roll_rad, pitch_rad; one per IMU "
+        "sample), gnss (t_ns, quality, p_n, heading_rad, v_n, sigmas; NaN: absent), thruster "
+        "(t_ns, f_N, alpha_rad) and order (0 IMU, 1 GNSS, 2 thruster, in processing order).");
+
+  m.def("allan_deviation", &allan, py::arg("y"), py::arg("tau0_s") = 1.0,
+        py::arg("spacing") = "octave", py::arg("factors") = py::none(),
+        py::arg("confidence") = analysis::AllanOptions{}.confidence, py::arg("alpha") = py::none(),
+        py::arg("phase") = false,
+        "Allan deviation of rate samples y (phase=True: phase samples, differenced first): dict "
+        "of arrays m, tau_s, n, n_adev, adev (non-overlapped), oadev (overlapped), alpha, edf, "
+        "oadev_lo, oadev_hi, and the IEEE 952 coefficients.");
+  m.def(
+      "autocorrelation",
+      [](const Array& x, std::size_t max_lag) {
+        return vector_array(analysis::autocorrelation(as_vector(x, "autocorrelation"), max_lag));
+      },
+      py::arg("x"), py::arg("max_lag"),
+      "Biased, demeaned sample autocorrelation r_1 .. r_max_lag.");
+  m.def(
+      "whiteness",
+      [](const Array& x, const py::object& lags, std::size_t acf_lags) {
+        std::vector<std::size_t> l;
+        for (const py::handle h : lags)
+          l.push_back(h.cast<std::size_t>());
+        return whiteness(x, l, acf_lags);
+      },
+      py::arg("x"), py::arg("lags") = py::make_tuple(10, 20), py::arg("acf_lags") = 20,
+      "ACF with the white-noise bound, Ljung-Box and Box-Pierce at each lag, moments and "
+      "Jarque-Bera (asvnav whiteness).");
+  m.def(
+      "block_average",
+      [](const Array& x, std::size_t f) {
+        return vector_array(analysis::block_average(as_vector(x, "block_average"), f));
+      },
+      py::arg("x"), py::arg("factor"));
+  m.def(
+      "decimate",
+      [](const Array& x, std::size_t f) {
+        return vector_array(analysis::decimate(as_vector(x, "decimate"), f));
+      },
+      py::arg("x"), py::arg("factor"));
+
+  m.def("montecarlo", &montecarlo, py::arg("scenario"), py::arg("runs") = 200,
+        py::arg("seed") = py::none(), py::arg("threads") = 0, py::arg("config") = py::none(),
+        py::arg("filter") = py::none(), py::arg("vessel") = py::none(),
+        py::arg("stim300") = py::none(), py::arg("gnss") = py::none(),
+        "The Monte Carlo study of asvnav montecarlo (files as its options): summary.json's "
+        "content as a dict.");
+}
