@@ -6,9 +6,11 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <span>
 #include <string>
@@ -42,6 +44,8 @@
 
 namespace py = pybind11;
 using namespace asvnav;
+// File arguments: str or os.PathLike.
+using Path = std::filesystem::path;
 
 namespace {
 
@@ -121,30 +125,30 @@ py::object json_to_python(const io::Json& j) {
 
 // ---- configuration files (as the CLI reads them) ----
 
-vessel::VesselParams vessel_from(const std::optional<std::string>& path) {
-  return path ? io::load_vessel_file(*path) : vessel::falcon360t_defaults();
+vessel::VesselParams vessel_from(const std::optional<Path>& path) {
+  return path ? io::load_vessel_file(path->string()) : vessel::falcon360t_defaults();
 }
 
 // The estimator options: the sensor files' noise (filter_defaults_from_sensors), then the
 // filter file's keys over them (apps/asvnav/filter_support.cpp).
-io::FilterConfig filter_config_from(const std::optional<std::string>& config,
-                                    const std::optional<std::string>& stim300,
-                                    const std::optional<std::string>& gnss) {
+io::FilterConfig filter_config_from(const std::optional<Path>& config,
+                                    const std::optional<Path>& stim300,
+                                    const std::optional<Path>& gnss) {
   const io::Stim300Config s =
-      stim300 ? io::load_stim300_config(*stim300) : io::default_stim300_config();
-  const io::GnssConfig g = gnss ? io::load_gnss_config(*gnss) : io::default_gnss_config();
+      stim300 ? io::load_stim300_config(stim300->string()) : io::default_stim300_config();
+  const io::GnssConfig g = gnss ? io::load_gnss_config(gnss->string()) : io::default_gnss_config();
   io::FilterConfig fc = io::filter_defaults_from_sensors(s, g);
   if (config)
-    fc = io::load_filter_config(*config, fc);
+    fc = io::load_filter_config(config->string(), fc);
   return fc;
 }
 
 // ---- 1. the simulator ----
 
-py::dict simulate(const std::string& scenario, const std::optional<std::string>& vessel,
+py::dict simulate(const Path& scenario, const std::optional<Path>& vessel,
                   std::optional<std::uint64_t> seed, double output_rate_hz) {
   const vessel::VesselParams p = vessel_from(vessel);
-  sim::Scenario sc = io::load_scenario_file(scenario);
+  sim::Scenario sc = io::load_scenario_file(scenario.string());
   if (seed)
     sc.seed = *seed;
   std::vector<sim::TruthSample> tr;
@@ -583,11 +587,10 @@ constexpr const char* kGnssDoc =
 // process_imu, process_inclinometer, process_gnss, process_thruster, estimate, counters,
 // initialised, time_ns, mode: the methods the two estimators share.
 template <class W> void bind_estimator(py::class_<W>& c) {
-  c.def(py::init(
-            [](const std::optional<std::string>& config, const std::optional<std::string>& stim300,
-               const std::optional<std::string>& gnss, const std::optional<std::string>& vessel) {
-              return new W(filter_config_from(config, stim300, gnss), vessel_from(vessel));
-            }),
+  c.def(py::init([](const std::optional<Path>& config, const std::optional<Path>& stim300,
+                    const std::optional<Path>& gnss, const std::optional<Path>& vessel) {
+          return new W(filter_config_from(config, stim300, gnss), vessel_from(vessel));
+        }),
         py::arg("config") = py::none(), py::arg("stim300") = py::none(),
         py::arg("gnss") = py::none(), py::arg("vessel") = py::none(),
         "Options from a filter YAML (asvnav filter --config) over those the sensor files give "
@@ -663,18 +666,17 @@ py::dict ins_state_dict(const filter::InsState& x) {
 // when the block had no valid sample), the GNSS epochs (NaN for an absent part) and the
 // thruster inputs, and `order`, the kind of each event in arrival order (0 IMU and
 // inclinometer, 1 GNSS, 2 thruster), the order in which the pipeline processes them.
-py::dict recording_measurements(const std::string& recording,
-                                const std::optional<std::string>& stim300,
-                                const std::optional<std::string>& gnss,
-                                const std::optional<std::string>& vessel) {
+py::dict recording_measurements(const Path& recording, const std::optional<Path>& stim300,
+                                const std::optional<Path>& gnss,
+                                const std::optional<Path>& vessel) {
   nav::PipelineOptions po;
   const io::Stim300Config s =
-      stim300 ? io::load_stim300_config(*stim300) : io::default_stim300_config();
-  const io::GnssConfig g = gnss ? io::load_gnss_config(*gnss) : io::default_gnss_config();
+      stim300 ? io::load_stim300_config(stim300->string()) : io::default_stim300_config();
+  const io::GnssConfig g = gnss ? io::load_gnss_config(gnss->string()) : io::default_gnss_config();
   po.stim300 = s.driver;
   po.gnss = g.driver;
   po.vessel = vessel_from(vessel);
-  io::RecordingReader rec(recording);
+  io::RecordingReader rec(recording.string());
   std::vector<std::optional<nav::PipelineDevice>> input;
   for (const io::RecordingDevice& d : rec.manifest().devices)
     input.push_back(nav::pipeline_device_for_protocol(d.protocol));
@@ -869,25 +871,25 @@ py::dict whiteness(const Array& x, const std::vector<std::size_t>& lags, std::si
 // The study of `asvnav montecarlo` (apps/asvnav/montecarlo.cpp) without its files: the INS
 // decides the verdict unless the evaluation file says otherwise; returns summary.json's content
 // (without the residuals' whiteness table, which the command adds).
-py::object
-montecarlo(const std::string& scenario, std::size_t runs, std::optional<std::uint64_t> seed,
-           unsigned threads, const std::optional<std::string>& config,
-           const std::optional<std::string>& filter_file, const std::optional<std::string>& vessel,
-           const std::optional<std::string>& stim300, const std::optional<std::string>& gnss) {
+py::object montecarlo(const Path& scenario, std::size_t runs, std::optional<std::uint64_t> seed,
+                      unsigned threads, const std::optional<Path>& config,
+                      const std::optional<Path>& filter_file, const std::optional<Path>& vessel,
+                      const std::optional<Path>& stim300, const std::optional<Path>& gnss) {
   if (runs == 0)
     throw UsageError("runs must be at least 1");
   eval::MonteCarloSetup setup;
   setup.study.verdict_estimator = "ins";
   setup.vessel = vessel_from(vessel);
-  setup.scenario = io::load_scenario_file(scenario);
-  const auto stim = stim300 ? io::load_stim300_config(*stim300) : io::default_stim300_config();
-  const auto gn = gnss ? io::load_gnss_config(*gnss) : io::default_gnss_config();
+  setup.scenario = io::load_scenario_file(scenario.string());
+  const auto stim =
+      stim300 ? io::load_stim300_config(stim300->string()) : io::default_stim300_config();
+  const auto gn = gnss ? io::load_gnss_config(gnss->string()) : io::default_gnss_config();
   setup.sensors.stim300 = stim.emulator;
   setup.sensors.gnss = gn.emulator;
   setup.stim300_driver = stim.driver;
   setup.gnss_driver = gn.driver;
   if (config) {
-    auto m = io::YamlMap::load_file(*config);
+    auto m = io::YamlMap::load_file(config->string());
     io::read_study_options(m, setup.study);
     if (auto t = m.get_map_optional("truth_perturbation"))
       setup.scenario.truth_perturbation = io::read_truth_perturbation(*t);
@@ -895,7 +897,7 @@ montecarlo(const std::string& scenario, std::size_t runs, std::optional<std::uin
   }
   io::FilterConfig fc = io::filter_defaults_from_sensors(stim, gn);
   if (filter_file)
-    fc = io::load_filter_config(*filter_file, fc);
+    fc = io::load_filter_config(filter_file->string(), fc);
   setup.ekf = fc.ekf;
   setup.complementary = fc.complementary;
   setup.ins = fc.ins;
@@ -907,7 +909,7 @@ montecarlo(const std::string& scenario, std::size_t runs, std::optional<std::uin
   ro.label = "montecarlo " + setup.scenario.name;
   io::MonteCarloMeta meta;
   meta.scenario_name = setup.scenario.name;
-  meta.scenario_file = scenario;
+  meta.scenario_file = scenario.string();
   meta.duration_s = setup.scenario.duration_s;
   meta.seed = setup.seed;
   meta.threads = ro.threads;
