@@ -929,35 +929,35 @@ PYBIND11_MODULE(asvnav, m) {
   m.attr("__version__") = ASVNAV_VERSION;
 
   // asvnav's exceptions, with the C++ message: Error (a RuntimeError) and its subclasses, each
-  // also a subclass of the Python exception of its kind.
-  static py::object error = py::reinterpret_steal<py::object>(
-      PyErr_NewException("asvnav.Error", PyExc_RuntimeError, nullptr));
+  // also a subclass of the Python exception of its kind. The classes live as long as the
+  // process (plain references, never released: no destructor runs after the interpreter ends).
+  static PyObject* const error = PyErr_NewException("asvnav.Error", PyExc_RuntimeError, nullptr);
+  m.attr("Error") = py::handle(error);
   auto sub = [&m](const char* name, PyObject* kind) {
-    py::object e = py::reinterpret_steal<py::object>(
+    PyObject* e =
         PyErr_NewException((std::string("asvnav.") + name).c_str(),
-                           py::make_tuple(error, py::handle(kind)).ptr(), nullptr));
-    m.attr(name) = e;
+                           py::make_tuple(py::handle(error), py::handle(kind)).ptr(), nullptr);
+    m.attr(name) = py::handle(e);
     return e;
   };
-  m.attr("Error") = error;
-  static py::object config_error = sub("ConfigError", PyExc_ValueError);
-  static py::object usage_error = sub("UsageError", PyExc_ValueError);
-  static py::object file_error = sub("FileError", PyExc_OSError);
-  static py::object domain_error = sub("DomainError", PyExc_ValueError);
+  static PyObject* const config_error = sub("ConfigError", PyExc_ValueError);
+  static PyObject* const usage_error = sub("UsageError", PyExc_ValueError);
+  static PyObject* const file_error = sub("FileError", PyExc_OSError);
+  static PyObject* const domain_error = sub("DomainError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p)
         std::rethrow_exception(p);
     } catch (const ConfigError& e) {
-      PyErr_SetString(config_error.ptr(), e.what());
+      PyErr_SetString(config_error, e.what());
     } catch (const UsageError& e) {
-      PyErr_SetString(usage_error.ptr(), e.what());
+      PyErr_SetString(usage_error, e.what());
     } catch (const FileError& e) {
-      PyErr_SetString(file_error.ptr(), e.what());
+      PyErr_SetString(file_error, e.what());
     } catch (const DomainError& e) {
-      PyErr_SetString(domain_error.ptr(), e.what());
+      PyErr_SetString(domain_error, e.what());
     } catch (const Error& e) {
-      PyErr_SetString(error.ptr(), e.what());
+      PyErr_SetString(error, e.what());
     }
   });
 

@@ -12,9 +12,9 @@ from conftest import DATA
 
 ALLAN = os.path.join(DATA, "allan")
 # The O(N) running-sum evaluation and the direct sums below add the same terms in another
-# order: their difference is rounding, a few ulp per term over at most 10^3 terms, amplified by
-# the cancellation of the second differences (the data's magnitude over the deviation's, < 10
-# here): below 1e-12 relative; 1e-10 leaves margin.
+# order: their difference is rounding, about n eps = 2e-13 for n = 10^3 terms, amplified by the
+# cancellation in the differences of averages (the data's magnitude over the smallest
+# deviation: below 200 for both sets): below 4e-11 relative, inside RTOL.
 RTOL = 1e-10
 
 
@@ -87,10 +87,12 @@ def chi2_sf_even(q, df):
 def test_whiteness_against_numpy():
     rng = np.random.default_rng(5)
     x = rng.standard_normal(2000) + 0.3
+    # Sums of 2000 terms in another order: rounding near 1e-13 relative. The skewness (about
+    # 0.05) and the Jarque-Bera statistic lose the mean's cancellation on top (a factor of
+    # 20); a p-value's relative error is its statistic's times d ln p / d ln q (below 20 here).
     w = asvnav.whiteness(x, lags=[10, 20], acf_lags=30)
     xc = x - x.mean()
     r = np.array([np.dot(xc[:-k], xc[k:]) for k in range(1, 31)]) / np.dot(xc, xc)
-    # Sums of 2000 products in another order: rounding far below 1e-12.
     np.testing.assert_allclose(w["acf"], r, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(asvnav.autocorrelation(x, 30), r, rtol=1e-12, atol=1e-15)
     n = len(x)
