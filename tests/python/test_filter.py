@@ -16,12 +16,26 @@ from filter_recording import run_estimator  # noqa: E402
 MODES = {"uninitialised": 0, "aided": 1, "dead_reckoning": 2, "initialising": 3}
 
 
+# A filter file of its own (keys over the sensor files' values, as asvnav filter --config):
+# the INS without the inclinometer and the model aiding, the EKF with ten times the process
+# noise of its position.
+CONFIGS = {"ins": "ins:\n  use_inclinometer: false\n  model_aiding:\n    enabled: false\n",
+           "ekf": "ekf:\n  process_noise:\n    pos_m_per_sqrt_s: 0.02\n"}
+
+
+@pytest.mark.parametrize("config", [False, True], ids=["defaults", "config"])
 @pytest.mark.parametrize("kind", ["ins", "ekf"])
-def test_stepwise_matches_asvnav_filter(raw_sim, tmp_path, kind):
+def test_stepwise_matches_asvnav_filter(raw_sim, tmp_path, kind, config):
     rec = raw_sim / "recording"
-    run_cli("filter", "--recording", rec, "--estimator", kind, "--out", tmp_path)
+    args = ["filter", "--recording", rec, "--estimator", kind, "--out", tmp_path]
+    cfg = None
+    if config:
+        cfg = tmp_path / "filter.yaml"
+        cfg.write_text(CONFIGS[kind])
+        args += ["--config", cfg]
+    run_cli(*args)
     header, rows = read_csv(tmp_path / "estimates.csv")
-    est = asvnav.Ins() if kind == "ins" else asvnav.Ekf()
+    est = asvnav.Ins(config=cfg) if kind == "ins" else asvnav.Ekf(config=cfg)
     assert est.name == kind
     e = run_estimator(est, asvnav.recording_measurements(rec))
     assert len(e) == len(rows) > 1000
@@ -38,6 +52,13 @@ def test_stepwise_matches_asvnav_filter(raw_sim, tmp_path, kind):
     np.testing.assert_array_equal(np.vectorize(g9)(ours), theirs)
     c = est.counters()
     assert c["imu"]["received"] == len(asvnav.recording_measurements(rec)["imu"]["t_ns"])
+    if config:  # the file's keys are used: the estimates are not those of the defaults
+        default = run_estimator(asvnav.Ins() if kind == "ins" else asvnav.Ekf(),
+                                asvnav.recording_measurements(rec))
+        assert any(not np.array_equal(a["sigma"][:12], b["sigma"][:12])
+                   for a, b in zip(e, default))
+    if kind == "ins":
+        assert (c["inclinometer"]["applied"] == 0) == config
 
 
 def test_ins_state_and_covariance(raw_sim):
