@@ -2,6 +2,9 @@
 # static module libraries (compiled as position-independent code when ASVNAV_BUILD_PYTHON is
 # on, src/CMakeLists.txt). Debian's pybind11 and Python 3 headers; pybind11_add_module makes
 # them SYSTEM includes, so -Werror applies to this file only.
+# Debian's interpreter and headers (DESIGN.md: the python3 first on PATH may be another
+# installation, without Debian's numpy), unless the cache names another.
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
@@ -12,8 +15,7 @@ set_target_properties(asvnav_python PROPERTIES OUTPUT_NAME asvnav
 target_compile_options(asvnav_python PRIVATE ${ASVNAV_WARNINGS})
 target_compile_definitions(asvnav_python PRIVATE ASVNAV_VERSION="${PROJECT_VERSION}")
 target_link_libraries(asvnav_python PRIVATE asvnav_all)
-# Eigen and nlohmann/json are parsed by the library's own precompiled headers; this file has
-# one translation unit, where a precompiled header would not pay.
+# No precompiled header: for one translation unit it would not pay.
 install(TARGETS asvnav_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
 # The Debian package's dependency: the interpreter version the module is built for.
 math(EXPR py_next "${Python3_VERSION_MINOR} + 1")
