@@ -1,6 +1,6 @@
 """asvnav.montecarlo against asvnav montecarlo's summary.json on the same scenario, runs and
 seed: the statistics are bit-identical for any thread count (eval/study.h), so every figure
-but the timing and the residuals' whiteness table (which the program adds) is the same."""
+but the timing (and the thread count) is the same, the whiteness of the residuals included."""
 import json
 
 import pytest
@@ -8,7 +8,7 @@ import pytest
 import asvnav
 from conftest import SCENARIO, run_cli
 
-SKIP = {"timing", "wall_time_s", "whiteness", "threads"}
+SKIP = {"timing", "wall_time_s", "threads"}
 
 
 def same(a, b, path=""):
