@@ -154,7 +154,8 @@ def fig_consistency(out, f, d):
             ax.set_title(f"inside the bounds at {100 * frac:.1f} % of epochs", fontsize=8,
                          loc="right")
     axes = np.atleast_1d(axes)
-    legend_above(axes[0], ncol=3)
+    # Two columns: a row of three reaches the fraction at the right end when it reads 100.0 %.
+    legend_above(axes[0], ncol=2)
     axes[-1].set_xlabel("time [s]")
     fig.suptitle(f["title"])
     save(fig, out)

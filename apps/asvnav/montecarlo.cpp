@@ -3,6 +3,7 @@
 // 1.4 (docs/evaluation.md). Writes summary.json, report.md, csv/, figures/, config.used.yaml.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "asvnav/analysis/whiteness.h"
 #include "asvnav/core/error.h"
@@ -40,8 +42,21 @@ struct Options {
   bool no_figures = false;
   bool quiet = false;
   std::size_t progress_every = 0;
-  std::string sweep; ///< KEY=V1,V2,...: one study per value of a truth_perturbation key
+  std::string sweep;      ///< KEY=V1,V2,...: one study per value of a truth_perturbation key
+  std::string estimators; ///< NAME,NAME,...: the full estimators (empty: the configuration's)
 };
+
+// --estimators NAME,NAME,...
+std::vector<std::string> parse_names(const std::string& s) {
+  std::vector<std::string> names;
+  std::size_t pos = 0;
+  while (pos <= s.size()) {
+    const std::size_t comma = std::min(s.find(',', pos), s.size());
+    names.push_back(s.substr(pos, comma - pos));
+    pos = comma + 1;
+  }
+  return names;
+}
 
 std::vector<io::WhitenessRow> whiteness_rows(const std::vector<eval::ResidualSeries>& res) {
   std::vector<io::WhitenessRow> rows;
@@ -134,7 +149,7 @@ int run_sweep(const Options& o, const eval::MonteCarloSetup& setup, eval::Runner
                                          "_roll_error_p95_deg", "_pitch_error_p95_deg",
                                          "_heading_error_p95_deg"};
   std::vector<std::string> cols{std::string("value")};
-  for (const std::string& name : eval::montecarlo_estimator_names()) {
+  for (const std::string& name : setup.study.estimators) {
     for (const std::string& c : kColumns)
       cols.push_back(name + c);
     cols.push_back(name == setup.study.verdict_estimator ? std::string("nees_fraction_inside")
@@ -216,6 +231,14 @@ int run(const Options& o) {
     if (auto t = m.get_map_optional("truth_perturbation")) // replaces the scenario's
       setup.scenario.truth_perturbation = io::read_truth_perturbation(*t);
     m.finish();
+  }
+  if (!o.estimators.empty()) {
+    try {
+      setup.study.estimators = eval::montecarlo_estimator_selection(
+          parse_names(o.estimators), setup.study.verdict_estimator, "--estimators");
+    } catch (const ConfigError& e) {
+      throw UsageError(e.what());
+    }
   }
   io::FilterConfig fc = io::filter_defaults_from_sensors(stim, gnss);
   if (!o.filter.empty())
@@ -308,6 +331,10 @@ app::Registrar reg(
                      "estimator options YAML (as for asvnav filter --config; default: built-in)");
       sub.add_option("--out", o->out, "output folder")->required();
       sub.add_flag("--no-figures", o->no_figures, "skip the matplotlib figures");
+      sub.add_option(
+          "--estimators", o->estimators,
+          "NAME,NAME,...: the full estimators to evaluate, ekf among them (choices: "
+          "ekf, ins, smoothed; default: evaluation.estimators of --config, else ekf,ins)");
       sub.add_option("--sweep", o->sweep,
                      "KEY=V1,V2,...: one study per value of a truth_perturbation key "
                      "(perturbation on): THU95, attitude p95 and NEES per value");

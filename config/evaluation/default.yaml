@@ -3,7 +3,8 @@ evaluation:
   rate_hz: 10.0               # evaluation epochs per second (errors sampled at t = k / rate)
   convergence_time_s: 10.0    # statistics pool epochs with t >= this (thesis 5.6.2: x, y settle in 10-20 s)
   consistency_confidence: 0.95
-  verdict_estimator: ins      # the full estimator whose figures decide the requirements (ins, ekf)
+  estimators: [ekf, ins]      # evaluated (ekf, ins, smoothed; ekf among them); smoothed is opt-in
+  verdict_estimator: ins      # the full estimator whose figures decide the requirements (one of estimators)
 survey:                       # THU geometry, thesis eq. 1.1-1.3
   depth_m: 24.0               # Limfjord maximum depth (thesis 1.4)
   swath_angle_deg: 120.0      # total swath angle of the multibeam (assumed: DESIGN.md; the thesis gives none)

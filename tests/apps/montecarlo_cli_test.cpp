@@ -388,6 +388,44 @@ TEST(MonteCarloCli, UnknownVerdictEstimatorExitsWithTwo) {
   EXPECT_NE(text.find("evaluation.verdict_estimator"), std::string::npos) << text;
 }
 
+// The estimators are a selection from the table with the EKF in it and the verdict estimator
+// among them (`evaluation.estimators` or --estimators): anything else exits 2, naming the key.
+TEST(MonteCarloCli, EstimatorSelectionIsChecked) {
+  std::string text;
+  EXPECT_EQ(run_with_config("no_ekf", "evaluation:\n  estimators: [ins]\n", text), 2);
+  EXPECT_NE(text.find("evaluation.estimators"), std::string::npos) << text;
+  EXPECT_EQ(run_with_config("unknown_estimator", "evaluation:\n  estimators: [ekf, ukf]\n", text),
+            2);
+  EXPECT_NE(text.find("'ukf'"), std::string::npos) << text;
+  EXPECT_EQ(
+      run_with_config("verdict_not_selected", "evaluation:\n  estimators: [ekf, smoothed]\n", text),
+      2);
+  EXPECT_NE(text.find("verdict estimator 'ins'"), std::string::npos) << text;
+  const std::string err = tmp("cli_estimators.stderr");
+  EXPECT_EQ(run("--scenario " + kScenario + " --runs 1 --no-figures --quiet --estimators ekf,ekf" +
+                    " --out " + tmp("cli_estimators"),
+                "/dev/null", err),
+            2);
+}
+
+// --estimators ekf,ins,smoothed adds the INS's smoothed solution: its figures under its prefix,
+// its NEES file, no NIS (a smoother has no innovations of its own).
+TEST(MonteCarloCli, SmoothedEstimatorOnRequest) {
+  const std::string out = tmp("smoothed");
+  ASSERT_EQ(run("--scenario " + kScenario +
+                " --runs 2 --no-figures --quiet --estimators ekf,smoothed,ins --out " + out),
+            0);
+  const auto s = load(out + "/summary.json");
+  ASSERT_EQ(s["estimators"].size(), 3u);
+  EXPECT_EQ(s["estimators"][2], "smoothed"); // in table order
+  EXPECT_TRUE(s["smoothed_thu95_m"].is_number());
+  EXPECT_TRUE(s["smoothed_nees"].is_array());
+  EXPECT_FALSE(s.contains("smoothed_nis"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/csv/smoothed_nees.csv"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/csv/smoothed_nis.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/csv/smoothed_error_orientation.csv"));
+}
+
 TEST(MonteCarloCli, ConfigTruthPerturbationIsCheckedLikeTheScenario) {
   std::string text;
   EXPECT_EQ(

@@ -25,7 +25,7 @@ inline eval::MonteCarloSetup default_setup(const std::string& scenario_path) {
   s.complementary = fc.complementary;
   s.ins = fc.ins;
   s.seed = s.scenario.seed;
-  s.study.estimators = eval::montecarlo_estimator_names(); // as run_study does
+  s.study.estimators = eval::montecarlo_default_estimators(); // as `asvnav montecarlo` does
   return s;
 }
 

@@ -101,3 +101,39 @@ TEST(RunEvaluator, RawBeforeFirstSampleIsMissing) {
   EXPECT_FALSE(std::isnan(r.raw_err[3 * kRawChannels + ch::kRawRoll]));
   EXPECT_TRUE(std::isnan(r.estimators.at(0).err[4 * kStateChannels])); // no EKF output at all
 }
+
+// Outputs formed after the run (the smoother's nodes) carry the truth at their own epochs, kept
+// by a TruthHistory: a node 60 ms before an epoch, beyond the evaluator's 10 ms window, is
+// compared with the truth at the node, not at the epoch.
+TEST(RunEvaluator, OutputsWithTheirOwnTruth) {
+  const std::size_t K = 21; // 0 .. 2 s at 10 Hz
+  RunEvaluator ev(K, 10.0, Vector3d::Zero(), 2);
+  TruthHistory history(300'000'000);
+  for (TimeNs t = 0; t <= 2 * kNsPerS; t += 500'000) {
+    ev.add_truth(truth(t));
+    history.add(truth(t));
+  }
+  // The history holds the last 0.3 s only, and interpolates between its samples.
+  Eigen::Matrix<double, 24, 1> x = Eigen::Matrix<double, 24, 1>::Zero();
+  EXPECT_FALSE(history.at(1'600'000'000, x));
+  ASSERT_TRUE(history.at(1'800'000'250, x));
+  EXPECT_NEAR(x(0), 1.80000025, 1e-12);
+  EXPECT_NEAR(x(3), 0.1 * std::sin(1.80000025), 1e-9);
+  // Nodes every 0.1 s at 40 ms past the epochs (so 60 ms before the next): 1 cm north.
+  for (TimeNs t = 40'000'000; t <= 2 * kNsPerS; t += 100'000'000) {
+    EstimatePoint e;
+    e.t_ns = t;
+    e.x = truth(t).x;
+    e.x(0) += 0.01;
+    e.sigma.setConstant(0.01);
+    ev.add_estimate(0, e, truth(t).x);
+    ev.add_estimate(1, e); // the same without its truth: compared with the epoch's
+  }
+  const RunRecord r = ev.finish();
+  for (std::size_t k = 1; k < K; ++k) {
+    EXPECT_NEAR(r.estimators[0].err[k * kStateChannels + ch::kX], 0.01, 1e-12) << k;
+    EXPECT_NEAR(r.estimators[0].err[k * kStateChannels + ch::kY], 0.0, 1e-12) << k;
+    // Without: 60 ms of the truth's 1 m/s north and 0.5 m/s east are in the error.
+    EXPECT_NEAR(r.estimators[1].err[k * kStateChannels + ch::kX], 0.01 - 0.06, 1e-9) << k;
+  }
+}

@@ -13,6 +13,7 @@
 
 #include "asvnav/core/error.h"
 #include "asvnav/eval/montecarlo.h"
+#include "asvnav/filter/smoother.h"
 #include "asvnav/sim/chunk_merger.h"
 #include "asvnav/sim/sensor_emulator.h"
 #include "asvnav/sim/truth.h"
@@ -49,22 +50,46 @@ constexpr ResidualLayout kResidualSeries[] = {
     {"accel_y", "m/s^2", 200},         {"accel_z", "m/s^2", 200}};
 constexpr int kResidualFirst[] = {0, 3, 4, 6, 8, 11}; // per nav::ResidualChannel
 
-// The full estimators a run evaluates, in the order of RunRecord::estimators (the EKF first):
-// the name that prefixes its figures, its estimate in a pipeline epoch, the pipeline option
-// that runs it (null: it always runs) and whether it has initialised (no error before).
+// The full estimators a run can evaluate, in table order (the EKF first): the name that
+// prefixes its figures, its estimate in a pipeline epoch (null: evaluated after the run), the
+// pipeline option that runs it (null: it always runs), whether it has initialised (no error
+// before; null: after the run) and whether a study evaluates it unless told otherwise.
 struct FullEstimator {
   const char* name;
   filter::Estimate nav::PipelineEpoch::*estimate;
   bool nav::PipelineOptions::*run;
   bool (*initialised)(const nav::Pipeline&);
+  bool by_default;
 };
 constexpr FullEstimator kFullEstimators[] = {
     {"ekf", &nav::PipelineEpoch::ekf, nullptr,
-     [](const nav::Pipeline& p) { return p.ekf().initialised(); }},
+     [](const nav::Pipeline& p) { return p.ekf().initialised(); }, true},
     {"ins", &nav::PipelineEpoch::ins, &nav::PipelineOptions::run_both,
-     [](const nav::Pipeline& p) { return p.ins().initialised(); }},
+     [](const nav::Pipeline& p) { return p.ins().initialised(); }, true},
+    // The INS's fixed-interval smoother (filter/smoother.h): the INS's forward pass leaves a node
+    // every InsOptions::smoother_node_interval_s; the backward pass runs after the run.
+    {"smoothed", nullptr, &nav::PipelineOptions::run_both, nullptr, false},
 };
-constexpr std::size_t kEkfIndex = 0, kInsIndex = 1;
+constexpr std::size_t kEkfRow = 0, kInsRow = 1, kSmoothedRow = 2;
+
+// The table rows of a study's estimators, in the order of StudyOptions::estimators.
+std::vector<std::size_t> selected_rows(const StudyOptions& o) {
+  std::vector<std::size_t> rows;
+  for (const std::string& name : o.estimators) {
+    const auto it = std::find_if(std::begin(kFullEstimators), std::end(kFullEstimators),
+                                 [&](const FullEstimator& f) { return name == f.name; });
+    if (it == std::end(kFullEstimators))
+      throw ConfigError("montecarlo: unknown estimator '" + name + "'");
+    rows.push_back(static_cast<std::size_t>(it - std::begin(kFullEstimators)));
+  }
+  return rows;
+}
+
+// The position of table row `row` among the evaluated estimators (-1: not evaluated).
+std::ptrdiff_t evaluated_index(const std::vector<std::size_t>& rows, std::size_t row) {
+  const auto it = std::find(rows.begin(), rows.end(), row);
+  return it == rows.end() ? -1 : it - rows.begin();
+}
 
 } // namespace
 
@@ -73,6 +98,47 @@ std::vector<std::string> montecarlo_estimator_names() {
   for (const FullEstimator& f : kFullEstimators)
     names.emplace_back(f.name);
   return names;
+}
+
+std::vector<std::string> montecarlo_default_estimators() {
+  std::vector<std::string> names;
+  for (const FullEstimator& f : kFullEstimators)
+    if (f.by_default)
+      names.emplace_back(f.name);
+  return names;
+}
+
+StudyOptions montecarlo_study_defaults() {
+  StudyOptions o;
+  o.estimators = montecarlo_default_estimators();
+  return o;
+}
+
+std::vector<std::string> montecarlo_estimator_selection(const std::vector<std::string>& names,
+                                                        const std::string& verdict,
+                                                        const std::string& what) {
+  const std::string prefix = what.empty() ? std::string() : what + ": ";
+  std::string choices;
+  for (const FullEstimator& f : kFullEstimators)
+    choices += std::string(choices.empty() ? "" : ", ") + f.name;
+  for (const std::string& n : names)
+    if (std::none_of(std::begin(kFullEstimators), std::end(kFullEstimators),
+                     [&](const FullEstimator& f) { return n == f.name; }))
+      throw ConfigError(prefix + "'" + n + "' is not one of: " + choices);
+  std::vector<std::string> out;
+  for (const FullEstimator& f : kFullEstimators) {
+    const auto n = std::count(names.begin(), names.end(), std::string(f.name));
+    if (n > 1)
+      throw ConfigError(prefix + "'" + f.name + "' is given twice");
+    if (n == 1)
+      out.emplace_back(f.name);
+  }
+  if (out.empty() || out.front() != kFullEstimators[kEkfRow].name)
+    throw ConfigError(prefix + "the estimators must include ekf");
+  if (std::find(out.begin(), out.end(), verdict) == out.end())
+    throw ConfigError(prefix + "the verdict estimator '" + verdict +
+                      "' is not one of the estimators");
+  return out;
 }
 
 std::size_t montecarlo_epochs(const MonteCarloSetup& s) {
@@ -111,9 +177,9 @@ nav::PipelineOptions montecarlo_pipeline_options(const MonteCarloSetup& s,
   o.complementary = s.complementary;
   o.ins = s.ins;
   o.run_complementary = true;
-  for (const FullEstimator& f : kFullEstimators)
-    if (f.run)
-      o.*f.run = true;
+  for (std::size_t row : selected_rows(s.study))
+    if (kFullEstimators[row].run)
+      o.*kFullEstimators[row].run = true;
   return o;
 }
 
@@ -255,7 +321,11 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
   const double cpu0 = thread_cpu_now();
   const std::size_t epochs = montecarlo_epochs(S);
   const Vector3d lever = S.sensors.gnss.model.antenna_lever_b;
-  RunEvaluator ev(epochs, S.study.eval_rate_hz, lever, std::size(kFullEstimators));
+  const std::vector<std::size_t> rows = selected_rows(S.study);
+  const std::ptrdiff_t ekf_i = evaluated_index(rows, kEkfRow),
+                       ins_i = evaluated_index(rows, kInsRow),
+                       smoothed_i = evaluated_index(rows, kSmoothedRow);
+  RunEvaluator ev(epochs, S.study.eval_rate_hz, lever, rows.size());
 
   // Truth (2 kHz) -> sensor emulation -> raw byte chunks -> (merged in receive order, a few
   // tens of ms behind the truth) -> the live pipeline.
@@ -286,12 +356,15 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
                                 const filter::Estimate& e) {
     // A late fix is applied at once (through the buffer) and its NIS is reported until the
     // next IMU epoch clears it: take it now. `e` is the EKF's estimate.
-    ev.add_nis(kEkfIndex, m.t_ns,
-               {NAN, NAN, e.nis_gnss_position, e.nis_gnss_heading, e.nis_gnss_velocity});
+    if (ekf_i >= 0)
+      ev.add_nis(std::size_t(ekf_i), m.t_ns,
+                 {NAN, NAN, e.nis_gnss_position, e.nis_gnss_heading, e.nis_gnss_velocity});
     // The INS's, likewise (it processed the fix too, before this sink).
-    const filter::Estimate ei = pipe.ins().estimate();
-    ev.add_nis(kInsIndex, m.t_ns,
-               {NAN, NAN, ei.nis_gnss_position, ei.nis_gnss_heading, ei.nis_gnss_velocity});
+    if (ins_i >= 0) {
+      const filter::Estimate ei = pipe.ins().estimate();
+      ev.add_nis(std::size_t(ins_i), m.t_ns,
+                 {NAN, NAN, ei.nis_gnss_position, ei.nis_gnss_heading, ei.nis_gnss_velocity});
+    }
     if (g.p_n)
       ev.add_raw_position(g.t_ns, *g.p_n);
     if (g.heading_rad)
@@ -305,8 +378,10 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
           const filter::Estimate& c = pe.complementary;
           ev.add_cf({c.t_ns, c.x(3), c.x(4), c.x(5), true});
         }
-        for (std::size_t i = 0; i < std::size(kFullEstimators); ++i) {
-          const FullEstimator& f = kFullEstimators[i];
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+          const FullEstimator& f = kFullEstimators[rows[i]];
+          if (!f.estimate)
+            continue; // evaluated after the run
           const filter::Estimate& e = pe.*f.estimate;
           EstimatePoint p;
           p.t_ns = e.t_ns;
@@ -323,7 +398,31 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
       },
       true);
 
-  const auto truth_sink = [&](const TruthPoint& p) { ev.add_truth(p); };
+  // The smoother's nodes, each with the truth at its epoch. A node is handed on about
+  // EkfOptions::buffer_s after its epoch (once no late measurement can reach it), when the
+  // evaluator no longer keeps the truth there: the truth of the last buffer_s, the node
+  // interval and a second more (the pipeline's lag behind the truth is tens of ms) is kept.
+  std::vector<filter::SmootherNode> nodes;
+  std::vector<Eigen::Matrix<double, 24, 1>> node_truth;
+  std::vector<bool> node_has_truth;
+  TruthHistory history(s_to_ns(S.ekf.buffer_s + S.ins.smoother_node_interval_s + 1.0));
+  if (smoothed_i >= 0) {
+    const auto n = static_cast<std::size_t>(S.scenario.duration_s / S.ins.smoother_node_interval_s);
+    nodes.reserve(n + 4);
+    node_truth.reserve(n + 4);
+    pipe.ins().enable_smoothing([&](const filter::SmootherNode& node) {
+      Eigen::Matrix<double, 24, 1> x = Eigen::Matrix<double, 24, 1>::Zero();
+      node_has_truth.push_back(history.at(node.t_ns, x));
+      node_truth.push_back(x);
+      nodes.push_back(node);
+    });
+  }
+
+  const auto truth_sink = [&](const TruthPoint& p) {
+    ev.add_truth(p);
+    if (smoothed_i >= 0)
+      history.add(p);
+  };
   const auto feed = [&](sim::RawDevice d, TimeNs t, std::span<const std::uint8_t> b) {
     pipe.feed(static_cast<nav::PipelineDevice>(d), b, t);
   };
@@ -336,12 +435,52 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
   const double tb = clock_now();
   merger.release(std::numeric_limits<TimeNs>::max(), feed);
   pipe.finish();
+  if (smoothed_i >= 0)
+    pipe.ins().finish_smoothing();
   pipeline_s += clock_now() - tb;
   timing.filter_s = pipe.stats().estimator_s;
   timing.decode_s = std::max(0.0, pipeline_s - timing.filter_s);
 
+  // The smoother's backward pass and its estimates at the nodes, in the parametrisation of the
+  // INS's (filter::ins_estimate), each compared with the truth at its node's epoch.
+  std::size_t nodes_without_truth = 0;
+  if (smoothed_i >= 0) {
+    const double ts = clock_now();
+    const std::vector<filter::SmoothedError> smoothed = filter::rts_smooth(nodes);
+    const filter::EkfOptions& shared = pipe.ins().shared_options();
+    filter::Estimate e;
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      if (!node_has_truth[i]) {
+        ++nodes_without_truth;
+        continue;
+      }
+      filter::InsState x;
+      filter::InsCov P;
+      filter::smoothed_state(nodes[i], smoothed[i], x, P);
+      e.t_ns = nodes[i].t_ns;
+      e.mode = nodes[i].mode;
+      e.x.setZero();
+      e.sigma.setConstant(kNaN);
+      e.P_pos.setConstant(kNaN);
+      e.P_att.setConstant(kNaN);
+      e.P_vel.setConstant(kNaN);
+      filter::ins_estimate(x, P, nodes[i].imu, shared, e);
+      EstimatePoint p;
+      p.t_ns = e.t_ns;
+      p.x = e.x.head<kStateChannels>();
+      p.sigma = e.sigma.head<kStateChannels>();
+      p.P_block[kNeesPosition] = e.P_pos;
+      p.P_block[kNeesAttitude] = e.P_att;
+      p.P_block[kNeesVelocity] = e.P_vel;
+      ev.add_estimate(std::size_t(smoothed_i), p, node_truth[i]); // no NIS: no innovations
+    }
+    timing.filter_s += clock_now() - ts;
+  }
+
   const double te = clock_now();
   RunRecord r = ev.finish();
+  if (smoothed_i >= 0)
+    r.estimators[std::size_t(smoothed_i)].has_nis = false;
   timing.evaluation_s = clock_now() - te;
   timing.run_cpu_s = thread_cpu_now() - cpu0;
   // Split the run's CPU time in the proportion of the stages' steady-clock times, so the
@@ -375,6 +514,10 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
       {"stim300_crc_failures", double(pipe.stim300_driver().framer_stats().crc_failures)},
       {"gnss_epochs", double(pipe.gnss_driver().stats().epochs)},
   };
+  if (smoothed_i >= 0) {
+    r.counters.emplace_back("smoothed_nodes", double(nodes.size()));
+    r.counters.emplace_back("smoothed_nodes_without_truth", double(nodes_without_truth));
+  }
   return r;
 }
 
@@ -382,7 +525,8 @@ StudyResult run_study(const MonteCarloSetup& s, std::size_t first_run, const Run
                       double* statistics_wall_s) {
   MonteCarloSetup setup = s;
   setup.study.gnss_outages = s.scenario.gnss_outages;
-  setup.study.estimators = montecarlo_estimator_names();
+  setup.study.estimators = montecarlo_estimator_selection(
+      s.study.estimators, s.study.verdict_estimator, "montecarlo: the estimators");
   StudyAccumulator acc(setup.study, montecarlo_epochs(setup), ro.runs, first_run);
   run_ordered<RunRecord>(
       ro, [&](std::size_t i) { return montecarlo_run(setup, first_run + i, i == 0); },

@@ -1,8 +1,9 @@
 #pragma once
 // One Monte Carlo run of `asvnav montecarlo` (docs/evaluation.md, "One run"): truth ->
-// sensor models -> raw bytes -> nav::Pipeline (the live decoding, conversion, EKF and
+// sensor models -> raw bytes -> nav::Pipeline (the live decoding, conversion, EKF, INS and
 // complementary filter, exactly as `asvnav filter` runs it on a recording) plus the raw
-// sensors; returns the run's errors at the evaluation epochs. In memory only.
+// sensors, and on request the INS's smoother after the run; returns the run's errors at the
+// evaluation epochs. In memory only.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -26,6 +27,12 @@
 
 namespace asvnav::eval {
 
+/// The full estimators a study evaluates unless told otherwise: "ekf" and "ins" (the smoother
+/// is opt-in: docs/evaluation.md, "Estimators").
+std::vector<std::string> montecarlo_default_estimators();
+/// The study options of `asvnav montecarlo`: StudyOptions' with montecarlo_default_estimators().
+StudyOptions montecarlo_study_defaults();
+
 /// Everything a run needs; shared read-only by all worker threads.
 struct MonteCarloSetup {
   vessel::VesselParams vessel = vessel::falcon360t_defaults();
@@ -36,16 +43,23 @@ struct MonteCarloSetup {
   filter::EkfOptions ekf;
   filter::ComplementaryOptions complementary;
   filter::InsOptions ins;
-  StudyOptions study;
+  StudyOptions study = montecarlo_study_defaults();
   std::uint64_t seed = 1;
 };
 
 /// Evaluation epochs of the scenario: t_k = k / rate for t_k <= duration.
 std::size_t montecarlo_epochs(const MonteCarloSetup& s);
 
-/// The full estimators a run evaluates, in the order of RunRecord::estimators: "ekf" first
-/// (run_study sets StudyOptions::estimators to these).
+/// The full estimators a run can evaluate, in table order: "ekf" first, "ins", "smoothed" (the
+/// INS's fixed-interval smoother, evaluated after the run at its nodes). The choices of
+/// StudyOptions::estimators.
 std::vector<std::string> montecarlo_estimator_names();
+/// The selection `names` in table order; throws ConfigError for an unknown or repeated name,
+/// without "ekf" (the first estimator, whose files have plain names) or with a verdict estimator
+/// that is not selected. `what`, if not empty, names the setting at the start of the message.
+std::vector<std::string> montecarlo_estimator_selection(const std::vector<std::string>& names,
+                                                        const std::string& verdict,
+                                                        const std::string& what);
 
 /// The raw byte streams of one simulated run, per device (sim::RawDevice order), each a
 /// sequence of chunks with their host receive times, in receive order.
@@ -69,8 +83,9 @@ struct RawStreams {
 };
 
 /// The pipeline options of a run: the setup's drivers and estimators (with their own lever
-/// arms: io::filter_defaults_from_sensors takes them from the sensor files), every evaluated
-/// estimator switched on, the GNSS reference at the simulation's origin.
+/// arms: io::filter_defaults_from_sensors takes them from the sensor files), the estimators that
+/// StudyOptions::estimators needs switched on (the INS for "ins" and "smoothed"), the GNSS
+/// reference at the simulation's origin.
 nav::PipelineOptions montecarlo_pipeline_options(const MonteCarloSetup& s,
                                                  const geo::GeodeticPoint& origin);
 
@@ -101,15 +116,20 @@ RawStreams montecarlo_simulate(const MonteCarloSetup& s, std::size_t index,
                                const std::function<void(const TruthPoint&)>& truth = {},
                                RunTiming* timing = nullptr);
 
-/// Run `index`: every random draw from core::RandomStream(s.seed, index). With
-/// `keep_residuals` the EKF's measurement residuals are returned for the whiteness tests.
-/// `tap`, if set, sees every pipeline epoch (tests).
 /// The study of `ro.runs` runs from run `first_run` on `ro.threads` threads, reduced in run
-/// order (eval::run_ordered), as `asvnav montecarlo` reports it. `statistics_wall_s`, if given,
-/// gets the wall time of the final statistics (StudyAccumulator::finish).
+/// order (eval::run_ordered), as `asvnav montecarlo` reports it, of the estimators
+/// s.study.estimators (montecarlo_estimator_selection). `statistics_wall_s`, if given, gets the
+/// wall time of the final statistics (StudyAccumulator::finish).
 StudyResult run_study(const MonteCarloSetup& s, std::size_t first_run, const RunnerOptions& ro,
                       double* statistics_wall_s = nullptr);
 
+/// Run `index`: every random draw from core::RandomStream(s.seed, index); the estimators of
+/// s.study.estimators, in that order (a selection in table order, see
+/// montecarlo_estimator_selection). With `keep_residuals` the EKF's measurement residuals are
+/// returned for the whiteness tests. `tap`, if set, sees every pipeline epoch (tests). With
+/// "smoothed", the INS's smoother nodes are held in memory through the run (one per
+/// InsOptions::smoother_node_interval_s, each with the truth at its epoch) and smoothed after
+/// it; the counters `smoothed_nodes` and `smoothed_nodes_without_truth` count them.
 RunRecord montecarlo_run(const MonteCarloSetup& s, std::size_t index, bool keep_residuals,
                          const std::function<void(const nav::PipelineEpoch&)>& tap = {});
 

@@ -31,6 +31,15 @@ double interp(const std::vector<TimeNs>& ts, TimeNs t, Get get, bool angle = fal
   return v0 + a * d;
 }
 
+// The truth at t (a.t_ns <= t <= b.t_ns, a before b) by linear interpolation, the yaw's
+// wrapped difference.
+Eigen::Matrix<double, 24, 1> interpolate_truth(const TruthPoint& a, const TruthPoint& b, TimeNs t) {
+  const double f = double(t - a.t_ns) / double(b.t_ns - a.t_ns);
+  Eigen::Matrix<double, 24, 1> x = a.x + f * (b.x - a.x);
+  x(5) = a.x(5) + f * core::wrap_angle(b.x(5) - a.x(5));
+  return x;
+}
+
 double nees_of(const Vector3d& e, const Matrix3d& P, const Vector3d& sigma) {
   Matrix3d M = P;
   if (!M.allFinite())
@@ -99,11 +108,28 @@ bool RunEvaluator::truth_at(std::size_t k, TimeNs t, Eigen::Matrix<double, 24, 1
     x = it->x;
     return true;
   }
-  const auto& b = *it;
-  const auto& a = *(it - 1);
-  const double f = double(t - a.t_ns) / double(b.t_ns - a.t_ns);
-  x = a.x + f * (b.x - a.x);
-  x(5) = a.x(5) + f * core::wrap_angle(b.x(5) - a.x(5));
+  x = interpolate_truth(*(it - 1), *it, t);
+  return true;
+}
+
+void TruthHistory::add(const TruthPoint& p) {
+  if (!kept_.empty() && p.t_ns <= kept_.back().t_ns)
+    return;
+  kept_.push_back(p);
+  while (kept_.front().t_ns < p.t_ns - span_ns_)
+    kept_.pop_front();
+}
+
+bool TruthHistory::at(TimeNs t, Eigen::Matrix<double, 24, 1>& x) const {
+  if (kept_.empty() || t < kept_.front().t_ns || t > kept_.back().t_ns)
+    return false;
+  const auto it = std::lower_bound(kept_.begin(), kept_.end(), t,
+                                   [](const TruthPoint& p, TimeNs tt) { return p.t_ns < tt; });
+  if (it->t_ns == t) {
+    x = it->x;
+    return true;
+  }
+  x = interpolate_truth(*(it - 1), *it, t);
   return true;
 }
 
@@ -124,16 +150,34 @@ void RunEvaluator::add_nis(std::size_t index, TimeNs t,
     }
 }
 
-void RunEvaluator::add_estimate(std::size_t index, const EstimatePoint& e) {
-  EstimateTrack& track = est_.at(index);
-  while (track.k < epochs_ && epoch_time(track.k) < e.t_ns) {
-    if (track.have)
+void RunEvaluator::advance_track(EstimateTrack& track, TimeNs t) {
+  while (track.k < epochs_ && epoch_time(track.k) < t) {
+    if (track.have) {
       track.at[track.k] = track.last;
+      if (track.given_truth)
+        track.truth_at[track.k] = track.last_truth;
+    }
     ++track.k;
   }
+}
+
+void RunEvaluator::add_estimate(std::size_t index, const EstimatePoint& e) {
+  EstimateTrack& track = est_.at(index);
+  advance_track(track, e.t_ns);
   track.last = e;
   track.have = true;
   add_nis(index, e.t_ns, e.nis);
+}
+
+void RunEvaluator::add_estimate(std::size_t index, const EstimatePoint& e,
+                                const Eigen::Matrix<double, 24, 1>& truth) {
+  EstimateTrack& track = est_.at(index);
+  if (!track.given_truth) {
+    track.given_truth = true;
+    track.truth_at.assign(epochs_, Eigen::Matrix<double, 24, 1>::Zero());
+  }
+  add_estimate(index, e);
+  track.last_truth = truth;
 }
 
 void RunEvaluator::add_cf(const AttitudePoint& a) {
@@ -168,8 +212,11 @@ RunRecord RunEvaluator::finish() {
   // Epochs after the last output: the last output is the live one.
   for (auto& track : est_)
     for (; track.k < epochs_; ++track.k)
-      if (track.have && track.last.t_ns <= epoch_time(track.k))
+      if (track.have && track.last.t_ns <= epoch_time(track.k)) {
         track.at[track.k] = track.last;
+        if (track.given_truth)
+          track.truth_at[track.k] = track.last_truth;
+      }
   for (; cf_k_ < epochs_; ++cf_k_)
     if (have_cf_ && last_cf_.t_ns <= epoch_time(cf_k_))
       cf_at_[cf_k_] = last_cf_;
@@ -205,7 +252,9 @@ RunRecord RunEvaluator::finish() {
       const EstimatePoint& e = est_[i].at[k];
       if (e.t_ns < 0 || !e.valid)
         continue;
-      if (!truth_at(k, e.t_ns, xt))
+      if (est_[i].given_truth)
+        xt = est_[i].truth_at[k];
+      else if (!truth_at(k, e.t_ns, xt))
         xt = x_k; // stale output: compare with the truth now
       EstimatorRecord& r = rec_.estimators[i];
       double* err = &r.err[k * kStateChannels];

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 #include "asvnav/core/time.h"
@@ -21,6 +22,23 @@ namespace asvnav::eval {
 struct TruthPoint {
   TimeNs t_ns = 0;
   Eigen::Matrix<double, 24, 1> x = Eigen::Matrix<double, 24, 1>::Zero(); ///< StateID order
+};
+
+/// The truth of the last `span_ns` before the newest sample, for outputs formed long after their
+/// epoch (the smoother's nodes are handed on about EkfOptions::buffer_s after theirs), when the
+/// evaluator no longer keeps the truth there.
+class TruthHistory {
+public:
+  explicit TruthHistory(TimeNs span_ns) : span_ns_(span_ns) {}
+  /// A sample, in increasing time (a sample not later than the newest is ignored).
+  void add(const TruthPoint& p);
+  /// The truth at t by linear interpolation between the kept samples (the yaw's wrapped
+  /// difference); false if t lies outside them.
+  bool at(TimeNs t, Eigen::Matrix<double, 24, 1>& x) const;
+
+private:
+  TimeNs span_ns_;
+  std::deque<TruthPoint> kept_;
 };
 
 /// One output of a full estimator.
@@ -58,6 +76,11 @@ public:
   void add_truth(const TruthPoint& t);
   /// An output of full estimator `index`, in increasing time; its NIS go to add_nis(index, ...).
   void add_estimate(std::size_t index, const EstimatePoint& e);
+  /// The same with the truth at the output's time given (an estimator evaluated after the run,
+  /// e.g. at the smoother's nodes, with TruthHistory): compared with `truth`, not with the truth
+  /// the evaluator keeps. Every output of that estimator comes this way.
+  void add_estimate(std::size_t index, const EstimatePoint& e,
+                    const Eigen::Matrix<double, 24, 1>& truth);
   void add_cf(const AttitudePoint& a);
   /// Raw GNSS antenna position (time of validity), heading, inclinometer.
   void add_raw_position(TimeNs t_ns, const Vector3d& p_ant_n);
@@ -102,7 +125,13 @@ private:
     EstimatePoint last;
     bool have = false;
     std::size_t k = 0;
+    /// Outputs with their own truth: the truth of `at` and of `last`.
+    bool given_truth = false;
+    std::vector<Eigen::Matrix<double, 24, 1>> truth_at;
+    Eigen::Matrix<double, 24, 1> last_truth = Eigen::Matrix<double, 24, 1>::Zero();
   };
+  // Fills the epochs before t with the last output.
+  void advance_track(EstimateTrack& track, TimeNs t);
   std::vector<EstimateTrack> est_;
   std::vector<AttitudePoint> cf_at_;
   AttitudePoint last_cf_;

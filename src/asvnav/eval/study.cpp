@@ -279,9 +279,11 @@ void StudyAccumulator::add(std::size_t index, RunRecord&& r) {
   if (!shape_ok)
     throw DomainError("StudyAccumulator: run record has the wrong shape");
   if (added_ == 0)
-    for (EstimatorAccumulator& a : est_)
+    for (std::size_t e = 0; e < est_.size(); ++e) {
       for (int c = 0; c < kNisChannels; ++c)
-        a.nis.emplace_back(epochs_, r.nis_dim[c]);
+        est_[e].nis.emplace_back(epochs_, r.nis_dim[c]);
+      est_[e].has_nis = r.estimators[e].has_nis;
+    }
   for (std::size_t e = 0; e < est_.size(); ++e)
     add_estimator(est_[e], r.estimators[e]);
   cf_.add_run(r.cf_err.data());
@@ -523,8 +525,9 @@ EstimatorResult StudyAccumulator::estimator_result(const std::string& name,
     }
   }
   E.nees_fraction_inside = frac_n ? frac_min : kNaN;
-  for (std::size_t c = 0; c < a.nis.size(); ++c)
-    E.nis.push_back(consistency_result(nis_channel_name(int(c)), a.nis[c], k0, conf));
+  if (a.has_nis) // not of an estimator without innovations of its own (the smoother)
+    for (std::size_t c = 0; c < a.nis.size(); ++c)
+      E.nis.push_back(consistency_result(nis_channel_name(int(c)), a.nis[c], k0, conf));
 
   // A finite position and orientation at every epoch after convergence in every run.
   std::size_t have = 0, total = 0;

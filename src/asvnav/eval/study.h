@@ -90,6 +90,8 @@ struct EstimatorRecord {
   /// NIS per sensor: sum and count of the NIS values in each epoch bin (k-1, k].
   std::array<std::vector<double>, kNisChannels> nis_sum;
   std::array<std::vector<std::uint32_t>, kNisChannels> nis_count;
+  /// False for an estimator without innovations of its own (the smoother): no NIS statistics.
+  bool has_nis = true;
 
   /// Allocates every array for `epochs` epochs, filled with NaN (counts 0).
   void allocate(std::size_t epochs);
@@ -127,8 +129,8 @@ struct StudyOptions {
   /// scenario), for the outage drift and re-convergence figures.
   std::vector<sim::TimeWindow> gnss_outages;
   /// Names of the full estimators in RunRecord::estimators, in that order; each name is the
-  /// prefix of its figures ("ekf" -> ekf_thu95_m). Not a configuration key: montecarlo takes
-  /// them from its table of estimators (eval::montecarlo_estimator_names()).
+  /// prefix of its figures ("ekf" -> ekf_thu95_m). For montecarlo a selection from its table
+  /// of estimators (eval::montecarlo_estimator_names(), `evaluation.estimators`).
   std::vector<std::string> estimators = {std::string("ekf")};
   /// The estimator whose figures decide the requirement verdict (one of `estimators`).
   std::string verdict_estimator = "ekf";
@@ -180,6 +182,8 @@ struct EstimatorResult {
   /// THU95 and THU99 per epoch from the estimator's own covariance (mean variance over runs).
   std::vector<double> cov_thu95, cov_thu99;
 
+  /// NEES per block; NIS per sensor, empty for an estimator without innovations of its own
+  /// (EstimatorRecord::has_nis false: the smoother).
   std::vector<ConsistencyResult> nees, nis;
   double nees_fraction_inside = 0.0; ///< the smallest of the three blocks' fractions
   /// Over runs and outages (NaN without outages): p95 and maximum of the drift at the outage's
@@ -249,6 +253,7 @@ private:
     std::vector<std::size_t> cov_xy_n;
     std::vector<ConsistencySeries> nees, nis;
     std::vector<OutageResult> outages; ///< every run's, in run order
+    bool has_nis = true;               ///< of the first run's record
   };
   void add_estimator(EstimatorAccumulator& a, const EstimatorRecord& e);
   EstimatorResult estimator_result(const std::string& name, const EstimatorAccumulator& a,

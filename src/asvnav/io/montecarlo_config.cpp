@@ -14,6 +14,15 @@ void read_study_options(YamlMap& m, eval::StudyOptions& opt) {
         e->get_double_in("consistency_confidence", 0.5, 0.999999, opt.consistency_confidence);
     opt.verdict_estimator = e->get_choice("verdict_estimator", eval::montecarlo_estimator_names(),
                                           opt.verdict_estimator);
+    const bool listed = e->has("estimators");
+    opt.estimators =
+        e->get_choices("estimators", eval::montecarlo_estimator_names(), opt.estimators);
+    try {
+      opt.estimators =
+          eval::montecarlo_estimator_selection(opt.estimators, opt.verdict_estimator, "");
+    } catch (const ConfigError& x) {
+      e->fail(listed ? "estimators" : "verdict_estimator", x.what());
+    }
     e->finish();
   }
   if (auto s = m.get_map_optional("survey")) {
@@ -38,6 +47,8 @@ YAML::Node study_options_to_yaml(const eval::StudyOptions& opt) {
   n["evaluation"]["convergence_time_s"] = opt.convergence_time_s;
   n["evaluation"]["consistency_confidence"] = opt.consistency_confidence;
   n["evaluation"]["verdict_estimator"] = opt.verdict_estimator;
+  for (const std::string& name : opt.estimators)
+    n["evaluation"]["estimators"].push_back(name);
   n["survey"]["depth_m"] = opt.geometry.depth_m;
   n["survey"]["swath_angle_deg"] = rad2deg(opt.geometry.swath_angle_rad);
   n["requirements"]["thu95_m"] = opt.limits.thu95_m;

@@ -12,8 +12,9 @@
 namespace asvnav::io {
 
 /// Reads the evaluation sections of `m` into `opt` (keys not present keep their value;
-/// `evaluation.verdict_estimator` must name one of eval::montecarlo_estimator_names()). Does
-/// not call m.finish(): the caller may read further sections (e.g. `filter`) first.
+/// `evaluation.estimators` is a selection of eval::montecarlo_estimator_names() with "ekf" in it,
+/// and `evaluation.verdict_estimator` must be one of them: eval::montecarlo_estimator_selection).
+/// Does not call m.finish(): the caller may read further sections (e.g. `filter`) first.
 void read_study_options(YamlMap& m, eval::StudyOptions& opt);
 
 /// The options as YAML in the file schema, for config.used.yaml.

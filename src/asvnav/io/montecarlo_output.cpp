@@ -220,7 +220,8 @@ Json montecarlo_summary(const StudyResult& R, const MonteCarloMeta& m,
   j["nis"] = consistency_json(R.verdict_estimator().nis, "sensor");
   for (const auto& e : R.estimators) {
     j[e.name + "_nees"] = consistency_json(e.nees, "block");
-    j[e.name + "_nis"] = consistency_json(e.nis, "sensor");
+    if (!e.nis.empty()) // none of an estimator without innovations (the smoother)
+      j[e.name + "_nis"] = consistency_json(e.nis, "sensor");
   }
   Json w = Json::array();
   for (const auto& r : whiteness)
@@ -452,8 +453,9 @@ void write_montecarlo_outputs(const std::string& dir, const StudyResult& R, Mont
     const std::string who = e == 0 ? "" : label(E.name) + ": ";
     consistency_csv(file_prefix(R, e) + "nees", E.nees,
                     who + "Average NEES over runs with chi-square 95 % bounds");
-    consistency_csv(file_prefix(R, e) + "nis", E.nis,
-                    who + "Average NIS per sensor with chi-square 95 % bounds");
+    if (!E.nis.empty())
+      consistency_csv(file_prefix(R, e) + "nis", E.nis,
+                      who + "Average NIS per sensor with chi-square 95 % bounds");
   }
 
   // Residual autocorrelation (run 0) for the whiteness figure.

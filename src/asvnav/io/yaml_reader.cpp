@@ -1,5 +1,6 @@
 #include "asvnav/io/yaml_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -190,6 +191,31 @@ std::string YamlMap::get_choice(const std::string& key, const std::vector<std::s
   for (const auto& c : choices)
     list += (list.empty() ? "" : ", ") + c;
   fail(key, "'" + v + "' is not one of: " + list);
+}
+
+std::vector<std::string> YamlMap::get_choices(const std::string& key,
+                                              const std::vector<std::string>& choices,
+                                              const std::vector<std::string>& fallback) {
+  if (!has(key)) {
+    used_.insert(key);
+    return fallback;
+  }
+  YAML::Node s = child(key, true);
+  if (!s.IsSequence())
+    fail(key, "expected a list of names");
+  std::string list;
+  for (const auto& c : choices)
+    list += (list.empty() ? "" : ", ") + c;
+  std::vector<std::string> out;
+  for (const auto& e : s) {
+    if (!e.IsScalar())
+      fail(key, "expected a list of names");
+    const std::string v = e.as<std::string>();
+    if (std::find(choices.begin(), choices.end(), v) == choices.end())
+      fail(key, "'" + v + "' is not one of: " + list);
+    out.push_back(v);
+  }
+  return out;
 }
 
 std::vector<double> YamlMap::get_doubles(const std::string& key, std::size_t n) {

@@ -43,6 +43,10 @@ public:
   /// A string from a fixed set of choices.
   std::string get_choice(const std::string& key, const std::vector<std::string>& choices,
                          const std::string& fallback);
+  /// A list of strings, each from a fixed set of choices.
+  std::vector<std::string> get_choices(const std::string& key,
+                                       const std::vector<std::string>& choices,
+                                       const std::vector<std::string>& fallback);
   /// A list of doubles of length n (n = 0: any length).
   std::vector<double> get_doubles(const std::string& key, std::size_t n = 0);
   std::vector<double> get_doubles(const std::string& key, std::size_t n,
