@@ -172,13 +172,7 @@ int run(const Options& o) {
       continue;
     t_written = node.t_ns;
     written = true;
-    filter::InsState x;
-    filter::InsCov P;
-    filter::smoothed_state(node, s, x, P);
-    filter::Estimate e;
-    e.x.setZero();
-    e.sigma.setConstant(kNaN);
-    filter::ins_estimate(x, P, node.imu, fc.ekf, e);
+    const filter::Estimate e = filter::smoothed_estimate(node, s, fc.ekf);
     std::fill(row.begin(), row.end(), kNaN);
     std::size_t c = 0;
     row[c++] = ns_to_s(node.t_ns);

@@ -261,9 +261,14 @@ TEST(InsModels, BlockCovariancePropagationIsTheDenseProduct) {
     const bool model = i % 2 == 0;
     const InsCov Phi = ins_transition(x, w, f, 0.005, w_ie, F, model);
     const InsCov dense = Phi * P * Phi.transpose();
+    // The smoother's C Phi^T, for a C that is not symmetric.
+    InsCov C = L;
+    const InsCov dense_c = C * Phi.transpose();
+    ins_times_transition_transpose(C, x, w, f, 0.005, w_ie, F, model);
     ins_propagate_covariance(P, x, w, f, 0.005, w_ie, F, model);
     // Rounding only: the entries are sums of ~15 terms of order |P| ~ 15.
     ASSERT_LT((P - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff()) << i;
+    ASSERT_LT((C - dense_c).cwiseAbs().maxCoeff(), 1e-12 * dense_c.cwiseAbs().maxCoeff()) << i;
   }
 }
 
@@ -525,13 +530,8 @@ SmoothedRun smoothed_table(const EkfOptions& o, const Truth& tr, std::uint64_t s
   return r;
 }
 
-Estimate smoothed_estimate(const SmoothedRun& r, std::size_t i, const EkfOptions& o) {
-  InsState x;
-  InsCov P;
-  smoothed_state(r.nodes[i], r.smoothed[i], x, P);
-  Estimate e;
-  ins_estimate(x, P, r.nodes[i].imu, o, e);
-  return e;
+Estimate smoothed_at(const SmoothedRun& r, std::size_t i, const EkfOptions& o) {
+  return smoothed_estimate(r.nodes[i], r.smoothed[i], o);
 }
 
 // A late fix is applied at its own epoch and the epochs after it run again (the replay): the
@@ -570,7 +570,7 @@ TEST(Ins, SmoothedSigmasAreNeverLargerAndTheLastNodeIsTheFilter) {
       ++f;
     if (f == r.filtered.size() || r.filtered[f].t_ns != r.nodes[i].t_ns)
       continue;
-    const Estimate s = smoothed_estimate(r, i, o);
+    const Estimate s = smoothed_at(r, i, o);
     for (int k : {int{S::kPos}, S::kPos + 2, int{S::kRoll}, int{S::kPitch}, int{S::kYaw},
                   S::kGyroBias + 2, S::kAccelBias + 2})
       EXPECT_LE(s.sigma(k), r.filtered[f].sigma(k) * (1.0 + 1e-9)) << "node " << i << " " << k;
@@ -611,7 +611,7 @@ TEST(Ins, SmoothedErrorsEarlyInTheRunAreInsideSmallerSigmas) {
     while (f < r.filtered.size() && r.filtered[f].t_ns < r.nodes[i].t_ns)
       ++f;
     ASSERT_LT(f, r.filtered.size());
-    const Estimate s = smoothed_estimate(r, i, o);
+    const Estimate s = smoothed_at(r, i, o);
     const Estimate& fe = r.filtered[f];
     for (int k = 0; k < 3; ++k)
       EXPECT_LT(s.sigma(S::kGyroBias + k), 0.9 * fe.sigma(S::kGyroBias + k)) << seed << " " << k;

@@ -448,23 +448,12 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
     const double ts = clock_now();
     const std::vector<filter::SmoothedError> smoothed = filter::rts_smooth(nodes);
     const filter::EkfOptions& shared = pipe.ins().shared_options();
-    filter::Estimate e;
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       if (!node_has_truth[i]) {
         ++nodes_without_truth;
         continue;
       }
-      filter::InsState x;
-      filter::InsCov P;
-      filter::smoothed_state(nodes[i], smoothed[i], x, P);
-      e.t_ns = nodes[i].t_ns;
-      e.mode = nodes[i].mode;
-      e.x.setZero();
-      e.sigma.setConstant(kNaN);
-      e.P_pos.setConstant(kNaN);
-      e.P_att.setConstant(kNaN);
-      e.P_vel.setConstant(kNaN);
-      filter::ins_estimate(x, P, nodes[i].imu, shared, e);
+      const filter::Estimate e = filter::smoothed_estimate(nodes[i], smoothed[i], shared);
       EstimatePoint p;
       p.t_ns = e.t_ns;
       p.x = e.x.head<kStateChannels>();

@@ -237,8 +237,8 @@ void Ins::propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double 
   Vector2d nu_m_dot = Vector2d::Zero();
   if (model)
     nu_m_dot = model_acceleration(w, u, F_model);
-  if (smoothing_ && track_.active)
-    track_.predict(ins_transition(x_, w, f, dt, sh_.earth_rate_n_rad_s, F_model, model));
+  if (smoothing_ && track_.active) // C <- C Phi^T (FixedPointTrack::predict), by blocks
+    ins_times_transition_transpose(track_.C, x_, w, f, dt, sh_.earth_rate_n_rad_s, F_model, model);
   ins_propagate_covariance(P_, x_, w, f, dt, sh_.earth_rate_n_rad_s, F_model, model); // prior
   ins_mechanise(x_, w, f, dt, g_n_, sh_.earth_rate_n_rad_s);
   x_.nu_m += nu_m_dot * dt;
@@ -761,6 +761,18 @@ void ins_estimate(const InsState& x, const InsCov& P, const ImuMeasurement& imu,
       P.diagonal().segment<3>(E::kGyroBias).cwiseMax(0.0).cwiseSqrt();
   e.sigma.segment<3>(S::kAccelBias) =
       P.diagonal().segment<3>(E::kAccelBias).cwiseMax(0.0).cwiseSqrt();
+}
+
+Estimate smoothed_estimate(const SmootherNode& node, const SmoothedError& s,
+                           const EkfOptions& shared) {
+  InsState x;
+  InsCov P;
+  smoothed_state(node, s, x, P);
+  Estimate e;
+  e.t_ns = node.t_ns;
+  e.mode = node.mode;
+  ins_estimate(x, P, node.imu, shared, e);
+  return e;
 }
 
 } // namespace asvnav::filter

@@ -191,4 +191,9 @@ private:
 void ins_estimate(const InsState& x, const InsCov& P, const ImuMeasurement& imu,
                   const EkfOptions& shared, Estimate& e);
 
+/// The smoothed estimate of a node (filter/smoother.h) in the same parametrisation: its epoch,
+/// the forward filter's mode there, x, sigma and the NEES blocks; no NIS or innovations (NaN).
+Estimate smoothed_estimate(const SmootherNode& node, const SmoothedError& s,
+                           const EkfOptions& shared);
+
 } // namespace asvnav::filter

@@ -48,47 +48,75 @@ InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f
   return InsCov::Identity() + A * dt;
 }
 
+namespace {
+// The nonzero blocks of A dt (ins_transition): Phi = I + A dt.
+struct TransitionBlocks {
+  Matrix3d vv, vth, va, thth;
+  Eigen::Matrix2d mm;
+  double dt, wz_dt, ma;
+};
+TransitionBlocks transition_blocks(const InsState& x, const Vector3d& w_ib, const Vector3d& f,
+                                   double dt, const Vector3d& w_ie_n,
+                                   const Eigen::Matrix2d& F_model, bool model) {
+  const Matrix3d R = x.R_nb();
+  TransitionBlocks b;
+  b.vv = -2.0 * dt * skew(w_ie_n);
+  b.vth = -dt * R * skew(f - x.b_a);
+  b.va = -dt * R;
+  b.thth = -dt * skew(x.rate(w_ib));
+  b.mm = model ? Eigen::Matrix2d(dt * F_model) : Eigen::Matrix2d::Zero();
+  b.dt = dt;
+  b.wz_dt = w_ib.z() * dt;
+  b.ma = model ? dt : 0.0;
+  return b;
+}
+// M <- M Phi^T by column blocks. Each uses the columns of M, which are still M's own until
+// the new ones are complete: the position columns are written last.
+void times_transition_transpose(InsCov& M, const TransitionBlocks& b) {
+  const Eigen::Matrix<double, kInsErrorDim, 3> Cv =
+      M.middleCols<3>(E::kVel) + M.middleCols<3>(E::kVel) * b.vv.transpose() +
+      M.middleCols<3>(E::kAtt) * b.vth.transpose() +
+      M.middleCols<3>(E::kAccelBias) * b.va.transpose();
+  const Eigen::Matrix<double, kInsErrorDim, 3> Cth =
+      M.middleCols<3>(E::kAtt) + M.middleCols<3>(E::kAtt) * b.thth.transpose() -
+      b.dt * M.middleCols<3>(E::kGyroBias) - b.wz_dt * M.middleCols<3>(E::kGyroZColumn);
+  const Eigen::Matrix<double, kInsErrorDim, 2> Cm =
+      M.middleCols<2>(E::kModelVel) + M.middleCols<2>(E::kModelVel) * b.mm.transpose() +
+      b.ma * M.middleCols<2>(E::kModelAccel);
+  M.middleCols<3>(E::kPos) += b.dt * M.middleCols<3>(E::kVel);
+  M.middleCols<3>(E::kVel) = Cv;
+  M.middleCols<3>(E::kAtt) = Cth;
+  M.middleCols<2>(E::kModelVel) = Cm;
+}
+} // namespace
+
 void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib, const Vector3d& f,
                               double dt, const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model,
                               bool model) {
-  // The nonzero blocks of A dt (ins_transition): Phi = I + A dt.
-  const Matrix3d R = x.R_nb();
-  const Matrix3d vv = -2.0 * dt * skew(w_ie_n);
-  const Matrix3d vth = -dt * R * skew(f - x.b_a);
-  const Matrix3d va = -dt * R;
-  const Matrix3d thth = -dt * skew(x.rate(w_ib));
-  const double wz_dt = w_ib.z() * dt;
+  const TransitionBlocks b = transition_blocks(x, w_ib, f, dt, w_ie_n, F_model, model);
   // M = Phi P, row blocks (the rows of b_g and b_a are unchanged). Each uses the rows of P,
   // which are still P's own until M is complete: the position rows are written last.
-  Eigen::Matrix<double, 3, kInsErrorDim> Mv =
-      P.middleRows<3>(E::kVel) + vv * P.middleRows<3>(E::kVel) + vth * P.middleRows<3>(E::kAtt) +
-      va * P.middleRows<3>(E::kAccelBias);
-  Eigen::Matrix<double, 3, kInsErrorDim> Mth =
-      P.middleRows<3>(E::kAtt) + thth * P.middleRows<3>(E::kAtt) -
-      dt * P.middleRows<3>(E::kGyroBias) - wz_dt * P.middleRows<3>(E::kGyroZColumn);
-  const Eigen::Matrix2d mm = model ? Eigen::Matrix2d(dt * F_model) : Eigen::Matrix2d::Zero();
-  const double ma = model ? dt : 0.0;
+  const Eigen::Matrix<double, 3, kInsErrorDim> Mv =
+      P.middleRows<3>(E::kVel) + b.vv * P.middleRows<3>(E::kVel) +
+      b.vth * P.middleRows<3>(E::kAtt) + b.va * P.middleRows<3>(E::kAccelBias);
+  const Eigen::Matrix<double, 3, kInsErrorDim> Mth =
+      P.middleRows<3>(E::kAtt) + b.thth * P.middleRows<3>(E::kAtt) -
+      dt * P.middleRows<3>(E::kGyroBias) - b.wz_dt * P.middleRows<3>(E::kGyroZColumn);
   const Eigen::Matrix<double, 2, kInsErrorDim> Mm = P.middleRows<2>(E::kModelVel) +
-                                                    mm * P.middleRows<2>(E::kModelVel) +
-                                                    ma * P.middleRows<2>(E::kModelAccel);
+                                                    b.mm * P.middleRows<2>(E::kModelVel) +
+                                                    b.ma * P.middleRows<2>(E::kModelAccel);
   P.middleRows<3>(E::kPos) += dt * P.middleRows<3>(E::kVel);
   P.middleRows<3>(E::kVel) = Mv;
   P.middleRows<3>(E::kAtt) = Mth;
   P.middleRows<2>(E::kModelVel) = Mm;
   // P' = M Phi^T, column blocks alike.
-  const Eigen::Matrix<double, kInsErrorDim, 3> Cv =
-      P.middleCols<3>(E::kVel) + P.middleCols<3>(E::kVel) * vv.transpose() +
-      P.middleCols<3>(E::kAtt) * vth.transpose() + P.middleCols<3>(E::kAccelBias) * va.transpose();
-  const Eigen::Matrix<double, kInsErrorDim, 3> Cth =
-      P.middleCols<3>(E::kAtt) + P.middleCols<3>(E::kAtt) * thth.transpose() -
-      dt * P.middleCols<3>(E::kGyroBias) - wz_dt * P.middleCols<3>(E::kGyroZColumn);
-  const Eigen::Matrix<double, kInsErrorDim, 2> Cm = P.middleCols<2>(E::kModelVel) +
-                                                    P.middleCols<2>(E::kModelVel) * mm.transpose() +
-                                                    ma * P.middleCols<2>(E::kModelAccel);
-  P.middleCols<3>(E::kPos) += dt * P.middleCols<3>(E::kVel);
-  P.middleCols<3>(E::kVel) = Cv;
-  P.middleCols<3>(E::kAtt) = Cth;
-  P.middleCols<2>(E::kModelVel) = Cm;
+  times_transition_transpose(P, b);
+}
+
+void ins_times_transition_transpose(InsCov& C, const InsState& x, const Vector3d& w_ib,
+                                    const Vector3d& f, double dt, const Vector3d& w_ie_n,
+                                    const Eigen::Matrix2d& F_model, bool model) {
+  times_transition_transpose(C, transition_blocks(x, w_ib, f, dt, w_ie_n, F_model, model));
 }
 
 Eigen::Matrix2d ins_model_jacobian(const vessel::VesselParams& p, const Vector2d& nu_m) {

@@ -89,6 +89,12 @@ void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib
                               double dt, const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model,
                               bool model);
 
+/// C <- C Phi^T for the same Phi, by the same blocks: the smoother's cross covariance
+/// (filter/smoother.h) through one step.
+void ins_times_transition_transpose(InsCov& C, const InsState& x, const Vector3d& w_ib,
+                                    const Vector3d& f, double dt, const Vector3d& w_ie_n,
+                                    const Eigen::Matrix2d& F_model, bool model);
+
 /// The hull model's d(nu_dot)/d(nu) in surge and sway at the model velocity nu_m: the linear
 /// and quadratic damping of vessel/dynamics.h, -diag(d_x + 2 d_x,nl |u|, d_y). The Coriolis
 /// and centripetal coupling, proportional to the yaw rate (a tenth of the damping at the
