@@ -206,9 +206,6 @@ int run(const Options& o) {
 
   // The index's full check runs on the output thread (below), not here before decoding starts.
   io::RecordingReader rec(o.recording, io::RecordingReader::IndexCheck::kDeferred);
-  std::vector<std::optional<nav::PipelineDevice>> input; // per recorded device
-  for (const io::RecordingDevice& d : rec.manifest().devices)
-    input.push_back(nav::pipeline_device_for_protocol(d.protocol));
   // The truth is in the simulation's {n}; the estimates are about the GNSS driver's reference
   // (the first fix unless a base station is configured): compare in the simulation's frame.
   const io::SimulationTruth sim_truth = io::simulation_truth(rec);
@@ -367,21 +364,9 @@ int run(const Options& o) {
       send();
   });
   // Reading and decoding on a second thread, the estimators on this one (nav::run_threaded).
-  io::RecordingChunk rc;
+  app::RecordingSource source(rec);
   const nav::ThreadedRunTimes times = nav::run_threaded(
-      p,
-      [&](nav::DeviceChunk& c) {
-        while (rec.next(rc)) {
-          if (!input[rc.device])
-            continue;
-          c.device = *input[rc.device];
-          c.t_ns = rc.t_ns;
-          c.bytes.swap(rc.bytes);
-          return true;
-        }
-        return false;
-      },
-      [&] { return !out_alive; });
+      p, [&](nav::DeviceChunk& c) { return source(c); }, [&] { return !out_alive; });
   if (out_alive)
     send();
   queue.close();

@@ -33,6 +33,23 @@ nav::PipelineOptions pipeline_options(const PipelineFiles& files, const std::str
   return po;
 }
 
+RecordingSource::RecordingSource(io::RecordingReader& rec) : rec_(rec) {
+  for (const io::RecordingDevice& d : rec.manifest().devices)
+    input_.push_back(nav::pipeline_device_for_protocol(d.protocol));
+}
+
+bool RecordingSource::operator()(nav::DeviceChunk& c) {
+  while (rec_.next(rc_)) {
+    if (!input_[rc_.device])
+      continue;
+    c.device = *input_[rc_.device];
+    c.t_ns = rc_.t_ns;
+    c.bytes.swap(rc_.bytes);
+    return true;
+  }
+  return false;
+}
+
 std::string config_used_header(const std::string& command, const std::string& recording,
                                const PipelineFiles& f) {
   return "# asvnav " + command + " on " + recording +

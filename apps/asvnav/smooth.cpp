@@ -88,9 +88,6 @@ int run(const Options& o) {
   nav::PipelineOptions po = app::pipeline_options(o.files, "ins", fc);
   po.run_both = false;
   io::RecordingReader rec(o.recording);
-  std::vector<std::optional<nav::PipelineDevice>> input; // per recorded device
-  for (const io::RecordingDevice& d : rec.manifest().devices)
-    input.push_back(nav::pipeline_device_for_protocol(d.protocol));
   const io::SimulationTruth sim_truth = io::simulation_truth(rec);
   // The truth first: a bad truth file stops the run before any output.
   const app::Truth truth =
@@ -127,18 +124,8 @@ int run(const Options& o) {
       r.eta[k] = e.ins.x(k);
     recent.push_back(r);
   });
-  io::RecordingChunk rc;
-  nav::run_threaded(p, [&](nav::DeviceChunk& c) {
-    while (rec.next(rc)) {
-      if (!input[rc.device])
-        continue;
-      c.device = *input[rc.device];
-      c.t_ns = rc.t_ns;
-      c.bytes.swap(rc.bytes);
-      return true;
-    }
-    return false;
-  });
+  app::RecordingSource source(rec);
+  nav::run_threaded(p, [&](nav::DeviceChunk& c) { return source(c); });
   p.ins().finish_smoothing();
   if (nodes.size() == 0)
     throw Error("asvnav smooth: the INS never started on " + o.recording +
