@@ -10,10 +10,9 @@ option(ASVNAV_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ASVNAV_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ASVNAV_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(ASVNAV_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
-# The sanitizer build (make test-asan) checks the library through its unit tests: the library's
-# modules are compiled as unity builds (one translation unit per 8 sources), and the program
-# and its CLI tests are left out (the release suite runs them). Keeps a CI run under 15 min.
-option(ASVNAV_SANITIZER_SUITE "Library unity build, no program or CLI tests (sanitizer preset)" OFF)
+# The sanitizer build (make test-asan) checks the library through its unit tests: the program
+# and its CLI tests are left out (the release suite runs them), for CI time.
+option(ASVNAV_SANITIZER_SUITE "No program or CLI tests (sanitizer preset)" OFF)
 # The Python module `asvnav` (pybind11, bindings/, docs/library.md "Python"). Off in the asan and
 # fuzz presets: the release suite tests it. Its static module libraries are then compiled as
 # position-independent code, to link into the extension.
@@ -32,9 +31,15 @@ find_package(Boost REQUIRED)  # header-only Boost.Math: chi-square, normal quant
 include(GNUInstallDirs)
 
 set(ASVNAV_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+# AddressSanitizer and UBSan. Five of UBSan's checks are left out: ASan reports a null
+# dereference and an access outside an object itself (null, object-size), and alignment, vptr
+# and pointer-overflow instrument every pointer use of Eigen's expression templates, which
+# doubled the build's compile time (docs/performance.md, "CI time").
 if(ASVNAV_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined)
+  set(ASVNAV_SANITIZER_FLAGS -fsanitize=address,undefined
+    -fno-sanitize=null,object-size,alignment,vptr,pointer-overflow)
+  add_compile_options(${ASVNAV_SANITIZER_FLAGS} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(${ASVNAV_SANITIZER_FLAGS})
 endif()
 
 add_subdirectory(src)

@@ -29,7 +29,7 @@ test-release: build build-fuzz
 	@ctest --preset release -j $(JOBS)
 
 # The sanitizer suite is the library's unit tests (ASVNAV_SANITIZER_SUITE, CMakeLists.txt:
-# no program and no CLI tests, the library's modules as unity builds) without the statistical
+# no program and no CLI tests) without the statistical
 # Monte Carlo tests (Consistency.NeesAndNis*, InsConsistency.*, ModelAiding.*, SmoothedEstimator.*;
 # CMakePresets.json): their code paths are those of the other tests, and under the sanitizers
 # they and the CLI tests' Monte Carlo runs took most of the CI time; the release suite runs them. It is compiled without debug information

@@ -16,11 +16,11 @@ function(asvnav_module name)
       set_target_properties(asvnav_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
       target_compile_options(asvnav_${name} PRIVATE -fno-semantic-interposition)
     endif()
-    if(ASVNAV_SANITIZER_SUITE)
-      # A few unity files per module: a precompiled header would cost more than it saves.
-      set_target_properties(asvnav_${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-    else()
-      # Eigen is parsed once per module, not once per file (CI build time).
+    # A few unity files per module (CI build time). The release builds also parse Eigen once
+    # per module, in a precompiled header; in the sanitizer build, with its few unity files,
+    # that would cost more than it saves.
+    set_target_properties(asvnav_${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    if(NOT ASVNAV_SANITIZER_SUITE)
       target_precompile_headers(asvnav_${name} PRIVATE <Eigen/Dense>)
     endif()
   else()

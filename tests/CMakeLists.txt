@@ -15,10 +15,8 @@ foreach(dir ${test_dirs})
       target_link_libraries(test_${mod} PRIVATE asvnav_all GTest::gtest GTest::gtest_main)
       target_precompile_headers(test_${mod} PRIVATE <gtest/gtest.h> <Eigen/Dense>)
       # Unity files of up to 8 tests (CI build time: about half the compile time of one file
-      # each); not the CLI tests, whose files each have their own helpers of the same names.
-      if(NOT mod STREQUAL "apps")
-        set_target_properties(test_${mod} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-      endif()
+      # each).
+      set_target_properties(test_${mod} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
       target_compile_definitions(test_${mod} PRIVATE
         ASVNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
         ASVNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -16,7 +16,7 @@
 #include "asvnav/io/output.h"
 #include "command.h"
 
-namespace asvnav::app {
+namespace asvnav::app::allan_command {
 namespace {
 
 struct AllanArgs {
@@ -252,4 +252,4 @@ Registrar reg("allan", "Allan deviation and IEEE 952 noise coefficients (thesis 
               });
 
 } // namespace
-} // namespace asvnav::app
+} // namespace asvnav::app::allan_command

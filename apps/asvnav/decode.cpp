@@ -14,6 +14,7 @@
 #include "asvnav/protocol/stim300_framer.h"
 #include "command.h"
 
+namespace asvnav::app::decode_command {
 namespace {
 
 using asvnav::io::Json;
@@ -352,3 +353,4 @@ asvnav::app::Registrar
     });
 
 } // namespace
+} // namespace asvnav::app::decode_command

@@ -36,6 +36,7 @@
 #include "asvnav/sim/truth.h"
 #include "command.h"
 
+namespace asvnav::app::emulate_command {
 namespace {
 
 using namespace asvnav;
@@ -290,3 +291,4 @@ app::Registrar
         });
 
 } // namespace
+} // namespace asvnav::app::emulate_command

@@ -36,6 +36,7 @@
 #include "command.h"
 #include "filter_support.h"
 
+namespace asvnav::app::filter_command {
 namespace {
 
 using namespace asvnav;
@@ -403,3 +404,4 @@ app::Registrar
         });
 
 } // namespace
+} // namespace asvnav::app::filter_command

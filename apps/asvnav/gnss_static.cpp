@@ -27,7 +27,7 @@
 #include "asvnav/sensors/static_gnss_log.h"
 #include "command.h"
 
-namespace asvnav::app {
+namespace asvnav::app::gnss_static_command {
 namespace {
 
 namespace pr = asvnav::protocol;
@@ -471,4 +471,4 @@ Registrar reg("gnss-static", "Position and heading noise of a static GNSS log (t
               });
 
 } // namespace
-} // namespace asvnav::app
+} // namespace asvnav::app::gnss_static_command

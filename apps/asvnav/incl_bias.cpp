@@ -16,7 +16,7 @@
 #include "asvnav/sensors/imu_compensation.h"
 #include "command.h"
 
-namespace asvnav::app {
+namespace asvnav::app::incl_bias_command {
 namespace {
 
 struct InclArgs {
@@ -86,4 +86,4 @@ Registrar
         });
 
 } // namespace
-} // namespace asvnav::app
+} // namespace asvnav::app::incl_bias_command

@@ -30,6 +30,7 @@
 #include "asvnav/io/yaml_reader.h"
 #include "command.h"
 
+namespace asvnav::app::montecarlo_command {
 namespace {
 
 using namespace asvnav;
@@ -348,3 +349,4 @@ app::Registrar reg(
     });
 
 } // namespace
+} // namespace asvnav::app::montecarlo_command

@@ -25,6 +25,7 @@
 #include "asvnav/io/yaml_reader.h"
 #include "command.h"
 
+namespace asvnav::app::run_command {
 namespace {
 
 using namespace asvnav;
@@ -240,3 +241,4 @@ app::Registrar reg("run", "Run the onboard system: live devices -> estimation ->
                    });
 
 } // namespace
+} // namespace asvnav::app::run_command

@@ -23,6 +23,7 @@
 #include "asvnav/sim/truth.h"
 #include "command.h"
 
+namespace asvnav::app::simulate_command {
 namespace {
 
 using namespace asvnav;
@@ -215,3 +216,4 @@ app::Registrar reg("simulate", "Integrate the vessel truth for a scenario (full 
                    });
 
 } // namespace
+} // namespace asvnav::app::simulate_command

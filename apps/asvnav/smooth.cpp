@@ -33,6 +33,7 @@
 #include "command.h"
 #include "filter_support.h"
 
+namespace asvnav::app::smooth_command {
 namespace {
 
 using namespace asvnav;
@@ -269,3 +270,4 @@ app::Registrar reg("smooth",
                    });
 
 } // namespace
+} // namespace asvnav::app::smooth_command

@@ -19,7 +19,7 @@
 #include "command.h"
 #include "sysid_recording.h"
 
-namespace asvnav::app {
+namespace asvnav::app::sysid_command {
 namespace {
 
 struct SysidArgs {
@@ -195,4 +195,4 @@ Registrar
     });
 
 } // namespace
-} // namespace asvnav::app
+} // namespace asvnav::app::sysid_command

@@ -15,7 +15,7 @@
 #include "asvnav/io/output.h"
 #include "command.h"
 
-namespace asvnav::app {
+namespace asvnav::app::thrust_table_command {
 namespace {
 
 struct ThrustArgs {
@@ -101,4 +101,4 @@ Registrar
         });
 
 } // namespace
-} // namespace asvnav::app
+} // namespace asvnav::app::thrust_table_command

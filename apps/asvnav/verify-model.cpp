@@ -23,6 +23,7 @@
 #include "asvnav/vessel/discrete_model.h"
 #include "command.h"
 
+namespace asvnav::app::verify_model_command {
 namespace {
 
 using namespace asvnav;
@@ -250,3 +251,4 @@ app::Registrar reg("verify-model",
                    });
 
 } // namespace
+} // namespace asvnav::app::verify_model_command

@@ -3,6 +3,7 @@
 
 #include "command.h"
 
+namespace asvnav::app::version_command {
 namespace {
 asvnav::app::Registrar reg("version", "Print the asvnav version", [](CLI::App&) {
   return [] {
@@ -11,3 +12,4 @@ asvnav::app::Registrar reg("version", "Print the asvnav version", [](CLI::App&) 
   };
 });
 } // namespace
+} // namespace asvnav::app::version_command

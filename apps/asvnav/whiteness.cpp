@@ -18,7 +18,7 @@
 #include "asvnav/io/output.h"
 #include "command.h"
 
-namespace asvnav::app {
+namespace asvnav::app::whiteness_command {
 namespace {
 
 struct WhitenessArgs {
@@ -193,4 +193,4 @@ Registrar reg("whiteness", "Autocorrelation, portmanteau and normality tests (th
               });
 
 } // namespace
-} // namespace asvnav::app
+} // namespace asvnav::app::whiteness_command

@@ -16,6 +16,9 @@
 #include "asvnav/protocol/stim300.h"
 #include "cli_util.h"
 
+// Its own namespace: the CLI tests are compiled as unity files (tests/CMakeLists.txt).
+namespace analysis_cli_test {
+
 using namespace asvnav;
 namespace fs = std::filesystem;
 using asvnav::testing::data;
@@ -313,3 +316,5 @@ TEST(InclBiasCli, BiasWithinItsBatchMeansError) {
               4.0 * s["pitch"]["stderr_deg"].get<double>());
   EXPECT_EQ(run("incl-bias " + d + "/nothing --out " + d + "/o").rc, 1);
 }
+
+} // namespace analysis_cli_test

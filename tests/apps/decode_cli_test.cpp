@@ -10,6 +10,9 @@
 #include "asvnav/protocol/stim300.h"
 #include "cli_util.h"
 
+// Its own namespace: the CLI tests are compiled as unity files (tests/CMakeLists.txt).
+namespace decode_cli_test {
+
 namespace {
 
 using CliResult = asvnav::testing::RunResult;
@@ -87,3 +90,5 @@ TEST(DecodeCli, Errors) {
 }
 
 } // namespace
+
+} // namespace decode_cli_test

@@ -13,6 +13,9 @@
 
 #include "cli_util.h"
 
+// Its own namespace: the CLI tests are compiled as unity files (tests/CMakeLists.txt).
+namespace filter_cli_test {
+
 namespace {
 
 using asvnav::testing::load_json;
@@ -234,3 +237,5 @@ TEST(FilterCli, BadInputExits) {
                 .rc,
             1);
 }
+
+} // namespace filter_cli_test

@@ -20,6 +20,9 @@
 #include "asvnav/protocol/nmea.h"
 #include "cli_util.h"
 
+// Its own namespace: the CLI tests are compiled as unity files (tests/CMakeLists.txt).
+namespace gnss_static_cli_test {
+
 using namespace asvnav;
 namespace fs = std::filesystem;
 using asvnav::testing::data;
@@ -333,3 +336,5 @@ TEST(GnssStaticCli, BadInputStopsWithOneClearMessage) {
   EXPECT_EQ(s["position"]["quality_used"], "autonomous");
   EXPECT_EQ(s["nmea"]["gga_without_geoid_separation"], 5);
 }
+
+} // namespace gnss_static_cli_test

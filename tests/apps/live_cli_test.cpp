@@ -25,6 +25,9 @@
 #include "asvnav/protocol/nmea.h"
 #include "cli_util.h"
 
+// Its own namespace: the CLI tests are compiled as unity files (tests/CMakeLists.txt).
+namespace live_cli_test {
+
 using namespace asvnav;
 using namespace asvnav::testing;
 namespace fs = std::filesystem;
@@ -451,3 +454,5 @@ TEST(LiveCli, BadConfigurationExitsTwoWithOneMessage) {
   EXPECT_EQ(r.rc, 2) << r.err;
   EXPECT_NE(r.err.find("sonar"), std::string::npos) << r.err;
 }
+
+} // namespace live_cli_test

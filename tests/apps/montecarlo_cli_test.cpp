@@ -15,6 +15,9 @@
 
 #include "cli_util.h"
 
+// Its own namespace: the CLI tests are compiled as unity files (tests/CMakeLists.txt).
+namespace montecarlo_cli_test {
+
 namespace {
 
 const std::string kScenario = asvnav::testing::data("montecarlo-30s.yaml");
@@ -481,3 +484,5 @@ TEST(MonteCarloCli, SweepGivesOneRowPerValueAndItsFigure) {
   std::filesystem::remove(out + ".layout");
   std::filesystem::remove_all(bad);
 }
+
+} // namespace montecarlo_cli_test

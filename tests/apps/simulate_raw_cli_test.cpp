@@ -22,6 +22,9 @@
 #include "asvnav/sensors/stim300_driver.h"
 #include "cli_util.h"
 
+// Its own namespace: the CLI tests are compiled as unity files (tests/CMakeLists.txt).
+namespace simulate_raw_cli_test {
+
 using namespace asvnav;
 namespace fs = std::filesystem;
 
@@ -239,3 +242,5 @@ TEST(SimulateRaw, PtnlAvrHeadingAndSameSeedSameBytes) {
   for (const auto& s : out)
     EXPECT_TRUE(s.heading_rad.has_value());
 }
+
+} // namespace simulate_raw_cli_test

@@ -11,6 +11,9 @@
 
 #include "cli_util.h"
 
+// Its own namespace: the CLI tests are compiled as unity files (tests/CMakeLists.txt).
+namespace smooth_cli_test {
+
 namespace {
 
 using asvnav::testing::load_json;
@@ -93,3 +96,5 @@ TEST(SmoothCli, BadInputStopsWithAClearErrorAndNoOutput) {
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.err.find(d + "/file/o3"), std::string::npos) << r.err;
 }
+
+} // namespace smooth_cli_test

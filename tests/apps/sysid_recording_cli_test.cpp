@@ -13,6 +13,9 @@
 #include "asvnav/vessel/params.h"
 #include "cli_util.h"
 
+// Its own namespace: the CLI tests are compiled as unity files (tests/CMakeLists.txt).
+namespace sysid_recording_cli_test {
+
 using namespace asvnav;
 namespace fs = std::filesystem;
 using asvnav::testing::run;
@@ -124,3 +127,5 @@ TEST(SysidRecordingCli, DecaysOfEveryAxisFromEmulatedSensors) {
     EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
 }
+
+} // namespace sysid_recording_cli_test

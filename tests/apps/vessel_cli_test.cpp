@@ -9,6 +9,9 @@
 #include "asvnav/io/output.h"
 #include "cli_util.h"
 
+// Its own namespace: the CLI tests are compiled as unity files (tests/CMakeLists.txt).
+namespace vessel_cli_test {
+
 namespace fs = std::filesystem;
 using asvnav::io::read_text;
 
@@ -100,3 +103,5 @@ TEST(VerifyModelCli, WritesCsvSummaryAndSurvivesMissingFigureScript) {
                         "max_dev_roll_pitch_acceleration_rad_per_s2", "max_dev_position_m"})
     EXPECT_GE(j[k].get<double>(), 0.0) << k;
 }
+
+} // namespace vessel_cli_test
