@@ -1,4 +1,5 @@
 #include "asvnav/eval/mc_run.h"
+#include "asvnav/eval/shard.h"
 
 #include <time.h>
 
@@ -512,14 +513,11 @@ RunRecord montecarlo_run(const MonteCarloSetup& S, std::size_t index, bool keep_
 
 StudyResult run_study(const MonteCarloSetup& s, std::size_t first_run, const RunnerOptions& ro,
                       double* statistics_wall_s) {
-  MonteCarloSetup setup = s;
-  setup.study.gnss_outages = s.scenario.gnss_outages;
-  setup.study.estimators = montecarlo_estimator_selection(
-      s.study.estimators, s.study.verdict_estimator, "montecarlo: the estimators");
+  // One shard of N = 1 whose records go straight into the accumulator (eval/shard.h).
+  const MonteCarloSetup setup = montecarlo_study_setup(s);
   StudyAccumulator acc(setup.study, montecarlo_epochs(setup), ro.runs, first_run);
-  run_ordered<RunRecord>(
-      ro, [&](std::size_t i) { return montecarlo_run(setup, first_run + i, i == 0); },
-      [&](std::size_t i, RunRecord&& r) { acc.add(first_run + i, std::move(r)); });
+  run_shard(setup, first_run, ro.runs, Shard{}, ro,
+            [&](std::size_t i, RunRecord&& r) { acc.add(i, std::move(r)); });
   const auto t0 = std::chrono::steady_clock::now();
   StudyResult R = acc.finish();
   if (statistics_wall_s)

@@ -119,6 +119,8 @@ struct RunRecord {
   void allocate(std::size_t epochs, std::size_t estimators = 1);
 };
 
+/// The options of the statistics. A shard's partial result stores them field by field
+/// (io/montecarlo_partial.cpp, encode_header): a new field goes there too.
 struct StudyOptions {
   double eval_rate_hz = 10.0;
   double convergence_time_s = 10.0; ///< statistics pool epochs with t >= this
