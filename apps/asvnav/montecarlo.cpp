@@ -13,22 +13,23 @@
 #include <thread>
 #include <vector>
 
-#include "analysis_support.h"
-#include "asvnav/analysis/whiteness.h"
 #include "asvnav/core/error.h"
 #include "asvnav/eval/mc_run.h"
 #include "asvnav/eval/montecarlo.h"
+#include "asvnav/eval/shard.h"
 #include "asvnav/eval/study.h"
 #include "asvnav/io/csv_writer.h"
 #include "asvnav/io/filter_config.h"
 #include "asvnav/io/montecarlo_config.h"
 #include "asvnav/io/montecarlo_output.h"
+#include "asvnav/io/montecarlo_partial.h"
 #include "asvnav/io/output.h"
 #include "asvnav/io/scenario_config.h"
 #include "asvnav/io/sensor_config.h"
 #include "asvnav/io/vessel_config.h"
 #include "asvnav/io/yaml_reader.h"
 #include "command.h"
+#include "montecarlo_support.h"
 
 namespace {
 
@@ -45,6 +46,7 @@ struct Options {
   std::size_t progress_every = 0;
   std::string sweep;      ///< KEY=V1,V2,...: one study per value of a truth_perturbation key
   std::string estimators; ///< NAME,NAME,...: the full estimators (empty: the configuration's)
+  std::string shard;      ///< K/N: run shard K of N and write its partial result
 };
 
 // --estimators NAME,NAME,...
@@ -57,44 +59,6 @@ std::vector<std::string> parse_names(const std::string& s) {
     pos = comma + 1;
   }
   return names;
-}
-
-std::vector<io::WhitenessRow> whiteness_rows(const std::vector<eval::ResidualSeries>& res) {
-  std::vector<io::WhitenessRow> rows;
-  for (const auto& r : res) {
-    io::WhitenessRow w;
-    w.name = r.name;
-    w.samples = r.values.size();
-    if (r.values.size() < 50)
-      continue;
-    const std::size_t L = std::min<std::size_t>(20, r.values.size() / 5);
-    try {
-      const auto rep = analysis::whiteness(r.values, {L}, L);
-      w.lags = static_cast<int>(L);
-      w.acf.push_back(1.0);
-      w.acf.insert(w.acf.end(), rep.acf.begin(), rep.acf.end());
-      w.acf_bound = rep.acf_bound;
-      w.acf_fraction_outside = rep.acf_outside_fraction;
-      w.ljung_box_q = rep.ljung_box.at(0).q;
-      w.ljung_box_p = rep.ljung_box.at(0).p;
-      w.jarque_bera = rep.jarque_bera.statistic;
-      w.jarque_bera_p = rep.jarque_bera.p;
-      w.white = w.ljung_box_p >= 0.05;
-      w.normal = w.jarque_bera_p >= 0.05;
-    } catch (const DomainError&) {
-      continue; // constant or too short: no test
-    }
-    rows.push_back(std::move(w));
-  }
-  return rows;
-}
-
-std::string find_plot_script() {
-  for (const std::string& p :
-       {std::string("python/plot_montecarlo.py"), app::python_dir() + "/plot_montecarlo.py"})
-    if (::access(p.c_str(), R_OK) == 0)
-      return p;
-  return {};
 }
 
 // --sweep KEY=V1,V2,...: the key and its values, in the file's unit.
@@ -115,20 +79,6 @@ std::pair<std::string, std::vector<double>> parse_sweep(const std::string& s) {
     pos = comma + 1;
   }
   return {s.substr(0, eq), values};
-}
-
-void run_figures(const Options& o) {
-  if (o.no_figures)
-    return;
-  const std::string script = find_plot_script();
-  if (script.empty()) {
-    std::fprintf(stderr, "montecarlo: python/plot_montecarlo.py not found, no figures\n");
-    return;
-  }
-  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + o.out + "' >/dev/null";
-  if (std::system(cmd.c_str()) != 0)
-    std::fprintf(stderr, "montecarlo: figure script failed (%s); CSVs are in %s/csv\n", cmd.c_str(),
-                 o.out.c_str());
 }
 
 // The sensitivity study: the same runs once per value of one truth_perturbation key (the
@@ -200,8 +150,68 @@ int run_sweep(const Options& o, const eval::MonteCarloSetup& setup, eval::Runner
                                 {"key", key},
                                 {"title", setup.scenario.name + ": " + std::to_string(ro.runs) +
                                               " runs per value of " + key}}}));
-  run_figures(o);
+  if (!o.no_figures)
+    app::run_montecarlo_figures(o.out);
   std::printf("\nsweep: %s/csv/sweep.csv, %s/figures/sweep.png\n", o.out.c_str(), o.out.c_str());
+  return 0;
+}
+
+// The study fingerprint (docs/evaluation.md, "Sharded studies"): a hash of the effective
+// configuration `used` without the names of the files it came from (shards may run from other
+// folders), of the sensor files' bytes (their emulator options are not in `used`) and of the
+// software version.
+std::uint64_t study_fingerprint(const Options& o, const YAML::Node& used) {
+  YAML::Node study = YAML::Clone(used);
+  for (const char* key :
+       {"scenario_file", "vessel_file", "stim300_file", "gnss_file", "config_file", "filter_file"})
+    study.remove(key);
+  study["stim300_file_bytes"] =
+      o.stim300.empty() ? std::string("(built-in)") : io::read_text(o.stim300);
+  study["gnss_file_bytes"] = o.gnss.empty() ? std::string("(built-in)") : io::read_text(o.gnss);
+  study["software_version"] = ASVNAV_VERSION;
+  return io::fnv1a64(io::yaml_to_string(study));
+}
+
+// --shard K/N: the runs i with i mod N == K into OUT/partial.bin (io/montecarlo_partial.h), the
+// study's configuration with the shard into OUT/config.used.yaml.
+int run_shard(const Options& o, const eval::MonteCarloSetup& setup, const YAML::Node& used,
+              const std::string& config_used, eval::Shard shard, eval::RunnerOptions ro) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const eval::MonteCarloSetup study = eval::montecarlo_study_setup(setup);
+  io::PartialHeader h;
+  h.shard.fingerprint = study_fingerprint(o, used);
+  h.shard.shard = shard;
+  h.shard.runs = ro.runs;
+  h.shard.epochs = eval::montecarlo_epochs(study);
+  h.shard.study = study.study;
+  h.scenario_name = setup.scenario.name;
+  h.scenario_file = o.scenario;
+  h.duration_s = setup.scenario.duration_s;
+  h.seed = setup.seed;
+  h.config_used_yaml = config_used;
+  char fp[17];
+  std::snprintf(fp, sizeof fp, "%016llx", static_cast<unsigned long long>(h.shard.fingerprint));
+  YAML::Node shard_used = YAML::Clone(used);
+  shard_used["shard"] = o.shard;
+  shard_used["study_fingerprint"] = std::string(fp);
+  io::write_text(o.out + "/config.used.yaml", io::yaml_to_string(shard_used));
+
+  ro.label += " shard " + o.shard;
+  io::PartialWriter w(o.out, h);
+  std::size_t runs = 0;
+  eval::run_shard(study, 0, ro.runs, shard, ro, [&](std::size_t i, eval::RunRecord&& r) {
+    w.add(i, r);
+    ++runs;
+  });
+  const std::uint64_t bytes = w.finish();
+  std::printf("shard %s of study %s: %zu of %zu runs, %s (%llu bytes, %llu per run)\n",
+              o.shard.c_str(), fp, runs, ro.runs, io::partial_path(o.out).c_str(),
+              static_cast<unsigned long long>(bytes),
+              static_cast<unsigned long long>(runs ? w.run_bytes() / runs : 0));
+  std::fprintf(stderr, "montecarlo: shard %s, %zu runs in %.1f s wall on %u threads\n",
+               o.shard.c_str(), runs,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(),
+               ro.threads);
   return 0;
 }
 
@@ -251,6 +261,13 @@ int run(const Options& o) {
   setup.seed = o.seed ? *o.seed : setup.scenario.seed;
   nav::check_lever_arm_owners(eval::montecarlo_pipeline_options(setup, {})); // before any run
 
+  std::optional<eval::Shard> shard;
+  if (!o.shard.empty()) {
+    shard = eval::parse_shard(o.shard, "--shard");
+    if (o.run_index || !o.sweep.empty())
+      throw UsageError("--shard excludes --run and --sweep");
+  }
+
   io::make_dir(o.out);
   YAML::Node used;
   used["command"] = "montecarlo";
@@ -270,25 +287,33 @@ int run(const Options& o) {
   used["filter"] = YAML::Load(io::filter_config_to_yaml(fc));
   used["vessel"] = io::vessel_params_to_yaml(setup.vessel);
   used["scenario"] = io::scenario_to_yaml(setup.scenario);
-  io::write_text(o.out + "/config.used.yaml", io::yaml_to_string(used));
+  const std::string config_used = io::yaml_to_string(used);
+  if (!shard)
+    io::write_text(o.out + "/config.used.yaml", config_used);
 
   eval::RunnerOptions ro;
   ro.runs = runs;
   ro.threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-  ro.progress = !o.quiet && eval::stderr_is_terminal();
-  ro.progress_every = o.progress_every;
+  // Progress on stderr: a bar on a terminal, else a plain line every tenth of the runs (or every
+  // --progress-every runs, also with --quiet).
+  const bool terminal = eval::stderr_is_terminal();
+  const std::size_t progress_runs = shard ? eval::shard_runs(0, runs, *shard).size() : runs;
+  ro.progress = !o.quiet && terminal;
+  ro.progress_every = o.progress_every        ? o.progress_every
+                      : !o.quiet && !terminal ? eval::progress_every_tenth(progress_runs)
+                                              : 0;
   ro.label = "montecarlo " + setup.scenario.name;
   if (!o.sweep.empty()) {
     if (o.run_index)
       throw UsageError("--sweep and --run exclude each other");
     return run_sweep(o, setup, ro);
   }
+  if (shard)
+    return run_shard(o, setup, used, config_used, *shard, ro);
   const auto t_runs = std::chrono::steady_clock::now();
   double statistics_wall_s = 0.0;
   const eval::StudyResult R = eval::run_study(setup, first_run, ro, &statistics_wall_s);
   const auto t_stats = std::chrono::steady_clock::now();
-  const auto whiteness = whiteness_rows(R.residuals);
-  const auto t_out = std::chrono::steady_clock::now();
 
   io::MonteCarloMeta meta;
   meta.scenario_name = setup.scenario.name;
@@ -298,15 +323,10 @@ int run(const Options& o) {
   meta.threads = ro.threads;
   meta.statistics_wall_s = statistics_wall_s;
   meta.runs_wall_s = std::chrono::duration<double>(t_stats - t_runs).count() - statistics_wall_s;
-  meta.wall_time_s = std::chrono::duration<double>(t_out - t_start).count();
-  io::write_montecarlo_outputs(o.out, R, meta, whiteness);
-
-  run_figures(o);
-  if (!o.quiet)
-    std::fputs(io::montecarlo_console_tables(R, meta).c_str(), stdout);
-  std::printf("\nreport: %s/report.md (summary.json, figures/, csv/)\n", o.out.c_str());
+  app::write_study_outputs(o.out, R, meta, t_start, o.no_figures, o.quiet);
   std::fprintf(stderr, "montecarlo: %zu runs in %.1f s wall on %u threads\n", R.runs,
-               meta.wall_time_s, ro.threads);
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(),
+               ro.threads);
   return 0;
 }
 
@@ -340,10 +360,14 @@ app::Registrar reg(
       sub.add_option("--sweep", o->sweep,
                      "KEY=V1,V2,...: one study per value of a truth_perturbation key "
                      "(perturbation on): THU95, attitude p95 and NEES per value");
+      sub.add_option("--shard", o->shard,
+                     "K/N: run only the runs i with i mod N == K and write their partial result "
+                     "to OUT/partial.bin, for asvnav montecarlo-merge (docs/evaluation.md)");
       sub.add_flag("--quiet", o->quiet, "no tables on stdout, no progress unless --progress-every");
       sub.add_option("--progress-every", o->progress_every,
                      "a progress line on stderr every N runs, terminal or not (default: a "
-                     "refreshed line when stderr is a terminal)");
+                     "progress bar with the ETA when stderr is a terminal, else a line every "
+                     "tenth of the runs)");
       return [o] { return run(*o); };
     });
 

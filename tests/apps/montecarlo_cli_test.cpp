@@ -258,8 +258,9 @@ TEST_P(MonteCarloConsistency, NeesAndNisChiSquareOverFiveSeedsOnTheReferenceScen
 INSTANTIATE_TEST_SUITE_P(ReferenceScenarios, MonteCarloConsistency,
                          ::testing::Values("calm", "disturbed"));
 
-// Progress on stderr: not a terminal here, so silent by default; with --progress-every N one
-// line after every N-th run and the last, also with --quiet (as `make run` calls it).
+// Progress on stderr: not a terminal here, so plain lines, one after every tenth of the runs
+// (none with --quiet); with --progress-every N one line after every N-th run and the last, also
+// with --quiet (as `make run` calls it).
 TEST(MonteCarloCli, ProgressLinesEveryNRunsWhenStderrIsNoTerminal) {
   const std::string out = tmp("progress");
   const auto lines_of = [](const std::string& path) {
@@ -281,9 +282,38 @@ TEST(MonteCarloCli, ProgressLinesEveryNRunsWhenStderrIsNoTerminal) {
     EXPECT_EQ(v[i].find('\r'), std::string::npos) << v[i];
   }
   ASSERT_EQ(run(args + "--out " + out, "/dev/null", out + ".err"), 0);
+  const auto tenths = lines_of(out + ".err"); // 5 runs: a tenth rounds up to one run
+  ASSERT_EQ(tenths.size(), 5u);
+  for (std::size_t i = 0; i < tenths.size(); ++i)
+    EXPECT_EQ(
+        tenths[i].rfind("montecarlo reference-calm-30s: " + std::to_string(i + 1) + "/5 runs, ", 0),
+        0u)
+        << tenths[i];
+  ASSERT_EQ(run(args + "--quiet --out " + out, "/dev/null", out + ".err"), 0);
   EXPECT_TRUE(lines_of(out + ".err").empty());
   std::filesystem::remove_all(out);
   std::filesystem::remove(out + ".err");
+}
+
+// On a terminal (a pseudo-terminal from script(1), util-linux): one bar refreshed in place with
+// the runs done and the time left, ending full; nothing with --quiet.
+TEST(MonteCarloCli, ProgressBarOnATerminal) {
+  const std::string out = tmp("bar");
+  const auto on_pty = [&](const std::string& extra) {
+    const std::string cmd = "script -qec \"'" + std::string(ASVNAV_BIN) +
+                            "' montecarlo --scenario " + kScenario +
+                            " --runs 3 --threads 1 --no-figures " + extra + " --out " + out +
+                            " >/dev/null\" /dev/null >" + out + ".pty";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return asvnav::testing::read_file(out + ".pty");
+  };
+  const std::string bar = on_pty("");
+  EXPECT_NE(bar.find("\rmontecarlo reference-calm-30s: [" + std::string(24, '#') + "] 3/3 runs, "),
+            std::string::npos)
+      << bar;
+  EXPECT_NE(bar.find(" s elapsed, ETA "), std::string::npos) << bar;
+  EXPECT_EQ(on_pty("--quiet").find(" runs, "), std::string::npos);
+  std::filesystem::remove(out + ".pty");
 }
 
 // Every figure of plot_montecarlo.py: no text overlaps other text, and no legend or label lies

@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <string>
 
 namespace asvnav::eval {
 
@@ -26,10 +28,26 @@ void Progress::update(std::size_t done) {
   const double el = std::chrono::duration<double>(now - start_).count();
   const double rem =
       done ? el * static_cast<double>(total_ - done) / static_cast<double>(done) : 0.0;
-  std::fprintf(stderr, "%s%s: %zu/%zu runs, %.1f s elapsed, ~%.0f s left%s", lines ? "" : "\r",
-               label_.c_str(), done, total_, el, rem, lines ? "\n" : "   ");
+  if (lines) {
+    std::fprintf(stderr, "%s: %zu/%zu runs, %.1f s elapsed, ~%.0f s left\n", label_.c_str(), done,
+                 total_, el, rem);
+  } else {
+    // [#####-----] with one mark per 1/kBar of the runs done.
+    constexpr std::size_t kBar = 24;
+    const std::size_t marks = total_ ? done * kBar / total_ : kBar;
+    const std::string bar = std::string(marks, '#') + std::string(kBar - marks, '-');
+    char eta[32] = "ETA --";
+    if (done)
+      std::snprintf(eta, sizeof eta, "ETA %.0f s", rem);
+    std::fprintf(stderr, "\r%s: [%s] %zu/%zu runs, %.1f s elapsed, %s   ", label_.c_str(),
+                 bar.c_str(), done, total_, el, eta);
+  }
   std::fflush(stderr);
   printed_ = !lines;
+}
+
+std::size_t progress_every_tenth(std::size_t total) {
+  return std::max<std::size_t>(1, (total + 9) / 10);
 }
 
 void Progress::finish() {

@@ -26,9 +26,10 @@ inline core::RandomStream run_stream(std::uint64_t seed, std::size_t index) {
 /// True when stderr is a terminal (progress is shown only then, DESIGN.md).
 bool stderr_is_terminal();
 
-/// "label: i/N runs, elapsed, remaining" on stderr: with `every` > 0 as one full line after
-/// every `every`-th run and the last (for logs and pipes), else, if `terminal`, as one line
-/// refreshed at most five times a second; silent otherwise.
+/// Progress on stderr: with `every` > 0 one full line "label: i/N runs, T s elapsed, ~R s left"
+/// after every `every`-th run and the last (for logs and pipes), else, if `terminal`, one line
+/// "label: [####----] i/N runs, T s elapsed, ETA R s" refreshed at most five times a second;
+/// silent otherwise. The remaining time is the elapsed time per run done times the runs left.
 class Progress {
 public:
   Progress(std::string label, std::size_t total, bool terminal, std::size_t every = 0);
@@ -45,10 +46,13 @@ private:
   std::chrono::steady_clock::time_point start_, last_;
 };
 
+/// The `every` of Progress for a plain line after every tenth of `total` runs (at least 1).
+std::size_t progress_every_tenth(std::size_t total);
+
 struct RunnerOptions {
   std::size_t runs = 1;
   unsigned threads = 1;           ///< worker threads (0: std::thread::hardware_concurrency())
-  bool progress = false;          ///< refreshed progress line on stderr (use stderr_is_terminal())
+  bool progress = false;          ///< refreshed progress bar on stderr (use stderr_is_terminal())
   std::size_t progress_every = 0; ///< instead, a full stderr line every this many runs (0: off)
   std::string label = "monte carlo";
 };
