@@ -42,6 +42,16 @@ if(NOT ASVNAV_SANITIZER_SUITE)
   set_tests_properties(package_install PROPERTIES TIMEOUT 300)
 endif()
 
+# A sharded Monte Carlo study through scripts/slurm/montecarlo.sbatch on a single-node Slurm
+# cluster on 127.0.0.1 that the script starts and stops (slurm-wlm and munge from
+# scripts/install-deps; skipped without them or without root).
+if(NOT ASVNAV_SANITIZER_SUITE)
+  add_test(NAME slurm_montecarlo
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-slurm-montecarlo $<TARGET_FILE:asvnav>
+      ${CMAKE_CURRENT_SOURCE_DIR}/data/montecarlo-30s.yaml)
+  set_tests_properties(slurm_montecarlo PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 420)
+endif()
+
 # Short seeded libFuzzer run of fuzz/*.cpp (needs the fuzz preset build: `make build-fuzz`,
 # which `make test` does first; skipped otherwise). Not repeated in the sanitizer suite: the
 # fuzz build has ASan and UBSan already.
