@@ -174,8 +174,8 @@ std::uint64_t study_fingerprint(const Options& o, const YAML::Node& used) {
 
 // --shard K/N: the runs i with i mod N == K into OUT/partial.bin (io/montecarlo_partial.h), the
 // study's configuration with the shard into OUT/config.used.yaml.
-int run_shard(const Options& o, const eval::MonteCarloSetup& setup, const YAML::Node& used,
-              const std::string& config_used, eval::Shard shard, eval::RunnerOptions ro) {
+int write_shard(const Options& o, const eval::MonteCarloSetup& setup, const YAML::Node& used,
+                const std::string& config_used, eval::Shard shard, eval::RunnerOptions ro) {
   const auto t_start = std::chrono::steady_clock::now();
   const eval::MonteCarloSetup study = eval::montecarlo_study_setup(setup);
   io::PartialHeader h;
@@ -309,7 +309,7 @@ int run(const Options& o) {
     return run_sweep(o, setup, ro);
   }
   if (shard)
-    return run_shard(o, setup, used, config_used, *shard, ro);
+    return write_shard(o, setup, used, config_used, *shard, ro);
   const auto t_runs = std::chrono::steady_clock::now();
   double statistics_wall_s = 0.0;
   const eval::StudyResult R = eval::run_study(setup, first_run, ro, &statistics_wall_s);

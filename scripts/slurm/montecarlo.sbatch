@@ -11,7 +11,8 @@
 #   scripts/slurm/montecarlo.sbatch N OUT -- ARGS...
 # submits both jobs; pass sbatch options (partition, account, time) in SBATCH_ARGS, e.g.
 #   SBATCH_ARGS="--partition=short --time=01:00:00" scripts/slurm/montecarlo.sbatch 20 ...
-# Each shard runs on --cpus-per-task threads unless ARGS has --threads. ASVNAV names the program
+# ARGS: those of asvnav montecarlo without --shard and --out. Each shard runs on
+# --cpus-per-task threads unless ARGS has --threads. ASVNAV names the program
 # (default: asvnav on PATH). Shards whose OUT/shard-K/partial.bin exists are not submitted
 # again: after a failed or cancelled task, the same command runs the missing shards and merges.
 set -euo pipefail
@@ -19,7 +20,7 @@ asvnav="${ASVNAV:-asvnav}"
 
 if [ -z "${SLURM_JOB_ID:-}" ]; then # submit
   if [ $# -lt 3 ] || [ "$3" != "--" ]; then
-    sed -n '7,16p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '6,17p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2
   fi
   n="$1"
@@ -44,7 +45,8 @@ if [ -z "${SLURM_JOB_ID:-}" ]; then # submit
   fi
   # shellcheck disable=SC2086
   mid=$(ASVNAV="$asvnav" sbatch --parsable --export=ALL --chdir="$out" ${SBATCH_ARGS:-} \
-    --cpus-per-task=1 "${dep[@]}" --job-name=asvnav-montecarlo-merge "$0" merge "$n" "$out" -- "$@")
+    --cpus-per-task=1 --job-name=asvnav-montecarlo-merge --output=%x-%j.log "${dep[@]}" \
+    "$0" merge "$n" "$out" -- "$@")
   echo "montecarlo.sbatch: merge: job ${mid%%;*} (into $out/study)" >&2
   exit 0
 fi
