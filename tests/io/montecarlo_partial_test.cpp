@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string fresh_dir(const std::string& name) {
+std::string partial_test_dir(const std::string& name) {
   const auto p = fs::temp_directory_path() /
                  ("asvnav_partial_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(p);
@@ -30,7 +30,7 @@ std::string fresh_dir(const std::string& name) {
   return p.string();
 }
 
-io::PartialHeader header(std::size_t index, std::size_t count, std::size_t runs) {
+io::PartialHeader partial_header(std::size_t index, std::size_t count, std::size_t runs) {
   io::PartialHeader h;
   h.shard.fingerprint = 0x0123456789abcdefull;
   h.shard.shard = {index, count};
@@ -53,7 +53,7 @@ io::PartialHeader header(std::size_t index, std::size_t count, std::size_t runs)
 }
 
 // A record of 3 epochs, 2 estimators, with the values that text formats lose.
-eval::RunRecord record(double v) {
+eval::RunRecord run_record(double v) {
   eval::RunRecord r;
   r.allocate(3, 2);
   const double nan_payload = std::bit_cast<double>(0x7ff8000000001234ull);
@@ -75,37 +75,37 @@ eval::RunRecord record(double v) {
 }
 
 // Byte-wise equality of doubles (NaN payloads and the sign of zero included).
-void expect_bits(const std::vector<double>& a, const std::vector<double>& b) {
+void expect_same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i)
     EXPECT_EQ(std::bit_cast<std::uint64_t>(a[i]), std::bit_cast<std::uint64_t>(b[i])) << i;
 }
 
-void expect_same(const eval::RunRecord& a, const eval::RunRecord& b) {
+void expect_same_record(const eval::RunRecord& a, const eval::RunRecord& b) {
   EXPECT_EQ(a.epochs, b.epochs);
   ASSERT_EQ(a.estimators.size(), b.estimators.size());
   for (std::size_t e = 0; e < a.estimators.size(); ++e) {
     const auto &x = a.estimators[e], &y = b.estimators[e];
-    expect_bits(x.err, y.err);
-    expect_bits(x.sigma, y.sigma);
-    expect_bits(x.cov_xy, y.cov_xy);
+    expect_same_bits(x.err, y.err);
+    expect_same_bits(x.sigma, y.sigma);
+    expect_same_bits(x.cov_xy, y.cov_xy);
     for (int k = 0; k < eval::kNeesBlocks; ++k)
-      expect_bits(x.nees[k], y.nees[k]);
+      expect_same_bits(x.nees[k], y.nees[k]);
     for (int c = 0; c < eval::kNisChannels; ++c) {
-      expect_bits(x.nis_sum[c], y.nis_sum[c]);
+      expect_same_bits(x.nis_sum[c], y.nis_sum[c]);
       EXPECT_EQ(x.nis_count[c], y.nis_count[c]);
     }
     EXPECT_EQ(x.has_nis, y.has_nis);
   }
-  expect_bits(a.cf_err, b.cf_err);
-  expect_bits(a.raw_err, b.raw_err);
+  expect_same_bits(a.cf_err, b.cf_err);
+  expect_same_bits(a.raw_err, b.raw_err);
   EXPECT_EQ(a.nis_dim, b.nis_dim);
   ASSERT_EQ(a.residuals.size(), b.residuals.size());
   for (std::size_t i = 0; i < a.residuals.size(); ++i) {
     EXPECT_EQ(a.residuals[i].name, b.residuals[i].name);
     EXPECT_EQ(a.residuals[i].unit, b.residuals[i].unit);
     EXPECT_EQ(a.residuals[i].rate_hz, b.residuals[i].rate_hz);
-    expect_bits(a.residuals[i].values, b.residuals[i].values);
+    expect_same_bits(a.residuals[i].values, b.residuals[i].values);
   }
   EXPECT_EQ(a.timing.run_cpu_s, b.timing.run_cpu_s);
   EXPECT_EQ(a.counters, b.counters);
@@ -115,13 +115,13 @@ void expect_same(const eval::RunRecord& a, const eval::RunRecord& b) {
 } // namespace
 
 TEST(MonteCarloPartial, HeaderAndRunsComeBackBitForBit) {
-  const std::string dir = fresh_dir("roundtrip");
-  const io::PartialHeader h = header(1, 2, 5); // runs 1 and 3
+  const std::string dir = partial_test_dir("roundtrip");
+  const io::PartialHeader h = partial_header(1, 2, 5); // runs 1 and 3
   {
     io::PartialWriter w(dir, h);
-    w.add(1, record(1.0));
+    w.add(1, run_record(1.0));
     EXPECT_FALSE(fs::exists(dir + "/partial.bin")); // not before the end
-    w.add(3, record(3.0));
+    w.add(3, run_record(3.0));
     const std::uint64_t bytes = w.finish();
     EXPECT_EQ(bytes, fs::file_size(dir + "/partial.bin"));
     EXPECT_EQ(bytes, w.header_bytes() + w.run_bytes() + 24);
@@ -147,16 +147,16 @@ TEST(MonteCarloPartial, HeaderAndRunsComeBackBitForBit) {
   EXPECT_EQ(g.scenario_file, "/x/s.yaml");
   EXPECT_EQ(g.seed, 99u);
   EXPECT_EQ(g.config_used_yaml, "runs: 5\n");
-  expect_same(r.next(1), record(1.0));
-  expect_same(r.next(3), record(3.0));
+  expect_same_record(r.next(1), run_record(1.0));
+  expect_same_record(r.next(3), run_record(3.0));
   fs::remove_all(dir);
 }
 
 TEST(MonteCarloPartial, RunsAreReadInTheirOrderOnly) {
-  const std::string dir = fresh_dir("order");
-  io::PartialWriter w(dir, header(0, 1, 2));
-  w.add(0, record(0.0));
-  w.add(1, record(1.0));
+  const std::string dir = partial_test_dir("order");
+  io::PartialWriter w(dir, partial_header(0, 1, 2));
+  w.add(0, run_record(0.0));
+  w.add(1, run_record(1.0));
   w.finish();
   io::PartialReader r(dir);
   EXPECT_THROW(r.next(1), FileError); // run 0 comes first
@@ -164,10 +164,10 @@ TEST(MonteCarloPartial, RunsAreReadInTheirOrderOnly) {
 }
 
 TEST(MonteCarloPartial, UnfinishedTruncatedOrForeignFilesAreRefused) {
-  const std::string dir = fresh_dir("bad");
+  const std::string dir = partial_test_dir("bad");
   {
-    io::PartialWriter w(dir, header(0, 1, 2));
-    w.add(0, record(0.0));
+    io::PartialWriter w(dir, partial_header(0, 1, 2));
+    w.add(0, run_record(0.0));
     // Destroyed without finish(), as when the shard fails: no partial.bin.
   }
   EXPECT_FALSE(fs::exists(dir + "/partial.bin"));
@@ -176,8 +176,8 @@ TEST(MonteCarloPartial, UnfinishedTruncatedOrForeignFilesAreRefused) {
 
   // A file with fewer runs than its shard has (its trailer counts 1 of 2).
   {
-    io::PartialWriter w(dir, header(0, 1, 2));
-    w.add(0, record(0.0));
+    io::PartialWriter w(dir, partial_header(0, 1, 2));
+    w.add(0, run_record(0.0));
     w.finish();
   }
   try {
@@ -188,8 +188,8 @@ TEST(MonteCarloPartial, UnfinishedTruncatedOrForeignFilesAreRefused) {
   }
   // Cut short (a copy that broke off).
   {
-    io::PartialWriter w(dir, header(0, 1, 1));
-    w.add(0, record(0.0));
+    io::PartialWriter w(dir, partial_header(0, 1, 1));
+    w.add(0, run_record(0.0));
     w.finish();
   }
   fs::resize_file(dir + "/partial.bin", fs::file_size(dir + "/partial.bin") - 100);

@@ -12,8 +12,8 @@ namespace asvnav::io {
 
 namespace {
 
-constexpr char kMagic[] = "ASVNAV-MC-PART01"; // 16 bytes without the terminating zero
-constexpr char kEnd[] = "MCP-END1";           // 8 bytes
+constexpr char kPartialMagic[] = "ASVNAV-MC-PART01"; // 16 bytes without the terminating zero
+constexpr char kPartialEnd[] = "MCP-END1";           // 8 bytes
 constexpr std::size_t kMagicBytes = 16, kEndBytes = 8;
 constexpr std::size_t kTrailerBytes = 8 + 8 + kEndBytes;
 
@@ -280,7 +280,7 @@ PartialWriter::PartialWriter(const std::string& dir, const PartialHeader& header
     throw FileError(tmp_ + ": cannot create");
   Encoder e;
   encode_header(e, header);
-  f_.write(kMagic, kMagicBytes);
+  f_.write(kPartialMagic, kMagicBytes);
   const std::string len = le64(e.b.size());
   f_.write(len.data(), 8);
   f_.write(e.b.data(), static_cast<std::streamsize>(e.b.size()));
@@ -310,7 +310,7 @@ void PartialWriter::add(std::size_t index, const eval::RunRecord& r) {
 }
 
 std::uint64_t PartialWriter::finish() {
-  const std::string trailer = le64(0) + le64(runs_) + std::string(kEnd, kEndBytes);
+  const std::string trailer = le64(0) + le64(runs_) + std::string(kPartialEnd, kEndBytes);
   f_.write(trailer.data(), static_cast<std::streamsize>(trailer.size()));
   f_.close();
   if (!f_)
@@ -333,7 +333,8 @@ PartialReader::PartialReader(const std::string& dir) : path_(partial_path(dir)) 
   f_.open(path_, std::ios::binary);
   const std::uint64_t size = std::filesystem::file_size(path_, ec);
   std::string magic(kMagicBytes, '\0');
-  if (!f_ || ec || !f_.read(magic.data(), kMagicBytes) || magic != std::string(kMagic, kMagicBytes))
+  if (!f_ || ec || !f_.read(magic.data(), kMagicBytes) ||
+      magic != std::string(kPartialMagic, kMagicBytes))
     throw FileError(path_ + ": not an asvnav Monte Carlo partial result");
   const auto read_block = [&](std::uint64_t n) {
     std::string b(n, '\0');
@@ -356,7 +357,7 @@ PartialReader::PartialReader(const std::string& dir) : path_(partial_path(dir)) 
   Decoder dt{t, path_};
   const std::uint64_t zero = dt.u64(), runs = dt.u64();
   const std::size_t expected = eval::shard_runs(0, header_.shard.runs, header_.shard.shard).size();
-  if (zero != 0 || t.substr(16) != std::string(kEnd, kEndBytes) || runs != expected)
+  if (zero != 0 || t.substr(16) != std::string(kPartialEnd, kEndBytes) || runs != expected)
     throw FileError(path_ + ": incomplete partial result (" + std::to_string(expected) +
                     " runs expected)");
   f_.seekg(after_header);
