@@ -29,7 +29,7 @@ set(ASVNAV_API_HEADERS
   analysis/thrust_table.h
   io/filter_config.h io/scenario_config.h io/sensor_config.h io/vessel_config.h io/recording.h
   io/montecarlo_config.h
-  device/live_system.h)
+  device/live_system.h device/live_config.h)
 set(asvnav_todo ${ASVNAV_API_HEADERS})
 set(asvnav_headers "")
 while(asvnav_todo)

@@ -151,6 +151,17 @@ LiveSystem::~LiveSystem() {
     in->stop();
 }
 
+void LiveSystem::set_taps(LiveTaps taps) {
+  taps_ = std::move(taps);
+  pipe_.set_imu_sample_sink(taps_.imu);
+  pipe_.set_thruster_sink(taps_.thruster);
+  if (taps_.gnss)
+    pipe_.set_gnss_sample_sink([this](const sensors::GnssSample& g, const filter::GnssMeasurement&,
+                                      const filter::Estimate&) { taps_.gnss(g); });
+  else
+    pipe_.set_gnss_sample_sink({});
+}
+
 void LiveSystem::on_epoch(const nav::PipelineEpoch& e) {
   const nav::NavSolution& s = maker_.update(e.navigation(), e.imu, pipe_.gnss_reference(),
                                             pipe_.utc_clock(), pipe_.last_fix());
@@ -169,6 +180,8 @@ void LiveSystem::on_epoch(const nav::PipelineEpoch& e) {
     if (next_due_ns_[i] + half <= s.t_ns) // fell behind (a gap): start again from now
       next_due_ns_[i] = s.t_ns + period;
   }
+  if (taps_.epoch)
+    taps_.epoch(e, s);
 }
 
 LiveStatus LiveSystem::status(double t_s, double interval_s) {

@@ -72,6 +72,20 @@ struct LiveStatus {
   std::uint64_t epochs = 0;
 };
 
+/// Callbacks that see what the live system decodes and estimates, besides its outputs (the ROS
+/// node publishes them, docs/ros.md). Each is optional; all run on run()'s thread, in the
+/// pipeline's order, and should not block.
+struct LiveTaps {
+  /// The STIM300 driver's 200 Hz sample and its inclinometer sample (Pipeline::ImuSampleSink).
+  std::function<void(const sensors::ImuSample&, const sensors::InclinometerSample&)> imu;
+  /// One decoded GNSS epoch, once the estimators have it.
+  std::function<void(const sensors::GnssSample&)> gnss;
+  /// One thruster input from the encoders.
+  std::function<void(const filter::ThrusterMeasurement&)> thruster;
+  /// One estimator epoch with its navigation solution (after the outputs were written).
+  std::function<void(const nav::PipelineEpoch&, const nav::NavSolution&)> epoch;
+};
+
 /// "initialising", "aligning", "navigating", "dead reckoning".
 const char* mode_name(filter::Mode m);
 /// One status line (no newline).
@@ -92,6 +106,9 @@ public:
   void run(const std::function<bool()>& stop, double duration_s,
            const std::function<void(const LiveStatus&)>& status);
 
+  /// Sets the taps; call before run().
+  void set_taps(LiveTaps taps);
+
   const nav::Pipeline& pipeline() const { return pipe_; }
   std::uint64_t epochs() const { return epochs_; }
 
@@ -109,6 +126,7 @@ private:
   std::vector<std::uint64_t> last_bytes_;
 
   ChunkQueue queue_;
+  LiveTaps taps_;
   std::uint64_t epochs_ = 0;
   nav::NavSolution last_;
   bool have_solution_ = false;

@@ -334,6 +334,8 @@ void Pipeline::on_gnss(const sensors::GnssSample& g) {
 }
 
 void Pipeline::on_thruster(const filter::ThrusterMeasurement& m) {
+  if (thruster_sink_)
+    thruster_sink_(m);
   const double t0 = opt_.time_estimators ? clock() : 0.0;
   if (opt_.runs(EstimatorKind::kEkf))
     ekf_.process(m);

@@ -179,6 +179,8 @@ public:
   /// the filter and applied when the filter reached it, that EKF epoch's (within Ts/2 of it).
   /// The values are in the order of ResidualChannel's comment.
   using ResidualSink = std::function<void(ResidualChannel, TimeNs, std::span<const double>)>;
+  /// One thruster input (force and angle from the encoders) as the estimators get it.
+  using ThrusterSink = std::function<void(const filter::ThrusterMeasurement&)>;
 
   /// Throws ConfigError for inconsistent options (e.g. an empty throttle table).
   explicit Pipeline(const PipelineOptions& opt);
@@ -192,6 +194,7 @@ public:
   void set_imu_sample_sink(ImuSampleSink sink) { imu_sink_ = std::move(sink); }
   void set_gnss_sample_sink(GnssSampleSink sink) { gnss_sink_ = std::move(sink); }
   void set_residual_sink(ResidualSink sink);
+  void set_thruster_sink(ThrusterSink sink) { thruster_sink_ = std::move(sink); }
 
   /// Feeds one chunk of `device` received at host time t_ns. Chunks must be fed in receive
   /// order across devices (as io::RecordingReader::next delivers them).
@@ -256,6 +259,7 @@ private:
   ImuSampleSink imu_sink_;
   GnssSampleSink gnss_sink_;
   ResidualSink res_sink_;
+  ThrusterSink thruster_sink_;
   filter::Estimate residual_estimate_; ///< the EKF's innovations, for the residual sink
   PipelineStats stats_;                ///< the estimator stage's counts
   UtcClock utc_;
