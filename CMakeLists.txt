@@ -20,6 +20,17 @@ option(ASVNAV_SANITIZER_SUITE "Library unity build, no program or CLI tests (san
 option(ASVNAV_BUILD_PYTHON "Build the Python module asvnav (pybind11)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# The ROS 1 node (ros/, docs/ros.md): Debian's roscpp, found by pkg-config. Built by default when
+# found; off in the asan and fuzz presets (the release suite tests it).
+find_package(PkgConfig)
+if(PkgConfig_FOUND)
+  pkg_check_modules(ROS IMPORTED_TARGET roscpp tf2_ros)
+endif()
+option(ASVNAV_BUILD_ROS "Build the ROS 1 node asvnav_ros (needs Debian's roscpp)" ${ROS_FOUND})
+if(ASVNAV_BUILD_ROS AND NOT ROS_FOUND)
+  message(FATAL_ERROR "ASVNAV_BUILD_ROS is on but roscpp and tf2_ros were not found by "
+                      "pkg-config (scripts/install-deps installs them)")
+endif()
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -41,6 +52,9 @@ add_subdirectory(src)
 add_subdirectory(apps)
 if(ASVNAV_BUILD_PYTHON)
   add_subdirectory(bindings)
+endif()
+if(ASVNAV_BUILD_ROS)
+  add_subdirectory(ros)
 endif()
 if(ASVNAV_BUILD_TESTS)
   enable_testing()

@@ -57,7 +57,7 @@ build-fuzz: deps
 fuzz: build-fuzz
 	@scripts/run-fuzz build/fuzz/fuzz $${FUZZ_SECONDS:-60}
 
-FORMAT_FILES = find src apps bindings tests bench fuzz \( -name '*.cpp' -o -name '*.h' \) -print0
+FORMAT_FILES = find src apps bindings ros tests bench fuzz \( -name '*.cpp' -o -name '*.h' \) -print0
 
 format: deps
 	@$(FORMAT_FILES) | xargs -0 clang-format -i

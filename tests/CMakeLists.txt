@@ -7,12 +7,18 @@ foreach(dir ${test_dirs})
   if(ASVNAV_SANITIZER_SUITE AND mod STREQUAL "apps")
     continue() # the CLI tests run in the release suite only (CMakeLists.txt)
   endif()
+  if(mod STREQUAL "ros" AND NOT ASVNAV_BUILD_ROS)
+    continue() # the ROS node's tests, with the node (ros/CMakeLists.txt)
+  endif()
   if(IS_DIRECTORY ${dir} AND NOT mod STREQUAL "data")
     file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
     if(srcs)
       add_executable(test_${mod} ${srcs})
       target_compile_options(test_${mod} PRIVATE ${ASVNAV_WARNINGS})
       target_link_libraries(test_${mod} PRIVATE asvnav_all GTest::gtest GTest::gtest_main)
+      if(mod STREQUAL "ros")
+        target_link_libraries(test_${mod} PRIVATE asvnav_ros_frames)
+      endif()
       target_precompile_headers(test_${mod} PRIVATE <gtest/gtest.h> <Eigen/Dense>)
       # Unity files of up to 8 tests (CI build time: about half the compile time of one file
       # each); not the CLI tests, whose files each have their own helpers of the same names.
@@ -63,4 +69,16 @@ if(ASVNAV_BUILD_PYTHON AND NOT ASVNAV_SANITIZER_SUITE)
     set_tests_properties(python_${name} PROPERTIES TIMEOUT 300
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;ASVNAV_BIN=$<TARGET_FILE:asvnav>;ASVNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
+endif()
+
+# The ROS node end to end (tests/ros/node_test.py: its own roscore on the loopback address, the
+# node under roslaunch on a simulated recording through file: devices, a rospy subscriber). Its processes are ended by
+# the script, which gives up after 100 s, inside this timeout. Run alone: its subscriber's load
+# (some 1000 messages a second into rospy) delays the real-time CLI tests run beside it (it made
+# LiveCli.UnpluggedDevicesAreReopenedAndTheFilterCarriesOn miss its reacquisition time).
+if(ASVNAV_BUILD_ROS AND NOT ASVNAV_SANITIZER_SUITE)
+  add_test(NAME ros_node
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ros/node_test.py
+      $<TARGET_FILE:asvnav> $<TARGET_FILE:asvnav_ros> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/ros)
+  set_tests_properties(ros_node PROPERTIES TIMEOUT 120 RUN_SERIAL ON)
 endif()

@@ -1,0 +1,13 @@
+<?xml version="1.0"?>
+<!-- The ROS package of the node, so that roslaunch finds it (docs/ros.md, "The launch file").
+     The build tree's package is build/<preset>/ros: ROS_PACKAGE_PATH=build/release/ros. -->
+<package format="2">
+  <name>asvnav</name>
+  <version>0.1.0</version>
+  <description>State estimation of an autonomous survey vessel: the asvnav_ros node.</description>
+  <maintainer email="asvnav@example.org">asvnav</maintainer>
+  <license>proprietary</license>
+  <export>
+    <build_type>cmake</build_type>
+  </export>
+</package>
