@@ -490,6 +490,7 @@ py::dict estimate_dict(const filter::Estimate& e) {
   d["P_pos"] = to_array(e.P_pos);
   d["P_att"] = to_array(e.P_att);
   d["P_vel"] = to_array(e.P_vel);
+  d["P_pos_att"] = to_array(e.P_pos_att);
   d["time_since_fix_s"] = e.time_since_fix_s;
   d["nis_imu"] = e.nis_imu;
   d["nis_inclinometer"] = e.nis_inclinometer;

@@ -153,8 +153,8 @@ nav_msgs::Odometry odometry_message(const filter::Estimate& e, const Stamper& st
   m.pose.pose.position.z = p_enu(2);
   m.pose.pose.orientation =
       quat(rep103::orientation_enu_flu_from_euler(e.x.segment<3>(StateID::kAtt)));
-  // filter::Estimate carries the position and attitude blocks of P, not their cross-covariance.
-  put(m.pose.covariance, rep103::pose_covariance_enu_flu(known(e.P_pos), known(e.P_att)));
+  put(m.pose.covariance,
+      rep103::pose_covariance_enu_flu(known(e.P_pos), known(e.P_att), known(e.P_pos_att)));
   m.twist.twist.linear = vec(rep103::flu_from_frd(e.x.segment<3>(StateID::kVel)));
   m.twist.twist.angular = vec(rep103::flu_from_frd(e.x.segment<3>(StateID::kRate)));
   const Vector3d s_w = e.sigma.segment<3>(StateID::kRate);

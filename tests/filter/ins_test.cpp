@@ -246,6 +246,47 @@ TEST(InsJacobians, TransitionMatchesTheMechanisation) {
   }
 }
 
+// The estimate's pose covariance (P_pos, P_att and their cross-covariance P_pos_att, for the ROS
+// node's joint pose covariance) is J P J^T with J the Jacobian of (CG position, Euler angles)
+// over the error state, here by central differences of ins_estimate itself.
+TEST(InsJacobians, EstimatePoseCovarianceIsTheFirstOrderMapOfP) {
+  core::RandomStream rs(61);
+  EkfOptions sh;
+  sh.imu_lever_arm_b_m = Vector3d(0.3, -0.2, 0.5);
+  ImuMeasurement imu;
+  imu.gyro_rad_s = Vector3d(0.01, -0.02, 0.05);
+  imu.accel_m_s2 = Vector3d(0.1, 0.2, -9.8);
+  for (int i = 0; i < kJacobianTrials; ++i) {
+    const InsState x = random_ins_state(rs, i);
+    InsCov A;
+    for (int r = 0; r < kInsErrorDim; ++r)
+      for (int c = 0; c < kInsErrorDim; ++c)
+        A(r, c) = rs.normal();
+    const InsCov P = A * A.transpose();
+    Estimate e;
+    ins_estimate(x, P, imu, sh, e);
+    const InsJacobian<6> J = numeric_jacobian<6>(
+        [&](const InsState& s) {
+          Estimate es;
+          ins_estimate(s, P, imu, sh, es);
+          Eigen::Matrix<double, 6, 1> y;
+          y << es.x.segment<3>(S::kPos), es.x.segment<3>(S::kAtt);
+          return y;
+        },
+        x, 5);
+    const Eigen::Matrix<double, 6, 6> C = J * P * J.transpose();
+    // The differences are good to ~1e-10 relative (expect_close); through P (entries ~24) and
+    // two Jacobians, 1e-6 of the largest entry is far above that and far below a wrong block.
+    const double tol = 1e-6 * (1.0 + C.cwiseAbs().maxCoeff());
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_NEAR(e.P_pos(r, c), C(r, c), tol) << "trial " << i;
+        ASSERT_NEAR(e.P_att(r, c), C(3 + r, 3 + c), tol) << "trial " << i;
+        ASSERT_NEAR(e.P_pos_att(r, c), C(r, 3 + c), tol) << "trial " << i;
+      }
+  }
+}
+
 TEST(InsModels, BlockCovariancePropagationIsTheDenseProduct) {
   core::RandomStream rs(48);
   for (int i = 0; i < kJacobianTrials; ++i) {

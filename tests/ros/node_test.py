@@ -20,6 +20,7 @@ import sys
 import tempfile
 import time
 
+import numpy
 import yaml
 
 ASVNAV, NODE, SRC, PACKAGE = sys.argv[1:5]
@@ -285,8 +286,12 @@ def main():
     # Covariances: symmetric, positive variances; ENU/FLU order (frames.h).
     for m in (odom[len(odom) // 2], odom[-1]):
         c = m.pose.covariance
-        check(all(abs(c[6 * i + j] - c[6 * j + i]) < 1e-15 for i in range(6) for j in range(6))
-              and all(c[7 * i] > 0 for i in range(6)), "pose covariance symmetric, positive")
+        C = numpy.array(c).reshape(6, 6)
+        ev = numpy.linalg.eigvalsh(C)
+        check(numpy.abs(C - C.T).max() <= 1e-15 * numpy.abs(C).max() and ev.min() > 0 and
+              numpy.abs(C[:3, 3:]).max() > 0,
+              "pose covariance symmetric, positive definite, with position-attitude terms: "
+              "eigenvalues %s, largest cross term %g" % (ev, numpy.abs(C[:3, 3:]).max()))
         check(all(m.twist.covariance[7 * i] > 0 for i in range(6)), "twist variances positive")
     # The estimates against the truth after convergence (from 18 s on; tests/apps/live_cli_test):
     # position within 0.1 m, roll and pitch within 0.05 deg, heading within 0.15 deg. The

@@ -739,12 +739,14 @@ void Ekf::estimate(Estimate& e) const {
     e.P_pos = P_.block<3, 3>(StateID::kPos, StateID::kPos);
     e.P_att = P_.block<3, 3>(StateID::kAtt, StateID::kAtt);
     e.P_vel = P_.block<3, 3>(StateID::kVel, StateID::kVel);
+    e.P_pos_att = P_.block<3, 3>(StateID::kPos, StateID::kAtt);
     e.time_since_fix_s = ns_to_s(t_ - last_fix_t_);
   } else {
     e.sigma.setConstant(kNaN);
     e.P_pos.setConstant(kNaN);
     e.P_att.setConstant(kNaN);
     e.P_vel.setConstant(kNaN);
+    e.P_pos_att.setConstant(kNaN);
     e.time_since_fix_s = kNaN;
   }
 }

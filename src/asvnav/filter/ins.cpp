@@ -709,6 +709,7 @@ void Ins::estimate(Estimate& e) const {
   e.P_pos.setConstant(kNaN);
   e.P_att.setConstant(kNaN);
   e.P_vel.setConstant(kNaN);
+  e.P_pos_att.setConstant(kNaN);
   e.time_since_fix_s = kNaN;
   if (!initialised_)
     return;
@@ -749,6 +750,7 @@ void ins_estimate(const InsState& x, const InsCov& P, const ImuMeasurement& imu,
   e.P_pos = Jp * P * Jp.transpose();
   e.P_att = Ja * P * Ja.transpose();
   e.P_vel = Jv * P * Jv.transpose();
+  e.P_pos_att = Jp * P * Ja.transpose();
   e.sigma.segment<3>(S::kPos) = e.P_pos.diagonal().cwiseMax(0.0).cwiseSqrt();
   e.sigma.segment<3>(S::kAtt) = e.P_att.diagonal().cwiseMax(0.0).cwiseSqrt();
   e.sigma.segment<3>(S::kVel) = e.P_vel.diagonal().cwiseMax(0.0).cwiseSqrt();

@@ -117,6 +117,9 @@ struct Estimate {
   /// kVel, in x's parametrisation), for the NEES; NaN when not known.
   Matrix3d P_pos = Matrix3d::Constant(kNaN), P_att = Matrix3d::Constant(kNaN),
            P_vel = Matrix3d::Constant(kNaN);
+  /// Cross-covariance of the position (rows) and attitude (columns) blocks, in the same
+  /// parametrisation, for a joint pose covariance (the ROS node's); NaN when not known.
+  Matrix3d P_pos_att = Matrix3d::Constant(kNaN);
   double time_since_fix_s = kNaN;
   /// NIS of the last update of each channel at this epoch; NaN if none at this epoch.
   double nis_imu = kNaN, nis_inclinometer = kNaN, nis_gnss_position = kNaN, nis_gnss_heading = kNaN,
