@@ -66,14 +66,14 @@ format: deps
 format-check: deps
 	@$(FORMAT_FILES) | xargs -0 clang-format --dry-run -Werror
 
-# The format check, then clang-tidy (.clang-tidy) over src/ and apps/. clang-tidy reads the
+# The format check, then clang-tidy (.clang-tidy) over src/, apps/ and ros/. clang-tidy reads the
 # compile commands of build/lint, a configuration without precompiled headers (clang cannot
 # read GCC's); it is configured only, never built. eval/study.cpp is left out: it captures a
 # structured binding in a lambda (C++20), which clang 14's front end rejects.
 lint: format-check
 	@cmake -S . -B build/lint -DCMAKE_BUILD_TYPE=Release -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON \
 	  -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
-	@run-clang-tidy -quiet -p build/lint -j $(JOBS) '$(CURDIR)/(src|apps)/(?!asvnav/eval/study\.cpp$$)'
+	@run-clang-tidy -quiet -p build/lint -j $(JOBS) '$(CURDIR)/(src|apps|ros)/(?!asvnav/eval/study\.cpp$$)'
 
 clean:
 	rm -rf build
