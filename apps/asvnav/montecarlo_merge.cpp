@@ -15,6 +15,7 @@
 #include "command.h"
 #include "montecarlo_support.h"
 
+namespace asvnav::app::montecarlo_merge_command {
 namespace {
 
 using namespace asvnav;
@@ -80,3 +81,4 @@ app::Registrar
         });
 
 } // namespace
+} // namespace asvnav::app::montecarlo_merge_command

@@ -17,6 +17,9 @@
 
 #include "cli_util.h"
 
+// Its own namespace: the CLI tests are compiled as unity files (tests/CMakeLists.txt).
+namespace montecarlo_shard_cli_test {
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -217,3 +220,5 @@ TEST(MonteCarloShardCli, GnuParallelScriptOnLocalhost) {
   fs::remove(out + ".log");
   expect_same_study(ref, out + "/study");
 }
+
+} // namespace montecarlo_shard_cli_test
