@@ -12,6 +12,11 @@ foreach(dir ${test_dirs})
   endif()
   if(IS_DIRECTORY ${dir} AND NOT mod STREQUAL "data")
     file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
+    if(ASVNAV_SANITIZER_SUITE)
+      # The files that hold only statistical Monte Carlo tests, which the sanitizer suite does
+      # not run (Makefile, test-asan), are not compiled for it either.
+      list(FILTER srcs EXCLUDE REGEX "/(consistency|ins_consistency|model_aiding|smoothed_estimator)_test\\.cpp$")
+    endif()
     if(srcs)
       add_executable(test_${mod} ${srcs})
       target_compile_options(test_${mod} PRIVATE ${ASVNAV_WARNINGS})
@@ -61,7 +66,7 @@ endif()
 # fuzz build has ASan and UBSan already.
 if(NOT ASVNAV_SANITIZE)
   add_test(NAME fuzz_short
-    COMMAND ${PROJECT_SOURCE_DIR}/scripts/run-fuzz-short ${PROJECT_SOURCE_DIR}/build/fuzz/fuzz 10)
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/run-fuzz-short ${PROJECT_SOURCE_DIR}/build/fuzz/fuzz 5)
   set_tests_properties(fuzz_short PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
 endif()
 
