@@ -28,12 +28,13 @@ test: test-release test-asan
 test-release: build build-fuzz
 	@ctest --preset release -j $(JOBS)
 
-# The sanitizer suite is the library's unit tests (ASVNAV_SANITIZER_SUITE, CMakeLists.txt:
-# no program and no CLI tests) without the statistical
-# Monte Carlo tests (Consistency.NeesAndNis*, InsConsistency.*, ModelAiding.*, SmoothedEstimator.*;
-# CMakePresets.json): their code paths are those of the other tests, and under the sanitizers
-# they and the CLI tests' Monte Carlo runs took most of the CI time; the release suite runs them. It is compiled without debug information
-# (-g0, CMakePresets.json): a report names the functions; rebuild with -g for file and line.
+# The sanitizer suite is the library's unit tests (ASVNAV_SANITIZER_SUITE, CMakeLists.txt: no
+# program and no CLI tests) without the statistical Monte Carlo tests (Consistency.NeesAndNis*,
+# InsConsistency.*, ModelAiding.*, SmoothedEstimator.*; CMakePresets.json, and the files that
+# hold only them are not compiled, tests/CMakeLists.txt): their code paths are those of the
+# other tests, and under the sanitizers they and the CLI tests' Monte Carlo runs took most of
+# the CI time; the release suite runs them. It is compiled without debug information (-g0,
+# CMakePresets.json): a report names the functions; rebuild with -g for file and line.
 test-asan: build-asan
 	@ctest --preset asan -j $(JOBS)
 

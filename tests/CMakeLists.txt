@@ -15,7 +15,8 @@ foreach(dir ${test_dirs})
     if(ASVNAV_SANITIZER_SUITE)
       # The files that hold only statistical Monte Carlo tests, which the sanitizer suite does
       # not run (Makefile, test-asan), are not compiled for it either.
-      list(FILTER srcs EXCLUDE REGEX "/(consistency|ins_consistency|model_aiding|smoothed_estimator)_test\\.cpp$")
+      list(FILTER srcs EXCLUDE REGEX
+        "/(consistency|ins_consistency|model_aiding|smoothed_estimator)_test\\.cpp$")
     endif()
     if(srcs)
       add_executable(test_${mod} ${srcs})
@@ -85,10 +86,11 @@ if(ASVNAV_BUILD_PYTHON AND NOT ASVNAV_SANITIZER_SUITE)
 endif()
 
 # The ROS node end to end (tests/ros/node_test.py: its own roscore on the loopback address, the
-# node under roslaunch on a simulated recording through file: devices, a rospy subscriber). Its processes are ended by
-# the script, which gives up after 100 s, inside this timeout. Run alone: its subscriber's load
-# (some 1000 messages a second into rospy) delays the real-time CLI tests run beside it (it made
-# LiveCli.UnpluggedDevicesAreReopenedAndTheFilterCarriesOn miss its reacquisition time).
+# node under roslaunch on a simulated recording through file: devices, a rospy subscriber). Its
+# processes are ended by the script, which gives up after 100 s, inside this timeout. Run alone:
+# its subscriber's load (some 1000 messages a second into rospy) delays the real-time CLI tests
+# run beside it (it made LiveCli.UnpluggedDevicesAreReopenedAndTheFilterCarriesOn miss its
+# reacquisition time).
 if(ASVNAV_BUILD_ROS AND NOT ASVNAV_SANITIZER_SUITE)
   add_test(NAME ros_node
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ros/node_test.py
