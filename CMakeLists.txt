@@ -44,8 +44,8 @@ include(GNUInstallDirs)
 set(ASVNAV_WARNINGS -Wall -Wextra -Wpedantic -Werror)
 # AddressSanitizer and UBSan. Five of UBSan's checks are left out: ASan reports a null
 # dereference and an access outside an object itself (null, object-size), and alignment, vptr
-# and pointer-overflow instrument every pointer use of Eigen's expression templates, which
-# doubled the build's compile time (docs/performance.md, "CI time").
+# and pointer-overflow instrument every pointer use of Eigen's expression templates, the bulk
+# of the build's compile time (docs/performance.md, "CI time").
 if(ASVNAV_SANITIZE)
   set(ASVNAV_SANITIZER_FLAGS -fsanitize=address,undefined
     -fno-sanitize=null,object-size,alignment,vptr,pointer-overflow)

@@ -785,39 +785,6 @@ py::dict whiteness(const Array& x, const std::vector<std::size_t>& lags, std::si
 
 // ---- 5. the Monte Carlo study ----
 
-// The whiteness table of run 0's residuals as asvnav montecarlo makes it
-// (apps/asvnav/montecarlo.cpp): at least 50 samples, L = min(20, n / 5) lags, white and normal
-// at the 5 % level; a constant series has no row.
-std::vector<io::WhitenessRow> whiteness_rows(const std::vector<eval::ResidualSeries>& res) {
-  std::vector<io::WhitenessRow> rows;
-  for (const auto& r : res) {
-    io::WhitenessRow w;
-    w.name = r.name;
-    w.samples = r.values.size();
-    if (r.values.size() < 50)
-      continue;
-    const std::size_t L = std::min<std::size_t>(20, r.values.size() / 5);
-    try {
-      const auto rep = analysis::whiteness(r.values, {L}, L);
-      w.lags = static_cast<int>(L);
-      w.acf.push_back(1.0);
-      w.acf.insert(w.acf.end(), rep.acf.begin(), rep.acf.end());
-      w.acf_bound = rep.acf_bound;
-      w.acf_fraction_outside = rep.acf_outside_fraction;
-      w.ljung_box_q = rep.ljung_box.at(0).q;
-      w.ljung_box_p = rep.ljung_box.at(0).p;
-      w.jarque_bera = rep.jarque_bera.statistic;
-      w.jarque_bera_p = rep.jarque_bera.p;
-      w.white = w.ljung_box_p >= 0.05;
-      w.normal = w.jarque_bera_p >= 0.05;
-    } catch (const DomainError&) {
-      continue;
-    }
-    rows.push_back(std::move(w));
-  }
-  return rows;
-}
-
 // The study of `asvnav montecarlo` (apps/asvnav/montecarlo.cpp) without its files: the INS
 // decides the verdict unless the evaluation file says otherwise; returns summary.json's content
 // with the whiteness of run 0's residuals.
@@ -867,7 +834,7 @@ py::object montecarlo(const Path& scenario, std::size_t runs, std::optional<std:
   {
     py::gil_scoped_release release;
     const eval::StudyResult R = eval::run_study(setup, 0, ro, &meta.statistics_wall_s);
-    j = io::montecarlo_summary(R, meta, whiteness_rows(R.residuals));
+    j = io::montecarlo_summary(R, meta, io::montecarlo_whiteness_rows(R.residuals));
   }
   return json_to_python(j);
 }

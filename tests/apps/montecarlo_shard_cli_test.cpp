@@ -205,7 +205,7 @@ TEST(MonteCarloShardCli, KilledShardRunAgainGivesTheSameMerge) {
 // shards as two local jobs, then the merge; equals the unsharded study.
 TEST(MonteCarloShardCli, GnuParallelScriptOnLocalhost) {
   if (std::system("command -v parallel >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "GNU parallel is not installed (scripts/install-deps installs it)";
+    FAIL() << "GNU parallel is not installed (scripts/install-deps installs it)";
   const std::string args = "--runs 3 --seed 11";
   const std::string ref = tmp("pref"), out = tmp("parallel");
   ASSERT_EQ(mc(args + " --out " + ref).rc, 0);

@@ -518,12 +518,7 @@ StudyResult run_study(const MonteCarloSetup& s, std::size_t first_run, const Run
   StudyAccumulator acc(setup.study, montecarlo_epochs(setup), ro.runs, first_run);
   run_shard(setup, first_run, ro.runs, Shard{}, ro,
             [&](std::size_t i, RunRecord&& r) { acc.add(i, std::move(r)); });
-  const auto t0 = std::chrono::steady_clock::now();
-  StudyResult R = acc.finish();
-  if (statistics_wall_s)
-    *statistics_wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return R;
+  return finish_study(acc, statistics_wall_s);
 }
 
 } // namespace asvnav::eval

@@ -111,6 +111,15 @@ std::vector<std::size_t> check_shards(const std::vector<ShardHeader>& headers,
   return position;
 }
 
+StudyResult finish_study(const StudyAccumulator& acc, double* statistics_wall_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StudyResult R = acc.finish();
+  if (statistics_wall_s)
+    *statistics_wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return R;
+}
+
 StudyResult merge_shards(const std::vector<ShardHeader>& headers,
                          const std::vector<std::string>& names, const RunReader& read,
                          double* statistics_wall_s) {
@@ -119,12 +128,7 @@ StudyResult merge_shards(const std::vector<ShardHeader>& headers,
   StudyAccumulator acc(h0.study, h0.epochs, h0.runs);
   for (std::size_t i = 0; i < h0.runs; ++i)
     acc.add(i, read(position[i % h0.shard.count], i));
-  const auto t0 = std::chrono::steady_clock::now();
-  StudyResult R = acc.finish();
-  if (statistics_wall_s)
-    *statistics_wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return R;
+  return finish_study(acc, statistics_wall_s);
 }
 
 } // namespace asvnav::eval

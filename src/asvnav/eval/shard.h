@@ -65,6 +65,9 @@ struct ShardHeader {
 std::vector<std::size_t> check_shards(const std::vector<ShardHeader>& headers,
                                       const std::vector<std::string>& names);
 
+/// acc.finish(); `statistics_wall_s`, if given, gets its wall time.
+StudyResult finish_study(const StudyAccumulator& acc, double* statistics_wall_s);
+
 /// Reads the record of run `index` from the shard at `position` of the headers (the shard's runs
 /// are asked for in increasing order).
 using RunReader = std::function<RunRecord(std::size_t position, std::size_t index)>;

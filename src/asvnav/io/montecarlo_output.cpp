@@ -1,5 +1,6 @@
 #include "asvnav/io/montecarlo_output.h"
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <chrono>
@@ -8,6 +9,8 @@
 #include <string>
 #include <utility>
 
+#include "asvnav/analysis/whiteness.h"
+#include "asvnav/core/error.h"
 #include "asvnav/core/units.h"
 #include "asvnav/io/csv_writer.h"
 
@@ -564,6 +567,36 @@ void write_montecarlo_outputs(const std::string& dir, const StudyResult& R, Mont
         fmt("%.2f", m.statistics_wall_s) + " s wall.\n";
   write_text(dir + "/report.md", md);
   write_json(dir + "/summary.json", montecarlo_summary(R, m, whiteness));
+}
+
+std::vector<WhitenessRow> montecarlo_whiteness_rows(const std::vector<eval::ResidualSeries>& res) {
+  std::vector<WhitenessRow> rows;
+  for (const auto& r : res) {
+    WhitenessRow w;
+    w.name = r.name;
+    w.samples = r.values.size();
+    if (r.values.size() < 50)
+      continue;
+    const std::size_t L = std::min<std::size_t>(20, r.values.size() / 5);
+    try {
+      const auto rep = analysis::whiteness(r.values, {L}, L);
+      w.lags = static_cast<int>(L);
+      w.acf.push_back(1.0);
+      w.acf.insert(w.acf.end(), rep.acf.begin(), rep.acf.end());
+      w.acf_bound = rep.acf_bound;
+      w.acf_fraction_outside = rep.acf_outside_fraction;
+      w.ljung_box_q = rep.ljung_box.at(0).q;
+      w.ljung_box_p = rep.ljung_box.at(0).p;
+      w.jarque_bera = rep.jarque_bera.statistic;
+      w.jarque_bera_p = rep.jarque_bera.p;
+      w.white = w.ljung_box_p >= 0.05;
+      w.normal = w.jarque_bera_p >= 0.05;
+    } catch (const DomainError&) {
+      continue; // constant or too short: no test
+    }
+    rows.push_back(std::move(w));
+  }
+  return rows;
 }
 
 } // namespace asvnav::io

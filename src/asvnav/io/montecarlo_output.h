@@ -36,6 +36,10 @@ struct WhitenessRow {
   std::vector<double> acf; ///< lags 0..L (for the figure)
 };
 
+/// The whiteness table of a study's residuals (run 0's): each series with at least 50 samples,
+/// L = min(20, n / 5) lags, white and normal at the 5 % level; a constant series has no row.
+std::vector<WhitenessRow> montecarlo_whiteness_rows(const std::vector<eval::ResidualSeries>& res);
+
 /// summary.json content (timing under "timing", and the top-level "wall_time_s"; everything
 /// else is independent of the thread count).
 Json montecarlo_summary(const eval::StudyResult& R, const MonteCarloMeta& m,
