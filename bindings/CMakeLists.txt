@@ -17,6 +17,9 @@ target_compile_definitions(asvnav_python PRIVATE ASVNAV_VERSION="${PROJECT_VERSI
 target_link_libraries(asvnav_python PRIVATE asvnav_all)
 # No precompiled header: for one translation unit it would not pay.
 install(TARGETS asvnav_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
+# The type stubs beside the module, in the build tree and installed (PEP 561's stub file).
+configure_file(asvnav.pyi ${CMAKE_BINARY_DIR}/python/asvnav.pyi COPYONLY)
+install(FILES asvnav.pyi DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
 # The Debian package's dependency: the interpreter version the module is built for.
 math(EXPR py_next "${Python3_VERSION_MINOR} + 1")
 set(ASVNAV_PYTHON_DEPENDS

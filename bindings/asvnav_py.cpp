@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -32,15 +34,21 @@
 #include "asvnav/io/filter_config.h"
 #include "asvnav/io/montecarlo_config.h"
 #include "asvnav/io/montecarlo_output.h"
+#include "asvnav/io/montecarlo_setup.h"
 #include "asvnav/io/nmea_json.h"
+#include "asvnav/io/pipeline_config.h"
 #include "asvnav/io/recording.h"
 #include "asvnav/io/scenario_config.h"
 #include "asvnav/io/sensor_config.h"
+#include "asvnav/io/simulation_recording.h"
+#include "asvnav/io/truth_csv.h"
 #include "asvnav/io/vessel_config.h"
 #include "asvnav/io/yaml_reader.h"
 #include "asvnav/nav/pipeline.h"
+#include "asvnav/nav/solution.h"
 #include "asvnav/protocol/nmea.h"
 #include "asvnav/protocol/stim300_framer.h"
+#include "asvnav/sim/sensor_emulator.h"
 #include "asvnav/sim/truth.h"
 
 namespace py = pybind11;
@@ -146,16 +154,101 @@ io::FilterConfig filter_config_from(const std::optional<Path>& config,
 
 // ---- 1. the simulator ----
 
-py::dict simulate(const Path& scenario, const std::optional<Path>& vessel,
-                  std::optional<std::uint64_t> seed, double output_rate_hz) {
+// A scenario file, or a dict in the scenario file's schema (written as JSON, which YAML reads,
+// so the loader checks it as strictly as a file; numpy arrays become lists).
+sim::Scenario scenario_from(const py::object& scenario, std::string& source) {
+  if (py::isinstance<py::dict>(scenario)) {
+    const py::object to_list = py::cpp_function([](const py::object& o) {
+      if (py::hasattr(o, "tolist"))
+        return o.attr("tolist")();
+      throw py::type_error("scenario: a value of type " +
+                           py::str(py::type::handle_of(o).attr("__name__")).cast<std::string>() +
+                           " is not a number, string, list or dict");
+    });
+    const std::string text = py::module_::import("json")
+                                 .attr("dumps")(scenario, py::arg("default") = to_list)
+                                 .cast<std::string>();
+    source = "(scenario dict)";
+    io::YamlMap m = io::YamlMap::load_string(text, source);
+    return io::read_scenario(m);
+  }
+  source = scenario.cast<Path>().string();
+  return io::load_scenario_file(source);
+}
+
+// One emulated device's bytes as received: all of them, and the receive time and first byte of
+// each chunk (the form decode_stim300 and decode_nmea take).
+struct RawStream {
+  std::string data;
+  std::vector<std::int64_t> t_ns, offset;
+};
+
+py::dict raw_stream_dict(const RawStream& r) {
+  py::dict d;
+  d["data"] = py::bytes(r.data);
+  py::array_t<std::int64_t> t(static_cast<py::ssize_t>(r.t_ns.size())),
+      o(static_cast<py::ssize_t>(r.offset.size()));
+  std::copy(r.t_ns.begin(), r.t_ns.end(), t.mutable_data());
+  std::copy(r.offset.begin(), r.offset.end(), o.mutable_data());
+  d["chunk_t_ns"] = t;
+  d["chunk_offset"] = o;
+  return d;
+}
+
+py::dict simulate(const py::object& scenario, const std::optional<Path>& vessel,
+                  std::optional<std::uint64_t> seed, double output_rate_hz, bool raw,
+                  const std::optional<Path>& stim300, const std::optional<Path>& gnss,
+                  const std::optional<Path>& recording) {
   const vessel::VesselParams p = vessel_from(vessel);
-  sim::Scenario sc = io::load_scenario_file(scenario.string());
+  std::string source;
+  sim::Scenario sc = scenario_from(scenario, source);
   if (seed)
     sc.seed = *seed;
+  const bool emulate = raw || recording;
   std::vector<sim::TruthSample> tr;
+  RawStream streams[3];
   {
     py::gil_scoped_release release;
-    tr = sim::simulate(p, sc, sc.seed, output_rate_hz);
+    std::unique_ptr<sim::SensorEmulator> emu;
+    std::unique_ptr<io::RecordingWriter> rec;
+    if (emulate) {
+      const io::Stim300Config s =
+          stim300 ? io::load_stim300_config(stim300->string()) : io::default_stim300_config();
+      const io::GnssConfig g =
+          gnss ? io::load_gnss_config(gnss->string()) : io::default_gnss_config();
+      const sim::SensorEmulatorOptions eo = io::simulation_emulator_options(s, g, sc);
+      if (recording) {
+        io::SimulationSources src;
+        src.scenario_file = source;
+        src.stim300_file = stim300 ? stim300->string() : "";
+        src.gnss_file = gnss ? gnss->string() : "";
+        src.truth_file = "truth.csv";
+        src.truth_rate_hz = output_rate_hz;
+        src.software_version = ASVNAV_VERSION;
+        rec = std::make_unique<io::RecordingWriter>(recording->string(),
+                                                    io::simulation_manifest(sc, eo, src));
+      }
+      emu = std::make_unique<sim::SensorEmulator>(
+          eo, sc.seed, [&](sim::RawDevice d, TimeNs t, std::span<const std::uint8_t> b) {
+            RawStream& r = streams[static_cast<std::size_t>(d)];
+            r.t_ns.push_back(t);
+            r.offset.push_back(static_cast<std::int64_t>(r.data.size()));
+            r.data.append(reinterpret_cast<const char*>(b.data()), b.size());
+            if (rec)
+              rec->write(static_cast<std::size_t>(d), t, b);
+          });
+    }
+    tr = sim::simulate(p, sc, sc.seed, output_rate_hz,
+                       emu ? std::function<void(const sim::TruthSample&)>(
+                                 [&emu](const sim::TruthSample& t) { emu->on_truth(t); })
+                           : std::function<void(const sim::TruthSample&)>());
+    if (rec) {
+      rec->close();
+      io::TruthCsvWriter csv(recording->string() + "/truth.csv");
+      for (const sim::TruthSample& t : tr)
+        csv.write(t);
+      csv.close();
+    }
   }
   const auto n = static_cast<py::ssize_t>(tr.size());
   py::array_t<double> eta({n, py::ssize_t{6}}), nu({n, py::ssize_t{6}}),
@@ -183,6 +276,13 @@ py::dict simulate(const Path& scenario, const std::optional<Path>& vessel,
       column<double>(tr, [](const sim::TruthSample& s) { return s.lever_rad; });
   d["scenario"] = sc.name;
   d["seed"] = sc.seed;
+  if (emulate) {
+    py::dict r;
+    r["stim300"] = raw_stream_dict(streams[0]);
+    r["gnss"] = raw_stream_dict(streams[1]);
+    r["encoders"] = raw_stream_dict(streams[2]);
+    d["raw"] = r;
+  }
   return d;
 }
 
@@ -213,14 +313,51 @@ protocol::Stim300Config stim300_config(int datagram, const std::string& gyro, in
   return c;
 }
 
-py::dict decode_stim300(const py::bytes& data, int datagram, const std::string& gyro,
-                        int acc_range) {
+// The chunks of `data` as received: chunk i starts at byte chunk_offset[i] and was received at
+// chunk_t_ns[i] (simulate(raw=True) gives both); without them, one chunk received at t = 0.
+// Calls feed(span, t_ns) per chunk; ValueError for offsets that do not partition the data.
+using Int64Array = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
+template <class Feed>
+void for_each_chunk(const py::bytes& data, const std::optional<Int64Array>& chunk_t_ns,
+                    const std::optional<Int64Array>& chunk_offset, Feed&& feed) {
+  const std::span<const std::uint8_t> all = byte_span(data);
+  if (!chunk_t_ns && !chunk_offset) {
+    feed(all, TimeNs{0});
+    return;
+  }
+  if (!chunk_t_ns || !chunk_offset)
+    throw py::value_error("chunk_t_ns and chunk_offset go together");
+  if (chunk_t_ns->ndim() != 1 || chunk_offset->ndim() != 1 ||
+      chunk_t_ns->size() != chunk_offset->size())
+    throw py::value_error("chunk_t_ns and chunk_offset: expected two 1-D arrays of one length");
+  const std::int64_t* t = chunk_t_ns->data();
+  const std::int64_t* o = chunk_offset->data();
+  const auto n = static_cast<std::size_t>(chunk_offset->size());
+  const auto size = static_cast<std::int64_t>(all.size());
+  if (n == 0 ? size != 0 : o[0] != 0)
+    throw py::value_error("chunk_offset: the first chunk must start at byte 0");
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t end = i + 1 < n ? o[i + 1] : size;
+    if (end < o[i] || end > size)
+      throw py::value_error("chunk_offset[" + std::to_string(i) + "] = " + std::to_string(o[i]) +
+                            ": offsets must increase within the " + std::to_string(size) +
+                            " bytes");
+    feed(all.subspan(static_cast<std::size_t>(o[i]), static_cast<std::size_t>(end - o[i])),
+         TimeNs{t[i]});
+  }
+}
+
+py::dict decode_stim300(const py::bytes& data, int datagram, const std::string& gyro, int acc_range,
+                        const std::optional<Int64Array>& chunk_t_ns,
+                        const std::optional<Int64Array>& chunk_offset) {
   protocol::Stim300Framer framer(stim300_config(datagram, gyro, acc_range));
   std::vector<protocol::Stim300Sample> s;
-  framer.feed(byte_span(data), 0, s);
+  for_each_chunk(data, chunk_t_ns, chunk_offset,
+                 [&](std::span<const std::uint8_t> c, TimeNs t) { framer.feed(c, t, s); });
   framer.flush(s);
   using S = protocol::Stim300Sample;
   py::dict d;
+  d["t_ns"] = column<std::int64_t>(s, [](const S& x) { return x.t_ns; });
   d["counter"] = column<std::uint8_t>(s, [](const S& x) { return x.counter; });
   d["latency_us"] = column<std::uint16_t>(s, [](const S& x) { return x.latency_us; });
   d["valid"] = column<bool>(s, [](const S& x) { return x.valid; });
@@ -319,13 +456,20 @@ const char* nmea_error_name(protocol::NmeaError e) {
   return "unknown";
 }
 
-py::dict decode_nmea(const py::bytes& data, std::size_t max_line) {
+py::dict decode_nmea(const py::bytes& data, std::size_t max_line,
+                     const std::optional<Int64Array>& chunk_t_ns,
+                     const std::optional<Int64Array>& chunk_offset) {
   protocol::NmeaOptions o;
   o.max_line_length = max_line;
   protocol::NmeaDecoder dec(o);
   py::list records;
-  auto sink = [&records](const protocol::NmeaRecord& r) { records.append(nmea_dict(r.sentence)); };
-  dec.feed(byte_span(data), 0, sink);
+  std::vector<std::int64_t> times;
+  auto sink = [&](const protocol::NmeaRecord& r) {
+    records.append(nmea_dict(r.sentence));
+    times.push_back(r.t_ns);
+  };
+  for_each_chunk(data, chunk_t_ns, chunk_offset,
+                 [&](std::span<const std::uint8_t> c, TimeNs t) { dec.feed(c, t, sink); });
   dec.flush(sink);
   const auto& st = dec.stats();
   py::dict stats;
@@ -340,6 +484,9 @@ py::dict decode_nmea(const py::bytes& data, std::size_t max_line) {
   stats["malformed"] = st.malformed;
   py::dict d;
   d["records"] = records;
+  py::array_t<std::int64_t> t(static_cast<py::ssize_t>(times.size()));
+  std::copy(times.begin(), times.end(), t.mutable_data());
+  d["t_ns"] = t;
   d["stats"] = stats;
   return d;
 }
@@ -594,15 +741,12 @@ py::dict recording_measurements(const Path& recording, const std::optional<Path>
   po.gnss = g.driver;
   po.vessel = vessel_from(vessel);
   io::RecordingReader rec(recording.string());
-  std::vector<std::optional<nav::PipelineDevice>> input;
-  for (const io::RecordingDevice& d : rec.manifest().devices)
-    input.push_back(nav::pipeline_device_for_protocol(d.protocol));
   nav::PipelineDecoder dec(po);
   std::vector<nav::PipelineEvent> ev;
-  io::RecordingChunk rc;
-  while (rec.next(rc))
-    if (input[rc.device])
-      dec.feed(*input[rc.device], rc.bytes, rc.t_ns, ev);
+  io::RecordingSource source(rec);
+  nav::DeviceChunk c;
+  while (source(c))
+    dec.feed(c.device, c.bytes, c.t_ns, ev);
   dec.finish(ev);
 
   std::vector<filter::ImuMeasurement> imu;
@@ -696,6 +840,92 @@ py::dict recording_measurements(const Path& recording, const std::optional<Path>
   return d;
 }
 
+// The navigation pipeline over a recording as `asvnav filter` runs it (io/pipeline_config.h),
+// on this thread: every epoch's row of estimates.csv, as arrays.
+py::dict filter_recording(const Path& recording, const std::string& estimator,
+                          const std::optional<Path>& config, const std::optional<Path>& vessel,
+                          const std::optional<Path>& stim300, const std::optional<Path>& gnss) {
+  io::PipelineFiles files;
+  files.config = config ? config->string() : "";
+  files.vessel = vessel ? vessel->string() : "";
+  files.stim300 = stim300 ? stim300->string() : "";
+  files.gnss = gnss ? gnss->string() : "";
+  io::FilterConfig fc;
+  const nav::PipelineOptions po = io::pipeline_options(files, estimator, fc);
+  io::RecordingReader rec(recording.string());
+  std::vector<filter::Estimate> est;
+  std::vector<Vector3d> cf;
+  std::vector<double> heave;
+  nav::PipelineStats stats;
+  filter::Counters counters;
+  {
+    py::gil_scoped_release release;
+    rec.check_index();
+    nav::Pipeline p(po);
+    nav::SolutionMaker solution(nav::SolutionOptions{}, fc.ekf); // its heave: of the CG
+    p.set_epoch_sink([&](const nav::PipelineEpoch& e) {
+      const filter::Estimate& k = e.navigation();
+      est.push_back(k);
+      cf.push_back(e.complementary.x.segment<3>(filter::StateID::kAtt));
+      heave.push_back(
+          solution.update(k, e.imu, p.gnss_reference(), p.utc_clock(), p.last_fix()).heave_m);
+    });
+    io::RecordingSource source(rec);
+    nav::DeviceChunk c;
+    while (source(c))
+      p.feed(c.device, c.bytes, c.t_ns);
+    p.finish();
+    stats = p.stats();
+    counters = p.navigation().counters();
+  }
+  using E = filter::Estimate;
+  const auto n = static_cast<py::ssize_t>(est.size());
+  py::array_t<double> eta({n, py::ssize_t{6}}), nu({n, py::ssize_t{6}}),
+      sigma_eta({n, py::ssize_t{6}}), sigma_nu({n, py::ssize_t{6}}), cf_att({n, py::ssize_t{3}});
+  auto a = eta.mutable_unchecked<2>(), b = nu.mutable_unchecked<2>(),
+       sa = sigma_eta.mutable_unchecked<2>(), sb = sigma_nu.mutable_unchecked<2>(),
+       c = cf_att.mutable_unchecked<2>();
+  py::list modes;
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const E& e = est[static_cast<std::size_t>(i)];
+    for (int j = 0; j < 6; ++j) {
+      a(i, j) = e.x(filter::StateID::kPos + j);
+      b(i, j) = e.x(filter::StateID::kVel + j);
+      sa(i, j) = e.sigma(filter::StateID::kPos + j);
+      sb(i, j) = e.sigma(filter::StateID::kVel + j);
+    }
+    for (int j = 0; j < 3; ++j)
+      c(i, j) = cf[static_cast<std::size_t>(i)](j);
+    modes.append(mode_name(e.mode));
+  }
+  py::dict d;
+  d["t_ns"] = column<std::int64_t>(est, [](const E& e) { return e.t_ns; });
+  d["t"] = column<double>(est, [](const E& e) { return ns_to_s(e.t_ns); });
+  d["eta"] = eta;
+  d["nu"] = nu;
+  d["sigma_eta"] = sigma_eta;
+  d["sigma_nu"] = sigma_nu;
+  d["mode"] = modes;
+  d["time_since_fix_s"] = column<double>(est, [](const E& e) { return e.time_since_fix_s; });
+  d["nis_imu"] = column<double>(est, [](const E& e) { return e.nis_imu; });
+  d["nis_inclinometer"] = column<double>(est, [](const E& e) { return e.nis_inclinometer; });
+  d["nis_gnss_position"] = column<double>(est, [](const E& e) { return e.nis_gnss_position; });
+  d["nis_gnss_heading"] = column<double>(est, [](const E& e) { return e.nis_gnss_heading; });
+  d["nis_gnss_velocity"] = column<double>(est, [](const E& e) { return e.nis_gnss_velocity; });
+  d["cf_att"] = cf_att;
+  d["heave_m"] = vector_array(heave);
+  d["counters"] = counters_dict(counters);
+  py::dict st;
+  st["imu_samples"] = stats.imu_samples;
+  st["imu_samples_invalid"] = stats.imu_samples_invalid;
+  st["inclinometer_samples"] = stats.inclinometer_samples;
+  st["gnss_epochs"] = stats.gnss_epochs;
+  st["encoder_lines"] = stats.encoder_lines;
+  st["encoder_lines_bad"] = stats.encoder_lines_bad;
+  d["stats"] = st;
+  return d;
+}
+
 // ---- 4. Allan deviation and whiteness ----
 
 analysis::TauSpacing spacing_from(const std::string& s) {
@@ -785,41 +1015,26 @@ py::dict whiteness(const Array& x, const std::vector<std::size_t>& lags, std::si
 
 // ---- 5. the Monte Carlo study ----
 
-// The study of `asvnav montecarlo` (apps/asvnav/montecarlo.cpp) without its files: the INS
-// decides the verdict unless the evaluation file says otherwise; returns summary.json's content
-// with the whiteness of run 0's residuals.
+// The study of `asvnav montecarlo` from the same files (io::load_montecarlo_study), without its
+// output files: returns summary.json's content with the whiteness of run 0's residuals.
 py::object montecarlo(const Path& scenario, std::size_t runs, std::optional<std::uint64_t> seed,
                       unsigned threads, const std::optional<Path>& config,
                       const std::optional<Path>& filter_file, const std::optional<Path>& vessel,
-                      const std::optional<Path>& stim300, const std::optional<Path>& gnss) {
+                      const std::optional<Path>& stim300, const std::optional<Path>& gnss,
+                      const std::vector<std::string>& estimators) {
   if (runs == 0)
     throw UsageError("runs must be at least 1");
-  eval::MonteCarloSetup setup;
-  setup.study.verdict_estimator = "ins";
-  setup.vessel = vessel_from(vessel);
-  setup.scenario = io::load_scenario_file(scenario.string());
-  const auto stim =
-      stim300 ? io::load_stim300_config(stim300->string()) : io::default_stim300_config();
-  const auto gn = gnss ? io::load_gnss_config(gnss->string()) : io::default_gnss_config();
-  setup.sensors.stim300 = stim.emulator;
-  setup.sensors.gnss = gn.emulator;
-  setup.stim300_driver = stim.driver;
-  setup.gnss_driver = gn.driver;
-  if (config) {
-    auto m = io::YamlMap::load_file(config->string());
-    io::read_study_options(m, setup.study);
-    if (auto t = m.get_map_optional("truth_perturbation"))
-      setup.scenario.truth_perturbation = io::read_truth_perturbation(*t);
-    m.finish();
-  }
-  io::FilterConfig fc = io::filter_defaults_from_sensors(stim, gn);
-  if (filter_file)
-    fc = io::load_filter_config(filter_file->string(), fc);
-  setup.ekf = fc.ekf;
-  setup.complementary = fc.complementary;
-  setup.ins = fc.ins;
-  setup.seed = seed ? *seed : setup.scenario.seed;
-  nav::check_lever_arm_owners(eval::montecarlo_pipeline_options(setup, {}));
+  io::MonteCarloInputs in;
+  in.scenario_file = scenario.string();
+  in.vessel_file = vessel ? vessel->string() : "";
+  in.stim300_file = stim300 ? stim300->string() : "";
+  in.gnss_file = gnss ? gnss->string() : "";
+  in.config_file = config ? config->string() : "";
+  in.filter_file = filter_file ? filter_file->string() : "";
+  in.seed = seed;
+  in.estimators = estimators;
+  in.estimators_option = "estimators";
+  const eval::MonteCarloSetup setup = io::load_montecarlo_study(in).setup;
   eval::RunnerOptions ro;
   ro.runs = runs;
   ro.threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
@@ -879,22 +1094,32 @@ PYBIND11_MODULE(asvnav, m) {
   });
 
   m.def("simulate", &simulate, py::arg("scenario"), py::arg("vessel") = py::none(),
-        py::arg("seed") = py::none(), py::arg("output_rate_hz") = 200.0,
-        "The truth of a scenario file as asvnav simulate integrates it (full 6-DOF model, RK4 "
-        "at the scenario rate), at output_rate_hz: dict of t [s], t_ns, eta (N x 6) [m, rad], "
-        "nu (N x 6) [m/s, rad/s], nu_dot (N x 6), thrust_N, thruster_angle_rad, "
-        "throttle_lever_rad (the columns of truth.csv), scenario, seed.");
+        py::arg("seed") = py::none(), py::arg("output_rate_hz") = 200.0, py::arg("raw") = false,
+        py::arg("stim300") = py::none(), py::arg("gnss") = py::none(),
+        py::arg("recording") = py::none(),
+        "The truth of a scenario (a file, or a dict in the file's schema) as asvnav simulate "
+        "integrates it (full 6-DOF model, RK4 at the scenario rate), at output_rate_hz: dict of "
+        "t [s], t_ns, eta (N x 6) [m, rad], nu (N x 6) [m/s, rad/s], nu_dot (N x 6), thrust_N, "
+        "thruster_angle_rad, throttle_lever_rad (the columns of truth.csv), scenario, seed. "
+        "raw=True also emulates the sensors (asvnav simulate --raw; sensor files stim300, gnss): "
+        "raw = {stim300, gnss, encoders: {data (bytes), chunk_t_ns, chunk_offset}}. recording="
+        "DIR also writes them as a recording folder with DIR/truth.csv, for asvnav filter.");
 
   m.def("decode_stim300", &decode_stim300, py::arg("data"), py::arg("datagram") = 0x93,
-        py::arg("gyro") = "rate", py::arg("acc_range") = 10,
-        "STIM300 normal-mode datagrams in a byte string (asvnav decode stim300): dict of "
-        "counter, latency_us, valid, gyro (N x 3) [rad/s or rad], status_gyro, acc, incl "
+        py::arg("gyro") = "rate", py::arg("acc_range") = 10, py::arg("chunk_t_ns") = py::none(),
+        py::arg("chunk_offset") = py::none(),
+        "STIM300 normal-mode datagrams in a byte string (asvnav decode stim300), received as "
+        "chunks starting at chunk_offset at host times chunk_t_ns [ns] (default: one chunk at "
+        "0): dict of t_ns (the receive time of each datagram's last byte), counter, latency_us, "
+        "valid, gyro (N x 3) [rad/s or rad], status_gyro, acc, incl "
         "(N x 3) [m/s^2] with their status, temperatures [deg C] where the datagram has them, "
         "and the framer's stats.");
   m.def("decode_nmea", &decode_nmea, py::arg("data"),
         py::arg("max_line") = protocol::NmeaOptions{}.max_line_length,
-        "NMEA 0183 sentences in a byte string (asvnav decode nmea): dict of records (a list of "
-        "dicts with the keys of decode nmea --json) and stats (accepted, rejected by reason).");
+        py::arg("chunk_t_ns") = py::none(), py::arg("chunk_offset") = py::none(),
+        "NMEA 0183 sentences in a byte string (asvnav decode nmea), chunks as decode_stim300 "
+        "takes them: dict of records (a list of dicts with the keys of decode nmea --json), "
+        "t_ns (each record's receive time) and stats (accepted, rejected by reason).");
   m.def("parse_nmea", &parse_nmea_line, py::arg("line"),
         py::arg("max_line") = protocol::NmeaOptions{}.max_line_length,
         "One NMEA sentence -> dict; ValueError with the reason when it is not accepted.");
@@ -924,6 +1149,15 @@ PYBIND11_MODULE(asvnav, m) {
         "dict of imu (t_ns, gyro, accel), inclinometer (t_ns, roll_rad, pitch_rad; one per IMU "
         "sample), gnss (t_ns, quality, p_n, heading_rad, v_n, sigmas; NaN: absent), thruster "
         "(t_ns, f_N, alpha_rad) and order (0 IMU, 1 GNSS, 2 thruster, in processing order).");
+
+  m.def("filter_recording", &filter_recording, py::arg("recording"), py::arg("estimator") = "ins",
+        py::arg("config") = py::none(), py::arg("vessel") = py::none(),
+        py::arg("stim300") = py::none(), py::arg("gnss") = py::none(),
+        "The navigation pipeline over a recording folder as asvnav filter runs it (decoding, "
+        "the estimator ins or ekf, the complementary filter, the heave): dict of t [s], t_ns, "
+        "eta, nu, sigma_eta, sigma_nu (N x 6), mode, time_since_fix_s, nis_*, cf_att (N x 3), "
+        "heave_m (the columns of estimates.csv), the estimator's counters and the decoders' "
+        "stats.");
 
   m.def("allan_deviation", &allan, py::arg("y"), py::arg("tau0_s") = 1.0,
         py::arg("spacing") = "octave", py::arg("factors") = py::none(),
@@ -967,6 +1201,7 @@ PYBIND11_MODULE(asvnav, m) {
         py::arg("seed") = py::none(), py::arg("threads") = 0, py::arg("config") = py::none(),
         py::arg("filter") = py::none(), py::arg("vessel") = py::none(),
         py::arg("stim300") = py::none(), py::arg("gnss") = py::none(),
-        "The Monte Carlo study of asvnav montecarlo (files as its options): summary.json's "
-        "content as a dict.");
+        py::arg("estimators") = std::vector<std::string>{},
+        "The Monte Carlo study of asvnav montecarlo (files as its options; estimators as "
+        "--estimators, empty: the configuration's): summary.json's content as a dict.");
 }

@@ -28,7 +28,7 @@ set(ASVNAV_API_HEADERS
   analysis/allan.h analysis/whiteness.h analysis/static_noise.h analysis/sysid.h
   analysis/thrust_table.h
   io/filter_config.h io/scenario_config.h io/sensor_config.h io/vessel_config.h io/recording.h
-  io/montecarlo_config.h
+  io/montecarlo_config.h io/pipeline_config.h io/simulation_recording.h
   device/live_system.h device/live_config.h)
 set(asvnav_todo ${ASVNAV_API_HEADERS})
 set(asvnav_headers "")

@@ -5,50 +5,8 @@
 
 #include "asvnav/core/error.h"
 #include "asvnav/core/rotation.h"
-#include "asvnav/io/sensor_config.h"
-#include "asvnav/io/vessel_config.h"
 
 namespace asvnav::app {
-
-nav::PipelineOptions pipeline_options(const PipelineFiles& files, const std::string& estimator,
-                                      io::FilterConfig& fc) {
-  nav::PipelineOptions po;
-  const io::Stim300Config stim_cfg =
-      files.stim300.empty() ? io::default_stim300_config() : io::load_stim300_config(files.stim300);
-  const io::GnssConfig gnss_cfg =
-      files.gnss.empty() ? io::default_gnss_config() : io::load_gnss_config(files.gnss);
-  po.stim300 = stim_cfg.driver;
-  po.gnss = gnss_cfg.driver;
-  // Noise and geometry from the sensor files; the filter file overrides what it sets.
-  fc = io::filter_defaults_from_sensors(stim_cfg, gnss_cfg);
-  if (!files.config.empty())
-    fc = io::load_filter_config(files.config, fc);
-  po.ekf = fc.ekf;
-  po.complementary = fc.complementary;
-  po.ins = fc.ins;
-  po.estimator = nav::estimator_from_name(estimator);
-  if (!files.vessel.empty())
-    po.vessel = io::load_vessel_file(files.vessel);
-  nav::check_lever_arm_owners(po);
-  return po;
-}
-
-RecordingSource::RecordingSource(io::RecordingReader& rec) : rec_(rec) {
-  for (const io::RecordingDevice& d : rec.manifest().devices)
-    input_.push_back(nav::pipeline_device_for_protocol(d.protocol));
-}
-
-bool RecordingSource::operator()(nav::DeviceChunk& c) {
-  while (rec_.next(rc_)) {
-    if (!input_[rc_.device])
-      continue;
-    c.device = *input_[rc_.device];
-    c.t_ns = rc_.t_ns;
-    c.bytes.swap(rc_.bytes);
-    return true;
-  }
-  return false;
-}
 
 std::string config_used_header(const std::string& command, const std::string& recording,
                                const PipelineFiles& f) {

@@ -11,34 +11,16 @@
 #include "asvnav/core/types.h"
 #include "asvnav/io/filter_config.h"
 #include "asvnav/io/numeric_table.h"
+#include "asvnav/io/pipeline_config.h"
 #include "asvnav/io/recording.h"
 #include "asvnav/nav/pipeline.h"
 
 namespace asvnav::app {
 
-/// The configuration files of a pipeline run (empty: the defaults).
-struct PipelineFiles {
-  std::string config, vessel, stim300, gnss;
-};
-
-/// The pipeline's options: noise and geometry from the sensor files, overridden by what the
-/// filter file sets (returned in fc), the vessel file, and the navigation estimator by name.
-/// Throws ConfigError (a bad file or value, lever arms set twice) before any output.
-nav::PipelineOptions pipeline_options(const PipelineFiles& files, const std::string& estimator,
-                                      io::FilterConfig& fc);
-
-/// The pipeline's chunk source over a recording, for nav::run_threaded: the recording's chunks
-/// in order, those of devices the pipeline does not read (by their manifest protocol) skipped.
-class RecordingSource {
-public:
-  explicit RecordingSource(io::RecordingReader& rec);
-  bool operator()(nav::DeviceChunk& c);
-
-private:
-  io::RecordingReader& rec_;
-  std::vector<std::optional<nav::PipelineDevice>> input_; ///< per recorded device
-  io::RecordingChunk rc_;
-};
+// The pipeline's files, options and recording source (io/pipeline_config.h).
+using io::pipeline_options;
+using io::PipelineFiles;
+using io::RecordingSource;
 
 /// The head of config.used.yaml: the command, the recording and the files used.
 std::string config_used_header(const std::string& command, const std::string& recording,

@@ -23,6 +23,7 @@
 #include "asvnav/io/montecarlo_config.h"
 #include "asvnav/io/montecarlo_output.h"
 #include "asvnav/io/montecarlo_partial.h"
+#include "asvnav/io/montecarlo_setup.h"
 #include "asvnav/io/output.h"
 #include "asvnav/io/scenario_config.h"
 #include "asvnav/io/sensor_config.h"
@@ -225,42 +226,19 @@ int run(const Options& o) {
   const std::size_t first_run = o.run_index.value_or(0);
   const std::size_t runs = o.run_index ? 1 : o.runs;
 
-  eval::MonteCarloSetup setup;
-  // The INS decides the verdict unless the configuration says otherwise: it is the estimator
-  // that measures better (docs/filter.md, "Which estimator").
-  setup.study.verdict_estimator = "ins";
-  setup.vessel = o.vessel.empty() ? vessel::falcon360t_defaults() : io::load_vessel_file(o.vessel);
-  setup.scenario = io::load_scenario_file(o.scenario);
-  const auto stim =
-      o.stim300.empty() ? io::default_stim300_config() : io::load_stim300_config(o.stim300);
-  const auto gnss = o.gnss.empty() ? io::default_gnss_config() : io::load_gnss_config(o.gnss);
-  setup.sensors.stim300 = stim.emulator;
-  setup.sensors.gnss = gnss.emulator;
-  setup.stim300_driver = stim.driver;
-  setup.gnss_driver = gnss.driver;
-  if (!o.config.empty()) {
-    auto m = io::YamlMap::load_file(o.config);
-    io::read_study_options(m, setup.study);
-    if (auto t = m.get_map_optional("truth_perturbation")) // replaces the scenario's
-      setup.scenario.truth_perturbation = io::read_truth_perturbation(*t);
-    m.finish();
-  }
-  if (!o.estimators.empty()) {
-    try {
-      setup.study.estimators = eval::montecarlo_estimator_selection(
-          parse_names(o.estimators), setup.study.verdict_estimator, "--estimators");
-    } catch (const ConfigError& e) {
-      throw UsageError(e.what());
-    }
-  }
-  io::FilterConfig fc = io::filter_defaults_from_sensors(stim, gnss);
-  if (!o.filter.empty())
-    fc = io::load_filter_config(o.filter, fc);
-  setup.ekf = fc.ekf;
-  setup.complementary = fc.complementary;
-  setup.ins = fc.ins;
-  setup.seed = o.seed ? *o.seed : setup.scenario.seed;
-  nav::check_lever_arm_owners(eval::montecarlo_pipeline_options(setup, {})); // before any run
+  io::MonteCarloInputs in;
+  in.scenario_file = o.scenario;
+  in.vessel_file = o.vessel;
+  in.stim300_file = o.stim300;
+  in.gnss_file = o.gnss;
+  in.config_file = o.config;
+  in.filter_file = o.filter;
+  in.seed = o.seed;
+  if (!o.estimators.empty())
+    in.estimators = parse_names(o.estimators);
+  const io::MonteCarloStudy loaded = io::load_montecarlo_study(in);
+  const eval::MonteCarloSetup& setup = loaded.setup;
+  const io::FilterConfig& fc = loaded.filter;
 
   std::optional<eval::Shard> shard;
   if (!o.shard.empty()) {

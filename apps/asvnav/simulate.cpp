@@ -17,6 +17,7 @@
 #include "asvnav/io/recording.h"
 #include "asvnav/io/scenario_config.h"
 #include "asvnav/io/sensor_config.h"
+#include "asvnav/io/simulation_recording.h"
 #include "asvnav/io/truth_csv.h"
 #include "asvnav/io/vessel_config.h"
 #include "asvnav/sim/sensor_emulator.h"
@@ -53,34 +54,6 @@ struct Maxima {
   }
 };
 
-// The manifest of the --raw recording: the three devices in sim::RawDevice order, and what
-// `asvnav filter` needs to compare with the truth (truth file, origin of {n}).
-io::RecordingManifest raw_manifest(const Options& o, const sim::Scenario& sc,
-                                   const sim::SensorEmulatorOptions& eo) {
-  io::RecordingManifest m;
-  m.software_version = ASVNAV_VERSION;
-  m.start_time_utc = sim::format_utc_iso8601(eo.gnss.start_utc_unix_ns);
-  m.start_host_ns = 0;
-  const std::string dg =
-      io::stim300_protocol(static_cast<std::uint8_t>(eo.stim300.protocol.datagram));
-  m.devices = {{"stim300", "stim300.bin", dg, eo.stim300.baud_rate},
-               {"gnss", "gnss.nmea", "nmea0183", eo.gnss.baud_rate},
-               {"encoders", "encoders.txt", "asvnav-enc", eo.encoders.baud_rate}};
-  m.simulation = {{"scenario", sc.name},
-                  {"scenario_file", o.scenario},
-                  {"seed", sc.seed},
-                  {"truth_file", "../truth.csv"},
-                  {"truth_rate_hz", o.output_rate_hz},
-                  {"stim300_file", o.stim300},
-                  {"gnss_file", o.gnss},
-                  {"origin_lat_deg", eo.gnss.origin_lat_deg},
-                  {"origin_lon_deg", eo.gnss.origin_lon_deg},
-                  {"origin_h_ellipsoid_m", eo.gnss.origin_alt_msl_m + eo.gnss.geoid_separation_m},
-                  {"geoid_separation_m", eo.gnss.geoid_separation_m},
-                  {"host_time_is_simulation_time", true}};
-  return m;
-}
-
 int run(const Options& o) {
   const vessel::VesselParams p =
       o.vessel.empty() ? vessel::falcon360t_defaults() : io::load_vessel_file(o.vessel);
@@ -100,15 +73,11 @@ int run(const Options& o) {
   used["scenario"] = io::scenario_to_yaml(sc);
   std::optional<io::Stim300Config> stim;
   std::optional<io::GnssConfig> gnss;
+  sim::SensorEmulatorOptions emulator_options;
   if (o.raw) {
     stim = o.stim300.empty() ? io::default_stim300_config() : io::load_stim300_config(o.stim300);
     gnss = o.gnss.empty() ? io::default_gnss_config() : io::load_gnss_config(o.gnss);
-    const double imu_rate = stim->emulator.model.sample_rate_hz;
-    const double ratio = sc.rate_hz / imu_rate;
-    if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0)
-      throw ConfigError("simulate --raw: the truth rate (" + std::to_string(sc.rate_hz) +
-                        " Hz) must be a multiple of the IMU rate (" + std::to_string(imu_rate) +
-                        " Hz)");
+    emulator_options = io::simulation_emulator_options(*stim, *gnss, sc);
     used["raw"] = true;
     used["stim300_file"] = o.stim300.empty() ? std::string("(built-in defaults)") : o.stim300;
     used["gnss_file"] = o.gnss.empty() ? std::string("(built-in defaults)") : o.gnss;
@@ -126,14 +95,18 @@ int run(const Options& o) {
   std::unique_ptr<io::RecordingWriter> rec;
   std::unique_ptr<sim::SensorEmulator> emu;
   if (o.raw) {
-    sim::SensorEmulatorOptions base;
-    base.stim300 = stim->emulator;
-    base.gnss = gnss->emulator;
-    base.encoders.helm_gain = 1.0;
-    const sim::SensorEmulatorOptions eo = sim::scenario_emulator_options(base, sc);
-    rec = std::make_unique<io::RecordingWriter>(o.out + "/recording", raw_manifest(o, sc, eo));
+    io::SimulationSources src;
+    src.scenario_file = o.scenario;
+    src.stim300_file = o.stim300;
+    src.gnss_file = o.gnss;
+    src.truth_file = "../truth.csv";
+    src.truth_rate_hz = o.output_rate_hz;
+    src.software_version = ASVNAV_VERSION;
+    rec = std::make_unique<io::RecordingWriter>(o.out + "/recording",
+                                                io::simulation_manifest(sc, emulator_options, src));
     emu = std::make_unique<sim::SensorEmulator>(
-        eo, sc.seed, [&rec](sim::RawDevice d, TimeNs t, std::span<const std::uint8_t> b) {
+        emulator_options, sc.seed,
+        [&rec](sim::RawDevice d, TimeNs t, std::span<const std::uint8_t> b) {
           rec->write(static_cast<std::size_t>(d), t, b);
         });
     hooks.emplace_back([&emu](const sim::TruthSample& s) { emu->on_truth(s); });

@@ -68,3 +68,56 @@ def test_parse_nmea_one_line():
     assert g["alt_msl_m"] == 545.4 and g["time_utc"] == "12:35:19.000"
     with pytest.raises(ValueError, match="bad_checksum"):
         asvnav.parse_nmea("$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*48")
+
+
+def chunk_times_of(ends, times, offsets):
+    """The receive time of the chunk holding each byte position in `ends`."""
+    return times[np.searchsorted(offsets, ends, side="right") - 1]
+
+
+def test_stim300_sample_times_from_chunks(raw_sim):
+    # A sample's time is the receive time of the chunk holding its datagram's last byte, from
+    # the recording's own index (docs/sensors.md, "Recordings"). The simulated recording has no
+    # corrupt datagrams, so datagram i ends at byte 38 (i + 1) - 1 (0x93: 38 bytes).
+    from test_simulate import read_index
+    rec = raw_sim / "recording"
+    times, offsets = read_index(rec / "stim300.bin.idx")
+    data = (rec / "stim300.bin").read_bytes()
+    d = asvnav.decode_stim300(data, chunk_t_ns=times, chunk_offset=offsets)
+    n = d["stats"]["frames_accepted"]
+    assert n * 38 == len(data)
+    np.testing.assert_array_equal(d["t_ns"], chunk_times_of(38 * np.arange(1, n + 1) - 1, times,
+                                                            offsets))
+    # The same samples as one chunk, then at t = 0.
+    one = asvnav.decode_stim300(data)
+    np.testing.assert_array_equal(one["gyro"], d["gyro"])
+    assert not one["t_ns"].any()
+
+
+def test_nmea_record_times_from_chunks(raw_sim):
+    from test_simulate import read_index
+    rec = raw_sim / "recording"
+    times, offsets = read_index(rec / "gnss.nmea.idx")
+    data = (rec / "gnss.nmea").read_bytes()
+    d = asvnav.decode_nmea(data, chunk_t_ns=times, chunk_offset=offsets)
+    ends = np.flatnonzero(np.frombuffer(data, dtype=np.uint8) == ord("\n"))
+    assert len(d["records"]) == len(ends) > 100
+    np.testing.assert_array_equal(d["t_ns"], chunk_times_of(ends, times, offsets))
+    assert d["records"] == asvnav.decode_nmea(data)["records"]
+
+
+@pytest.mark.parametrize("t, off, msg", [
+    ([0, 1], None, "go together"),
+    ([0, 1], [0], "one length"),
+    ([0, 1], [1, 2], "start at byte 0"),
+    ([0, 1, 2], [0, 20, 10], "increase"),
+    ([0, 1], [0, 500], "increase"),
+])
+def test_bad_chunks(t, off, msg):
+    data = b"$GPGGA,1*00\r\n" * 10
+    kw = {"chunk_t_ns": np.array(t)}
+    if off is not None:
+        kw["chunk_offset"] = np.array(off)
+    for f in (asvnav.decode_nmea, asvnav.decode_stim300):
+        with pytest.raises(ValueError, match=msg):
+            f(data, **kw)

@@ -106,14 +106,19 @@ const TruthSample& TruthSimulator::step() {
 }
 
 std::vector<TruthSample> simulate(const vessel::VesselParams& p, const Scenario& s,
-                                  std::uint64_t seed, double output_rate_hz) {
+                                  std::uint64_t seed, double output_rate_hz,
+                                  const std::function<void(const TruthSample&)>& each) {
   TruthSimulator sim(p, s, seed);
   const std::int64_t dec = decimation(s.rate_hz, output_rate_hz);
   std::vector<TruthSample> out;
   out.reserve(static_cast<std::size_t>(sim.steps_total() / dec + 1));
   out.push_back(sim.current());
+  if (each)
+    each(sim.current());
   while (!sim.done()) {
     const TruthSample& ts = sim.step();
+    if (each)
+      each(ts);
     if (sim.steps_done() % dec == 0)
       out.push_back(ts);
   }

@@ -4,6 +4,7 @@
 // at the step's start, or the waypoint follower's command, updated at its own rate).
 // Allocation-free per step.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -71,9 +72,11 @@ private:
 };
 
 /// Runs a whole scenario and returns the samples at `output_rate_hz` (which must divide the
-/// integration rate), starting with t = 0. Throws ConfigError otherwise.
+/// integration rate), starting with t = 0. Throws ConfigError otherwise. `each`, if set, sees
+/// every sample at the integration rate, t = 0 first (e.g. a sensor emulator).
 std::vector<TruthSample> simulate(const vessel::VesselParams& p, const Scenario& s,
-                                  std::uint64_t seed, double output_rate_hz = 200.0);
+                                  std::uint64_t seed, double output_rate_hz = 200.0,
+                                  const std::function<void(const TruthSample&)>& each = {});
 
 /// Integer decimation of the truth rate to an output rate; throws ConfigError if not integer.
 std::int64_t decimation(double rate_hz, double output_rate_hz);
