@@ -3,6 +3,7 @@
 // resolution a survey needs (docs/protocols.md, "NMEA 0183").
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -161,6 +162,9 @@ struct ExactCase {
   const char* type;
   bool only_empty = false; ///< only the sentences with empty fields (",,")
 };
+void PrintTo(const ExactCase& c, std::ostream* os) {
+  *os << c.file << ' ' << c.type << (c.only_empty ? " (empty fields)" : "");
+}
 
 class GpsdByteForByte : public ::testing::TestWithParam<ExactCase> {};
 
@@ -183,7 +187,17 @@ INSTANTIATE_TEST_SUITE_P(Logs, GpsdByteForByte,
                                            ExactCase{"hemi.log", "ZDA", false},
                                            ExactCase{"polarx2.log", "ZDA", false},
                                            ExactCase{"hemi.log", "HDT", true},
-                                           ExactCase{"hemi.log", "VTG", true}));
+                                           ExactCase{"hemi.log", "VTG", true}),
+                         // Names from the file and type (gtest's default prints the struct's
+                         // bytes, pointers included, which change between builds).
+                         [](const ::testing::TestParamInfo<ExactCase>& i) {
+                           std::string n = std::string(i.param.file) + "_" + i.param.type +
+                                           (i.param.only_empty ? "_empty_fields" : "");
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c)))
+                               c = '_';
+                           return n;
+                         });
 
 // ---- resolution for survey outputs ----
 
