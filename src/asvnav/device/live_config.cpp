@@ -139,6 +139,8 @@ LiveConfig load_live_config(const std::string& file, const LiveOverrides& ov,
     if (!role_of(u.first))
       throw ConfigError("unknown device '" + u.first + "' (stim300, gnss, encoders)");
   for (const auto& [name, text] : uris) {
+    if (ov.without_devices)
+      break;
     const auto role = role_of(name);
     LiveDevice d;
     d.name = name;

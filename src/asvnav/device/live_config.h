@@ -18,6 +18,9 @@ struct LiveOverrides {
   std::string record_dir;           ///< non-empty: replaces the file's record_dir
   std::string estimator;            ///< non-empty: replaces the file's estimator
   bool stim300_init = false;        ///< true: initialise even if the file says false
+  /// true: the estimators' files only, no device is checked and LiveOptions::devices stays
+  /// empty (asvnav_ros's fusion-only mode, which opens none).
+  bool without_devices = false;
 };
 
 /// The live file and everything it names, loaded and checked.

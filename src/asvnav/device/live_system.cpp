@@ -31,7 +31,9 @@ std::string iso8601(TimeNs unix_ns) {
   return b;
 }
 
-const char* file_extension(nav::PipelineDevice d) {
+} // namespace
+
+const char* recording_file_extension(nav::PipelineDevice d) {
   switch (d) {
   case nav::PipelineDevice::kStim300:
     return ".bin";
@@ -42,8 +44,6 @@ const char* file_extension(nav::PipelineDevice d) {
   }
   return ".bin";
 }
-
-} // namespace
 
 const char* mode_name(filter::Mode m) {
   switch (m) {
@@ -136,7 +136,7 @@ LiveSystem::LiveSystem(LiveOptions opt)
     for (const LiveDevice& d : opt_.devices) {
       io::RecordingDevice rd;
       rd.name = d.name;
-      rd.file = d.name + file_extension(d.role);
+      rd.file = d.name + recording_file_extension(d.role);
       rd.protocol = d.protocol;
       rd.baud_rate = d.uri.kind == UriKind::kSerial ? d.uri.baud : 0;
       m.devices.push_back(rd);
@@ -233,6 +233,8 @@ void LiveSystem::run(const std::function<bool()>& stop, double duration_s,
     for (ChunkQueue::Item& p : batch) {
       if (recorder_)
         recorder_->write(p.device, p.chunk.t_ns, p.chunk.bytes);
+      if (taps_.chunk)
+        taps_.chunk(p.device, p.chunk.t_ns, p.chunk.bytes);
       pipe_.feed(opt_.devices[p.device].role, p.chunk.bytes, p.chunk.t_ns);
     }
     batch.clear();

@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,9 @@ struct LiveStatus {
 /// node publishes them, docs/ros.md). Each is optional; all run on run()'s thread, in the
 /// pipeline's order, and should not block.
 struct LiveTaps {
+  /// Each chunk of a device's bytes as read, before the pipeline gets it: the device (its index
+  /// in LiveOptions::devices), the host receive time and the bytes.
+  std::function<void(std::size_t, TimeNs, std::span<const std::uint8_t>)> chunk;
   /// The STIM300 driver's 200 Hz sample and its inclinometer sample (Pipeline::ImuSampleSink).
   std::function<void(const sensors::ImuSample&, const sensors::InclinometerSample&)> imu;
   /// One decoded GNSS epoch, once the estimators have it.
@@ -86,6 +90,9 @@ struct LiveTaps {
   std::function<void(const nav::PipelineEpoch&, const nav::NavSolution&)> epoch;
 };
 
+/// The data file extension of a recorded device of this role: ".bin" (STIM300), ".nmea" (GNSS),
+/// ".txt" (encoders).
+const char* recording_file_extension(nav::PipelineDevice d);
 /// "initialising", "aligning", "navigating", "dead reckoning".
 const char* mode_name(filter::Mode m);
 /// One status line (no newline).

@@ -58,6 +58,7 @@ void ImuCompensator::apply(const ImuAverage& in, ImuSample& imu, InclinometerSam
   incl.n_valid = in.n_valid;
   incl.n_expected = in.n_expected;
   incl.raw_b = in.incl_b;
+  incl.f_b = f_b;
   incl.roll_rad = roll_from_specific_force(f_b);
   incl.pitch_rad = pitch_from_specific_force(f_b);
 }

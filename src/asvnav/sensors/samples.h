@@ -63,6 +63,10 @@ struct InclinometerSample {
   double pitch_rad = 0.0; ///< theta, misalignment compensated (thesis eq. 2.12, 2.17)
   /// The averaged inclinometer vector as measured (before compensation) [m/s^2].
   Vector3d raw_b = Vector3d::Zero();
+  /// The compensated specific force (mounting, lever arm) the angles are taken from [m/s^2]:
+  /// roll_rad = roll_from_specific_force(f_b), pitch_rad = pitch_from_specific_force(f_b)
+  /// (sensors/imu_compensation.h).
+  Vector3d f_b = Vector3d::Zero();
   int n_valid = 0;
   int n_expected = 0;
 };
