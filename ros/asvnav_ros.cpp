@@ -1,13 +1,19 @@
 // asvnav_ros: the onboard system as a ROS 1 node (docs/ros.md). Runs device::LiveSystem on the
 // devices of a live file, exactly as `asvnav run` does (the same file, loader and system), and
-// publishes its decoded samples and estimates as ROS messages. Parameters (private):
+// publishes its raw bytes, decoded samples and estimates as ROS messages; or, with ~mode fusion,
+// runs the same estimators on other drivers' sensor topics. Parameters (private):
 //   ~config (string, required)  the live file (config/live/*.yaml, docs/live.md)
+//   ~mode (string)              devices (the default) or fusion
+//   ~use_inclinometer (bool)    fusion: subscribe to imu/inclinometer (true) or take the
+//                               accelerometer as the inclinometer (false)
+//   ~thruster_joint (string)    fusion: the JointState joint of the thruster ("thruster")
 //   ~devices (map NAME: URI)    replaces or adds devices, as `asvnav run --device NAME=URI`
 //   ~outputs (list of strings)  FORMAT=URI[@RATE_HZ], added, as `--output`
 //   ~record_dir, ~estimator (string), ~stim300_init (bool), ~duration_s (double, 0: until
 //   shutdown), ~map_frame, ~base_frame, ~imu_frame, ~gnss_frame (string).
 // Exit 0 on shutdown (SIGINT, SIGTERM, rosnode kill), 2 for a bad parameter or configuration,
 // 1 when there is no ROS master within kMasterWaitS or the system fails at run time.
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 
 #include <atomic>
@@ -23,7 +29,9 @@
 #include "asvnav/device/live_config.h"
 #include "asvnav/device/live_system.h"
 #include "asvnav/device/posix_io.h"
+#include "fusion.h"
 #include "publisher.h"
+#include "subscriber.h"
 
 // roscpp's own master::init (libroscpp exports it; ros/master.h does not declare it): what
 // ros::init calls first to read the master's URI, so that master::check() works before
@@ -47,6 +55,9 @@ void on_signal(int) {
 
 struct NodeParams {
   std::string config;
+  bool fusion = false;
+  bool use_inclinometer = true;
+  std::string thruster_joint = "thruster";
   device::LiveOverrides overrides;
   double duration_s = 0.0;
   FrameIds frames;
@@ -73,8 +84,9 @@ std::string get_string(const ros::NodeHandle& pnh, const std::string& key,
 
 NodeParams read_params(const ros::NodeHandle& pnh) {
   static const std::set<std::string> kKeys = {
-      "config",     "devices",   "outputs",    "record_dir", "estimator", "stim300_init",
-      "duration_s", "map_frame", "base_frame", "imu_frame",  "gnss_frame"};
+      "config",       "devices",    "outputs",          "record_dir",    "estimator",
+      "stim300_init", "duration_s", "map_frame",        "base_frame",    "imu_frame",
+      "gnss_frame",   "mode",       "use_inclinometer", "thruster_joint"};
   std::vector<std::string> names;
   ros::param::getParamNames(names);
   const std::string prefix = pnh.getNamespace() + "/";
@@ -84,10 +96,29 @@ NodeParams read_params(const ros::NodeHandle& pnh) {
     const std::string key = n.substr(prefix.size(), n.find('/', prefix.size()) - prefix.size());
     if (!kKeys.count(key))
       throw ConfigError("unknown parameter ~" + key +
-                        " (config, devices, outputs, record_dir, estimator, stim300_init, "
-                        "duration_s, map_frame, base_frame, imu_frame, gnss_frame)");
+                        " (config, mode, devices, outputs, record_dir, estimator, stim300_init, "
+                        "duration_s, map_frame, base_frame, imu_frame, gnss_frame, "
+                        "use_inclinometer, thruster_joint)");
   }
   NodeParams p;
+  const std::string mode = get_string(pnh, "mode", "devices");
+  if (mode != "devices" && mode != "fusion")
+    throw ConfigError("parameter ~mode must be devices or fusion, not '" + mode + "'");
+  p.fusion = mode == "fusion";
+  for (const char* k : {"devices", "outputs", "record_dir", "stim300_init"})
+    if (p.fusion && pnh.hasParam(k))
+      throw ConfigError(std::string("parameter ~") + k +
+                        " is for ~mode devices; ~mode fusion opens no device");
+  for (const char* k : {"use_inclinometer", "thruster_joint"})
+    if (!p.fusion && pnh.hasParam(k))
+      throw ConfigError(std::string("parameter ~") + k + " is for ~mode fusion");
+  XmlRpc::XmlRpcValue b;
+  if (get_typed(pnh, "use_inclinometer", XmlRpc::XmlRpcValue::TypeBoolean, "bool", b))
+    p.use_inclinometer = static_cast<bool>(b);
+  p.thruster_joint = get_string(pnh, "thruster_joint", p.thruster_joint);
+  if (p.thruster_joint.empty())
+    throw ConfigError("parameter ~thruster_joint must not be empty");
+  p.overrides.without_devices = p.fusion;
   p.config = get_string(pnh, "config", "");
   if (p.config.empty())
     throw ConfigError("parameter ~config (the live file, e.g. config/live/falcon360t.yaml) is "
@@ -185,6 +216,62 @@ DiagnosticReport diagnostics(const device::LiveStatus& s, const device::LiveStat
   return r;
 }
 
+// ~mode fusion: the estimators of the live file's pipeline on the sensor topics (subscriber.h,
+// fusion.h), the estimates published as in the devices mode; stamps are ROS time throughout.
+int run_fusion(const NodeParams& p, const device::LiveConfig& c) {
+  nav::PipelineOptions po = c.live.pipeline;
+  if (!p.use_inclinometer)
+    po = rosnode::accelerometer_as_inclinometer(po);
+  nav::Pipeline pipe(po);
+  PublisherOptions pubo;
+  pubo.frames = p.frames;
+  pubo.imu_lever_arm_b_m = po.ekf.imu_lever_arm_b_m;
+  pubo.gnss_lever_arm_b_m = po.ekf.gnss_lever_arm_b_m;
+  pubo.devices = false;
+  Publisher pub(pubo);
+  bool origin_sent = false;
+  std::uint64_t epochs = 0;
+  pipe.set_epoch_sink([&](const nav::PipelineEpoch& e) {
+    if (!origin_sent && pipe.gnss_reference()) {
+      pub.map_origin(*pipe.gnss_reference());
+      origin_sent = true;
+    }
+    pub.estimate(e.navigation());
+    ++epochs;
+  });
+  rosnode::Fusion fusion(pipe, rosnode::FusionOptions{p.use_inclinometer});
+  rosnode::Subscriber sub(fusion.inputs(), p.use_inclinometer, p.thruster_joint);
+  ROS_INFO("asvnav_ros: fusion of the sensor topics with the %s (inclinometer: %s)",
+           nav::estimator_name(po.estimator),
+           p.use_inclinometer ? "imu/inclinometer" : "the accelerometer");
+  const auto t0 = std::chrono::steady_clock::now();
+  auto next_diag = t0 + std::chrono::seconds(1);
+  std::uint64_t last_epochs = 0;
+  while (!g_stop && ros::ok()) {
+    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.1));
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= next_diag) {
+      const filter::Estimate e = pipe.navigation().estimate();
+      DiagnosticReport r;
+      r.level = e.mode == filter::Mode::kAided ? 0 : 1;
+      r.message = device::mode_name(e.mode);
+      r.values = {{"mode", device::mode_name(e.mode)},
+                  {"epochs", std::to_string(epochs)},
+                  {"estimate_rate_hz", std::to_string(epochs - last_epochs)},
+                  {"inputs_dropped", std::to_string(fusion.dropped())}};
+      pub.diagnostics(r);
+      last_epochs = epochs;
+      next_diag += std::chrono::seconds(1);
+    }
+    if (p.duration_s > 0 && std::chrono::duration<double>(now - t0).count() >= p.duration_s)
+      break;
+  }
+  fusion.finish();
+  ROS_INFO("asvnav_ros: stopped after %llu epochs", static_cast<unsigned long long>(epochs));
+  ros::shutdown();
+  return 0;
+}
+
 int run(int argc, char** argv) {
   // ros::init sets the command line's private parameters (_name:=value) on the master and waits
   // for it forever to do so: check the master first, for a bounded time, from the same
@@ -215,6 +302,8 @@ int run(int argc, char** argv) {
   ros::NodeHandle pnh("~");
   const NodeParams p = read_params(pnh);
   const device::LiveConfig c = device::load_live_config(p.config, p.overrides, ASVNAV_VERSION);
+  if (p.fusion)
+    return run_fusion(p, c);
   if (c.stim300_init)
     ROS_INFO("asvnav_ros: %s", device::initialise_configured_stim300(c).c_str());
   device::LiveSystem live(c.live);
@@ -227,9 +316,12 @@ int run(int argc, char** argv) {
   Publisher pub(po);
   bool origin_sent = false;
   device::LiveTaps taps;
-  taps.imu = [&](const sensors::ImuSample& s, const sensors::InclinometerSample&) {
+  taps.chunk = [&](std::size_t i, TimeNs t_ns, std::span<const std::uint8_t> b) {
+    pub.raw(c.live.devices[i].name, c.live.devices[i].protocol, t_ns, b.data(), b.size());
+  };
+  taps.imu = [&](const sensors::ImuSample& s, const sensors::InclinometerSample& incl) {
     if (s.valid())
-      pub.imu(s);
+      pub.imu(s, incl);
   };
   taps.gnss = [&](const sensors::GnssSample& g) { pub.gnss(g); };
   taps.thruster = [&](const filter::ThrusterMeasurement& m) { pub.thruster(m); };

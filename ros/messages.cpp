@@ -11,6 +11,8 @@ namespace {
 
 using filter::StateID;
 
+constexpr double kTwoPi = 6.283185307179586476925286766559; // core/units.h is C++20
+
 // A covariance into a message's array, row-major as ROS stores it.
 template <std::size_t N, typename M> void put(boost::array<double, N>& out, const M& m) {
   static_assert(M::RowsAtCompileTime * M::ColsAtCompileTime == N);
@@ -47,6 +49,98 @@ ros::Time Stamper::operator()(TimeNs host_ns) const {
   ros::Time t;
   t.fromNSec(static_cast<std::uint64_t>(host_ns + offset_ns_));
   return t;
+}
+
+TimeNs stamp_ns(const ros::Time& t) {
+  return static_cast<TimeNs>(t.toNSec());
+}
+
+RawBytes raw_message(const std::string& device, const std::string& protocol, TimeNs t_ns,
+                     const std::uint8_t* bytes, std::size_t n, const Stamper& st) {
+  RawBytes m;
+  m.header.stamp = st(t_ns);
+  m.device = device;
+  m.protocol = protocol;
+  m.data.assign(bytes, bytes + n);
+  return m;
+}
+
+geometry_msgs::Vector3Stamped inclinometer_message(const sensors::InclinometerSample& s,
+                                                   const Stamper& st, const std::string& frame) {
+  geometry_msgs::Vector3Stamped m;
+  m.header.stamp = st(s.t_ns);
+  m.header.frame_id = frame;
+  m.vector = vec(rep103::flu_from_frd(s.f_b));
+  return m;
+}
+
+GnssMessages gnss_messages(const sensors::GnssSample& g, const Stamper& st, const FrameIds& f) {
+  GnssMessages m;
+  if (g.has_position())
+    m.fix = fix_message(g, st, f.gnss);
+  if (g.heading_rad)
+    m.heading = heading_message(g, st, f.gnss);
+  if (g.v_ne)
+    m.velocity = gnss_velocity_message(g, st, f.map);
+  if (g.utc_unix_ns)
+    m.time_reference = time_reference_message(g, st);
+  return m;
+}
+
+sensors::ImuSample imu_sample_from(const sensor_msgs::Imu& m) {
+  sensors::ImuSample s;
+  s.t_ns = stamp_ns(m.header.stamp);
+  const auto v = [](const geometry_msgs::Vector3& x) { return Vector3d(x.x, x.y, x.z); };
+  s.gyro_b = rep103::flu_from_frd(v(m.angular_velocity)); // the reflection is its own inverse
+  s.accel_b = rep103::flu_from_frd(v(m.linear_acceleration));
+  s.n_valid = s.n_expected = 1;
+  return s;
+}
+
+Vector3d specific_force_from(const geometry_msgs::Vector3Stamped& m) {
+  return rep103::flu_from_frd(Vector3d(m.vector.x, m.vector.y, m.vector.z));
+}
+
+void add_fix(const sensor_msgs::NavSatFix& m, sensors::GnssSample& g) {
+  using S = sensor_msgs::NavSatStatus;
+  g.fix = m.status.status == S::STATUS_FIX        ? FixQuality::kAutonomous
+          : m.status.status == S::STATUS_SBAS_FIX ? FixQuality::kDgps
+          : m.status.status == S::STATUS_GBAS_FIX ? FixQuality::kRtkFixed
+                                                  : FixQuality::kNone;
+  if (g.fix == FixQuality::kNone)
+    return;
+  g.geodetic = geo::GeodeticPoint{m.latitude, m.longitude, m.altitude};
+  // ENU variances: east [0], north [4], up [8].
+  const auto& c = m.position_covariance;
+  g.sigma_p_n = Vector3d(std::sqrt(c[4]), std::sqrt(c[0]), std::sqrt(c[8]));
+  g.sigma_from_gst =
+      m.position_covariance_type == sensor_msgs::NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN;
+}
+
+void add_heading(const sensor_msgs::Imu& m, sensors::GnssSample& g) {
+  const Eigen::Quaterniond q(m.orientation.w, m.orientation.x, m.orientation.y, m.orientation.z);
+  const Matrix3d R_nb = rep103::R_nb_from_enu_flu(q.normalized());
+  const double heading = std::atan2(R_nb(1, 0), R_nb(0, 0)); // ZYX yaw of R_nb, (-pi, pi]
+  g.heading_rad = heading < 0.0 ? heading + kTwoPi : heading;
+  g.heading_sigma_rad = std::sqrt(m.orientation_covariance[8]);
+}
+
+void add_velocity(const geometry_msgs::TwistWithCovarianceStamped& m, sensors::GnssSample& g) {
+  g.v_ne = Vector2d(m.twist.twist.linear.y, m.twist.twist.linear.x);
+  g.v_sigma_m_per_s = std::sqrt(m.twist.covariance[0]);
+}
+
+std::optional<filter::ThrusterMeasurement> thruster_from(const sensor_msgs::JointState& m,
+                                                         const std::string& joint) {
+  for (std::size_t i = 0; i < m.name.size(); ++i)
+    if (m.name[i] == joint && i < m.position.size() && i < m.effort.size()) {
+      filter::ThrusterMeasurement t;
+      t.t_ns = stamp_ns(m.header.stamp);
+      t.alpha_rad = m.position[i];
+      t.f_N = m.effort[i];
+      return t;
+    }
+  return std::nullopt;
 }
 
 sensor_msgs::Imu imu_message(const sensors::ImuSample& s, const ImuNoise& n, const Stamper& st,
@@ -204,6 +298,13 @@ sensor_msgs::NavSatFix origin_message(const geo::GeodeticPoint& p, const ros::Ti
   m.longitude = p.lon_deg;
   m.altitude = p.h_m;
   m.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN;
+  return m;
+}
+
+tf2_msgs::TFMessage lever_arm_transforms(const PublisherOptions& o, const ros::Time& stamp) {
+  tf2_msgs::TFMessage m;
+  m.transforms = {lever_arm_transform(o.imu_lever_arm_b_m, o.frames.base, o.frames.imu, stamp),
+                  lever_arm_transform(o.gnss_lever_arm_b_m, o.frames.base, o.frames.gnss, stamp)};
   return m;
 }
 

@@ -46,8 +46,11 @@ struct PublisherOptions {
   Vector3d imu_lever_arm_b_m = Vector3d::Zero();  ///< base_link -> imu_link, {b} [m]
   Vector3d gnss_lever_arm_b_m = Vector3d::Zero(); ///< base_link -> gnss_link, {b} [m]
   /// ROS time minus the host's monotonic time [ns] (both read at the same moment): what moves
-  /// the pipeline's times onto ROS time.
+  /// the pipeline's times onto ROS time. 0 in the fusion-only mode, which runs on ROS time.
   std::int64_t ros_minus_host_ns = 0;
+  /// Advertise the devices' topics (samples, inputs, raw bytes); off in the fusion-only mode,
+  /// which publishes the estimates only.
+  bool devices = true;
 };
 
 /// Advertises the topics on the node's namespace (ros::init must have run and the master be
@@ -59,7 +62,11 @@ public:
   Publisher(const Publisher&) = delete;
   Publisher& operator=(const Publisher&) = delete;
 
-  void imu(const sensors::ImuSample& s);
+  /// The IMU sample and its inclinometer's specific force.
+  void imu(const sensors::ImuSample& s, const sensors::InclinometerSample& incl);
+  /// One chunk of a device's bytes as received at host time t_ns (topic raw).
+  void raw(const std::string& device, const std::string& protocol, TimeNs t_ns,
+           const std::uint8_t* bytes, std::size_t n);
   void gnss(const sensors::GnssSample& g);
   void thruster(const filter::ThrusterMeasurement& m);
   /// Odometry, pose and the map -> base_link transform of the navigation estimate.

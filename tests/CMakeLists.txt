@@ -96,4 +96,10 @@ if(ASVNAV_BUILD_ROS AND NOT ASVNAV_SANITIZER_SUITE)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ros/node_test.py
       $<TARGET_FILE:asvnav> $<TARGET_FILE:asvnav_ros> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/ros)
   set_tests_properties(ros_node PROPERTIES TIMEOUT 120 RUN_SERIAL ON)
+  # The bags without a master (tests/ros/bag_test.py): export-bag read with rosbag, import-bag
+  # and filter --bag against filter on the recording, the importer's errors.
+  add_test(NAME ros_bag
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ros/bag_test.py $<TARGET_FILE:asvnav>
+      ${PROJECT_SOURCE_DIR})
+  set_tests_properties(ros_bag PROPERTIES TIMEOUT 120)
 endif()

@@ -1,6 +1,7 @@
 // `asvnav filter --recording DIR [--config FILE] [--estimator ekf|ins] --out DIR`: the live
 // pipeline on a recording (frame and decode, average, convert, the navigation estimator and the
-// complementary filter). Writes estimates.csv,
+// complementary filter). In a build with ROS, `--bag FILE` instead runs the estimators on a bag's
+// sensor topics, as the node's fusion-only mode does (docs/ros.md). Writes estimates.csv,
 // summary.json and config.used.yaml; for simulated recordings (manifest "simulation" with a
 // truth_file) also the errors against the truth. Three threads: reading and decoding
 // (nav::run_threaded), the estimators, and the output (the truth comparison and
@@ -35,6 +36,10 @@
 #include "asvnav/nav/solution.h"
 #include "command.h"
 #include "filter_support.h"
+#ifdef ASVNAV_WITH_ROS
+#include "bag.h"
+#include "fusion.h"
+#endif
 
 namespace asvnav::app::filter_command {
 namespace {
@@ -54,7 +59,7 @@ using app::truth_at;
 using S = filter::StateID;
 
 struct Options {
-  std::string recording, out;
+  std::string recording, bag, out;
   app::PipelineFiles files;
   std::string estimator = "ins";
   int decimate = 1;
@@ -112,7 +117,10 @@ io::Json run_summary(const Options& o, const nav::Pipeline& p, double wall,
   const nav::PipelineStats& st = p.stats();
   const double duration = ns_to_s(st.last_t_ns - st.first_t_ns);
   io::Json j;
-  j["recording"] = o.recording;
+  if (o.bag.empty())
+    j["recording"] = o.recording;
+  else
+    j["bag"] = o.bag;
   j["duration_s"] = duration;
   j["wall_time_s"] = wall;
   j["realtime_factor"] = wall > 0 ? duration / wall : 0.0;
@@ -203,13 +211,25 @@ void add_truth_errors(io::Json& j, const Errors& err) {
 int run(const Options& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   io::FilterConfig fc;
-  const nav::PipelineOptions po = app::pipeline_options(o.files, o.estimator, fc);
+  nav::PipelineOptions po = app::pipeline_options(o.files, o.estimator, fc);
+  if (o.recording.empty() == o.bag.empty())
+    throw UsageError("asvnav filter: give one of --recording and --bag");
+#ifdef ASVNAV_WITH_ROS
+  // A bag without asvnav's inclinometer topic: the accelerometer serves as the inclinometer.
+  rosnode::FusionTopics bag_topics;
+  if (!o.bag.empty() && !rosnode::bag_has_topic(o.bag, bag_topics.inclinometer)) {
+    bag_topics.inclinometer.clear();
+    po = rosnode::accelerometer_as_inclinometer(po);
+  }
+#endif
 
   // The index's full check runs on the output thread (below), not here before decoding starts.
-  io::RecordingReader rec(o.recording, io::RecordingReader::IndexCheck::kDeferred);
+  std::optional<io::RecordingReader> rec;
+  if (!o.recording.empty())
+    rec.emplace(o.recording, io::RecordingReader::IndexCheck::kDeferred);
   // The truth is in the simulation's {n}; the estimates are about the GNSS driver's reference
   // (the first fix unless a base station is configured): compare in the simulation's frame.
-  const io::SimulationTruth sim_truth = io::simulation_truth(rec);
+  const io::SimulationTruth sim_truth = rec ? io::simulation_truth(*rec) : io::SimulationTruth{};
   const std::string& truth_path = sim_truth.truth_path;
   std::optional<geo::LocalNed> sim_origin;
   if (sim_truth.origin)
@@ -219,7 +239,7 @@ int run(const Options& o) {
   // The output thread: once the first rows are queued, reads the truth (before writing
   // anything, so a bad truth file stops the run with no output), writes config.used.yaml, then
   // formats estimates.csv and compares with the truth while the pipeline runs on this thread.
-  const double t0 = ns_to_s(rec.manifest().start_host_ns);
+  const double t0 = rec ? ns_to_s(rec->manifest().start_host_ns) : 0.0;
   // 32 blocks (8192 epochs, 41 s of data): the estimators run on while the output thread reads
   // the truth.
   // The output thread, faster than the estimators, waits for 4 blocks before it resumes: one
@@ -250,7 +270,8 @@ int run(const Options& o) {
       // the run before any file is written (and the decoding thread checks each block of
       // records again before it reads a chunk through one). Checked here rather than on open, the
       // index of a long recording does not hold up the start of decoding.
-      rec.check_index();
+      if (rec)
+        rec->check_index();
       // Then the first rows: the decoding thread and the estimators are then under way, before
       // this thread takes a core for reading the truth (the estimators wait for nothing: the
       // queue holds 8192 epochs). Started at once, it could take the core the decoding thread
@@ -263,7 +284,7 @@ int run(const Options& o) {
       err.rows.reserve((truth.rows() + 16) * Errors::kCols);
       io::make_dir(o.out);
       io::write_text(o.out + "/config.used.yaml",
-                     app::config_used_header("filter", o.recording, o.files) +
+                     app::config_used_header("filter", rec ? o.recording : o.bag, o.files) +
                          io::filter_config_to_yaml(fc));
       io::CsvWriter csv(o.out + "/estimates.csv", cols);
       // The GNSS driver's {n} to the simulation's, once the reference is known (exact: both
@@ -327,6 +348,7 @@ int run(const Options& o) {
   nav::Pipeline p(po);
   nav::SolutionMaker solution(nav::SolutionOptions{}, fc.ekf); // its heave: of the CG
   std::uint64_t n = 0;
+  TimeNs first_epoch_ns = 0, last_epoch_ns = 0; // for --bag, which has no chunk times
   RowBlock block = fresh_block();
   bool out_alive = true;
   auto send = [&] {
@@ -342,7 +364,9 @@ int run(const Options& o) {
   };
   p.set_epoch_sink([&](const nav::PipelineEpoch& e) {
     const filter::Estimate& k = e.navigation();
-    ++n;
+    if (n++ == 0)
+      first_epoch_ns = k.t_ns;
+    last_epoch_ns = k.t_ns;
     double* row = block.rows + block.n;
     block.n += kRow;
     std::size_t i = 0;
@@ -364,10 +388,21 @@ int run(const Options& o) {
     if (block.n == kBlockValues)
       send();
   });
-  // Reading and decoding on a second thread, the estimators on this one (nav::run_threaded).
-  app::RecordingSource source(rec);
-  const nav::ThreadedRunTimes times = nav::run_threaded(
-      p, [&](nav::DeviceChunk& c) { return source(c); }, [&] { return !out_alive; });
+  nav::ThreadedRunTimes times;
+  if (rec) {
+    // Reading and decoding on a second thread, the estimators on this one (nav::run_threaded).
+    app::RecordingSource source(*rec);
+    times = nav::run_threaded(
+        p, [&](nav::DeviceChunk& c) { return source(c); }, [&] { return !out_alive; });
+  } else {
+#ifdef ASVNAV_WITH_ROS
+    // The bag's samples in its time order into the estimators (the fusion-only mode's path).
+    rosnode::Fusion fusion(p, rosnode::FusionOptions{!bag_topics.inclinometer.empty()});
+    rosnode::read_fusion_inputs(o.bag, bag_topics, fusion.inputs());
+    fusion.finish();
+    times.estimator_cpu_s = thread_cpu_time_s();
+#endif
+  }
   if (out_alive)
     send();
   queue.close();
@@ -378,6 +413,11 @@ int run(const Options& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   io::Json j = run_summary(o, p, wall, times, out_cpu_s, n);
+  if (!rec) { // the span of the epochs: the bag's run has no chunks
+    const double d = ns_to_s(last_epoch_ns - first_epoch_ns);
+    j["duration_s"] = d;
+    j["realtime_factor"] = wall > 0 ? d / wall : 0.0;
+  }
   if (have_truth)
     add_truth_errors(j, err);
   const double duration = j["duration_s"].get<double>();
@@ -391,7 +431,15 @@ app::Registrar
     reg("filter", "Run the estimation pipeline (EKF or INS + complementary filter) on a recording",
         [](CLI::App& sub) {
           auto o = std::make_shared<Options>();
-          sub.add_option("--recording", o->recording, "recording folder")->required();
+          auto* recording = sub.add_option("--recording", o->recording, "recording folder");
+#ifdef ASVNAV_WITH_ROS
+          sub.add_option("--bag", o->bag,
+                         "a ROS 1 bag's sensor topics instead of a recording (docs/ros.md, "
+                         "fusion-only mode; in builds with ROS only)")
+              ->excludes(recording);
+#else
+          recording->required();
+#endif
           sub.add_option("--config", o->files.config, "filter configuration YAML");
           sub.add_option("--vessel", o->files.vessel, "vessel parameter YAML");
           sub.add_option("--stim300", o->files.stim300, "STIM300 sensor YAML");

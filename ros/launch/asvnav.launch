@@ -7,7 +7,8 @@
   <arg name="config" doc="the live file, config/live/*.yaml (docs/live.md)"/>
   <arg name="devices" default="{}" doc="devices replacing the live file's: {NAME: URI}"/>
   <arg name="duration_s" default="0.0" doc="stop after S seconds (0: at shutdown)"/>
-  <node pkg="asvnav" type="asvnav_ros" name="asvnav" required="true" output="screen">
+  <node pkg="asvnav" type="asvnav_ros" name="asvnav" required="true" output="screen"
+        clear_params="true">
     <param name="config" value="$(arg config)"/>
     <rosparam param="devices" subst_value="true">$(arg devices)</rosparam>
     <param name="duration_s" value="$(arg duration_s)"/>

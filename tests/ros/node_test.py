@@ -15,6 +15,7 @@ import os
 import shutil
 import signal
 import socket
+import struct
 import subprocess
 import sys
 import tempfile
@@ -23,9 +24,12 @@ import time
 import numpy
 import yaml
 
+import reference_recording
+
 ASVNAV, NODE, SRC, PACKAGE = sys.argv[1:5]
 TMP = tempfile.mkdtemp(prefix="asvnav_ros_test_")
 DURATION_S = 28.0  # the node's run over the 30 s recording
+FUSION_PLAY_S = 10  # of the bag played into the fusion mode
 START_UTC = 1780308000.0  # mb-two.yaml's emulator start_utc, 2026-06-01T10:00:00Z
 PROCS = []
 FAILURES = []
@@ -135,21 +139,22 @@ def euler_zyx(q):
     return roll, pitch, yaw
 
 
+def chunks_of(recording, name):
+    """A recorded device's chunks: its bytes cut at the offsets of its index (io/recording.h)."""
+    with open(os.path.join(recording, name), "rb") as f:
+        data = f.read()
+    with open(os.path.join(recording, name + ".idx"), "rb") as f:
+        idx = f.read()[8:]
+    offsets = [struct.unpack_from("<Q", idx, i)[0] for i in range(0, len(idx), 16)] + [len(data)]
+    return [data[offsets[k]:offsets[k + 1]] for k in range(len(offsets) - 1)]
+
+
 def rate_hz(stamps):
     return (len(stamps) - 1) / (stamps[-1] - stamps[0]) if len(stamps) > 1 else 0.0
 
 
 def simulate():
-    scenario = os.path.join(TMP, "scenario.yaml")
-    with open(os.path.join(SRC, "config/scenarios/reference-calm.yaml")) as f:
-        s = yaml.safe_load(f)
-    s["duration_s"] = 30.0
-    with open(scenario, "w") as f:
-        yaml.safe_dump(s, f)
-    out = os.path.join(TMP, "sim")
-    subprocess.run([ASVNAV, "simulate", "--scenario", scenario, "--out", out, "--raw"],
-                   check=True, stdout=subprocess.DEVNULL, timeout=60)
-    return out
+    return reference_recording.simulate(ASVNAV, SRC, TMP)
 
 
 def main():
@@ -185,7 +190,12 @@ def main():
                          (["_config:=" + config, "_confg:=x"], "unknown parameter ~confg"),
                          (["_config:=" + config, "_duration_s:=soon"], "~duration_s must be a number"),
                          (["_config:=/nonexistent/live.yaml"], "/nonexistent/live.yaml"),
-                         (["_config:=" + config, "_estimator:=ukf"], "ukf")]):
+                         (["_config:=" + config, "_estimator:=ukf"], "ukf"),
+                         (["_config:=" + config, "_mode:=fuse"], "~mode must be devices or fusion"),
+                         (["_config:=" + config, "_mode:=fusion", "_record_dir:=" + TMP],
+                          "~record_dir is for ~mode devices"),
+                         (["_config:=" + config, "_use_inclinometer:=false"],
+                          "~use_inclinometer is for ~mode fusion")]):
         rc, out = run_node(env, args + ["__name:=asvnav_bad%d" % k], "bad%d.log" % k, 20)
         lines = [l for l in out.splitlines() if l.strip()]
         check(rc in (1, 2) and len(lines) == 1 and expect in lines[0],
@@ -200,6 +210,7 @@ def main():
 
     rospy.init_node("node_test", anonymous=True, disable_signals=True)
     got = {}
+    from geometry_msgs.msg import Vector3Stamped
 
     def keep(topic, cls):
         got[topic] = []
@@ -210,8 +221,12 @@ def main():
                        ("/gnss/time_reference", TimeReference), ("/thruster/state", JointState),
                        ("/odometry", Odometry), ("/pose", PoseWithCovarianceStamped),
                        ("/tf", TFMessage), ("/tf_static", TFMessage),
-                       ("/diagnostics", DiagnosticArray), ("/map_origin", NavSatFix)]:
+                       ("/diagnostics", DiagnosticArray), ("/map_origin", NavSatFix),
+                       ("/imu/inclinometer", Vector3Stamped)]:
         keep(topic, cls)
+    # The raw bytes through rosbag's recorder (C++: 2000 chunks a second would load rospy).
+    raw_bag = os.path.join(TMP, "raw.bag")
+    recorder = start(["rosbag", "record", "-O", raw_bag, "/raw"], env, "record.log")
     time.sleep(0.5)  # the subscriptions registered
     devices = "{%s}" % ", ".join("%s: 'file:%s'" % (d, rec) for d in ("stim300", "gnss", "encoders"))
     launch = start(["roslaunch", "asvnav", "asvnav.launch", "config:=" + config,
@@ -225,6 +240,11 @@ def main():
     check(rc == 0 and "asvnav_ros: stopped after" in out,
           "the node ran under roslaunch and stopped (rc %s): %s" % (rc, out[-3000:]))
     time.sleep(1.0)  # the last messages in flight
+    os.killpg(recorder.pid, signal.SIGINT)  # the recorder closes the bag on SIGINT
+    try:
+        recorder.wait(10)
+    except subprocess.TimeoutExpired:
+        pass
     n = {k: len(v) for k, v in got.items()}
     print("messages:", n, flush=True)
 
@@ -249,6 +269,44 @@ def main():
     # Specific force in FLU: up, about g (the calm vessel rolls and pitches little).
     fz = sum(m.linear_acceleration.z for m in imu) / len(imu)
     check(abs(fz - 9.816) < 0.05, "/imu_data specific force up in FLU: %.3f m/s^2" % fz)
+
+    incl = got["/imu/inclinometer"]
+    check(len(incl) > 0.9 * 200 * DURATION_S and all(m.header.frame_id == "imu_link" for m in incl)
+          and abs(sum(m.vector.z for m in incl) / len(incl) - 9.816) < 0.05,
+          "imu/inclinometer: %d, specific force up in FLU" % len(incl))
+    # The raw bytes, recorded from /raw and imported: each device's chunks are chunks of its
+    # recorded file, byte for byte and in order, and at least 80 % of them (the recorder misses
+    # the chunks before it connects, the node stops 2 s before the file's end, and a publisher
+    # drops the oldest messages of a subscriber that falls behind by its queue, 2 s of chunks);
+    # asvnav filter runs on the imported recording.
+    imported = os.path.join(TMP, "imported")
+    r = subprocess.run([ASVNAV, "import-bag", "--bag", raw_bag, "--out", imported],
+                       capture_output=True, text=True, timeout=60)
+    check(r.returncode == 0, "import-bag of the recorded /raw: " + (r.stdout + r.stderr).strip())
+    with open(os.path.join(rec, "manifest.json")) as f:
+        recorded = json.load(f)["devices"]
+    with open(os.path.join(imported, "manifest.json")) as f:
+        got_devices = {d["name"]: d for d in json.load(f)["devices"]}
+    for d in recorded:
+        orig = chunks_of(rec, d["file"])
+        g = got_devices.get(d["name"])
+        got_chunks = chunks_of(imported, g["file"]) if g and g["protocol"] == d["protocol"] else []
+        i = matched = 0
+        for c in got_chunks:
+            while i < len(orig) and orig[i] != c:
+                i += 1
+            if i == len(orig):
+                break
+            matched += 1
+            i += 1
+        check(matched == len(got_chunks) and matched >= 0.8 * len(orig),
+              "raw: %d of %s's %d chunks, each as recorded and in order (%d not)" %
+              (len(got_chunks), d["name"], len(orig), len(got_chunks) - matched))
+    r = subprocess.run([ASVNAV, "filter", "--recording", imported, "--out",
+                        os.path.join(TMP, "imported_filter")], capture_output=True, text=True,
+                       timeout=60)
+    check(r.returncode == 0 and " epochs" in r.stdout, "filter on the imported recording: " +
+          (r.stdout + r.stderr).strip())
 
     fixes = got["/gps_data"]
     check(abs(rate_hz([m.header.stamp.to_sec() for m in fixes]) - 5.0) < 0.2 and
@@ -332,6 +390,51 @@ def main():
           "estimates against the truth: %s" % worst)
     # The published position sigma is that of an RTK-aided estimate: centimetres.
     check(0.001 < worst["pos_sigma"] < 0.1, "position sigma %.4f m" % worst["pos_sigma"])
+
+    # The fusion-only mode (fusion.launch) on the recording's sensor topics, played by rosbag
+    # from a bag of asvnav export-bag: the node publishes the estimates of the bag's epochs. Not
+    # equal to them: ROS keeps no order across topics, and a fix that overtakes or falls behind
+    # an IMU message changes the epochs estimated before it (docs/ros.md, "Fusion-only mode"),
+    # by at most its innovation, within 5 cm for RTK fixes of cm sigma (3 sigma of 1-2 cm).
+    bag = os.path.join(TMP, "sim.bag")
+    r = subprocess.run([ASVNAV, "export-bag", "--recording", rec, "--out", bag],
+                       capture_output=True, text=True, timeout=60)
+    check(r.returncode == 0, "export-bag: " + (r.stdout + r.stderr).strip())
+    got["/odometry"] = []
+    fusion = start(["roslaunch", "asvnav", "fusion.launch", "config:=" + config,
+                    "duration_s:=%g" % (FUSION_PLAY_S + 2)],
+                   dict(env, ROS_PACKAGE_PATH=PACKAGE), "fusion.log")
+    time.sleep(1.5)  # the node up and subscribed
+    play = start(["rosbag", "play", "--quiet", "-u", str(FUSION_PLAY_S), bag, "--topics",
+                  "/imu/data", "/imu/inclinometer", "/gnss/fix", "/gnss/heading", "/gnss/vel",
+                  "/thruster/state"], env, "play.log")
+    try:
+        rc = fusion.wait(FUSION_PLAY_S + 15)
+    except subprocess.TimeoutExpired:
+        rc = None
+    try:
+        play.wait(FUSION_PLAY_S + 5)
+    except subprocess.TimeoutExpired:
+        pass
+    time.sleep(0.5)
+    out = log_of("fusion.log")
+    check(rc == 0 and "fusion of the sensor topics" in out,
+          "the fusion mode ran under roslaunch and stopped (rc %s): %s" % (rc, out[-2000:]))
+    fused = {m.header.stamp.to_nsec(): m for m in got["/odometry"]}
+    import rosbag
+    with rosbag.Bag(bag) as b:
+        ref = {m.header.stamp.to_nsec(): m for _, m, _ in b.read_messages(topics=["/odometry"])}
+    common = [t for t in fused if t in ref]
+    # From 5 s after the fusion's first epoch: it may start a few messages later than the bag
+    # (those before its subscriptions connected), so its first estimates start from other fixes.
+    settled = [t for t in common if t >= min(common, default=0) + 5e9]
+    worst_f = max((math.hypot(fused[t].pose.pose.position.x - ref[t].pose.pose.position.x,
+                              fused[t].pose.pose.position.y - ref[t].pose.pose.position.y)
+                   for t in settled), default=float("inf"))
+    check(len(common) == len(fused) and len(fused) > 0.8 * 200 * (FUSION_PLAY_S - 2),
+          "fusion: %d estimates, each at an epoch of the bag" % len(fused))
+    check(worst_f < 0.05, "fusion: position within 5 cm of the bag's estimates after 5 s: %.3g m "
+          "over %d epochs" % (worst_f, len(settled)))
     rospy.signal_shutdown("done")
 
 
