@@ -93,4 +93,7 @@ if(ASVNAV_BUILD_PYTHON) # the module is built for one interpreter version's ABI
 endif()
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
   "libeigen3-dev, libgeographiclib-dev, libyaml-cpp-dev, libfmt-dev, nlohmann-json3-dev, libboost-dev")
+if(ASVNAV_BUILD_ROS) # roslaunch and roscore for the node's launch files (docs/ros.md, "Install")
+  string(APPEND CPACK_DEBIAN_PACKAGE_SUGGESTS ", ros-core")
+endif()
 include(CPack)
