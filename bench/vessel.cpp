@@ -1,5 +1,6 @@
 // Vessel model and truth simulator speed (docs/performance.md). Target: the 120 s reference
-// scenario at 2 kHz with truth.csv at 200 Hz in <= 0.24 s (500 x real time) on one core.
+// scenario sampled at 2 kHz (RK4 at 200 Hz and its dense output) with truth.csv at 200 Hz in
+// <= 0.24 s (500 x real time) on one core.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -31,15 +32,28 @@ void BM_DynamicsEvaluation(benchmark::State& st) {
 }
 BENCHMARK(BM_DynamicsEvaluation);
 
-void BM_Rk4Step(benchmark::State& st) {
+// One 2 kHz truth sample with `rk4_rate_hz` RK4 steps per second.
+void truth_sample(benchmark::State& st, double rk4_rate_hz) {
   const vessel::VesselParams p = vessel::falcon360t_defaults();
   sim::Scenario s = sim::reference_calm();
   s.duration_s = 1e6; // never done within the benchmark
+  s.rk4_rate_hz = rk4_rate_hz;
   sim::TruthSimulator sim(p, s, 1);
   for (auto _ : st)
     benchmark::DoNotOptimize(sim.step());
 }
+
+/// One RK4 step per 2 kHz sample.
+void BM_Rk4Step(benchmark::State& st) {
+  truth_sample(st, 2000.0);
+}
 BENCHMARK(BM_Rk4Step);
+
+/// One 2 kHz sample of the default truth: a tenth of a 200 Hz RK4 step and the interpolant.
+void BM_TruthSample(benchmark::State& st) {
+  truth_sample(st, sim::Scenario{}.rk4_rate_hz);
+}
+BENCHMARK(BM_TruthSample);
 
 void BM_DiscreteModelStepWithJacobian(benchmark::State& st) {
   const vessel::DiscreteModel m(vessel::falcon360t_defaults());
@@ -54,7 +68,8 @@ void BM_DiscreteModelStepWithJacobian(benchmark::State& st) {
 }
 BENCHMARK(BM_DiscreteModelStepWithJacobian);
 
-/// The whole 120 s reference scenario at 2 kHz, truth.csv at 200 Hz (as `asvnav simulate`).
+/// The whole 120 s reference scenario sampled at 2 kHz, truth.csv at 200 Hz (as `asvnav
+/// simulate`).
 void scenario(benchmark::State& st, const sim::Scenario& s) {
   const vessel::VesselParams p = vessel::falcon360t_defaults();
   const std::string path = "/tmp/asvnav_bench_truth.csv";

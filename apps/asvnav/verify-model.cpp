@@ -131,6 +131,7 @@ int run(const Options& o) {
   sc.name = "verify-model";
   sc.duration_s = o.duration_s;
   sc.rate_hz = 2000.0;
+  sc.rk4_rate_hz = sc.rate_hz; // the reference: one RK4 step per 2 kHz sample
   sim::InputSegment seg;
   seg.thrust_N = o.thrust_N;
   seg.thruster_angle_rad = o.alpha_rad;

@@ -2,7 +2,7 @@
 # alpha = pi/5 (36 deg), thrust 30 N for t < 50 s, then 0 N.
 name: reference-calm
 duration_s: 120.0
-rate_hz: 2000.0          # RK4 truth rate (DESIGN.md default)
+rate_hz: 2000.0          # truth sample rate (the STIM300's); RK4 at rk4_rate_hz, default 200 Hz
 seed: 1
 initial:                 # thesis 5.6.1: initial state zero
   position_n_m: [0.0, 0.0, 0.0]

@@ -1,12 +1,14 @@
 // Decay-test identification (thesis app. B) on single-axis decays of the project's own truth
 // simulator (sim/truth.h, full 6-DOF model): the configured coefficients within 2 %, and with
-// seeded sensor noise each coefficient within 2 of its reported standard errors.
+// seeded sensor noise the reported standard errors against the scatter over seeds.
 #include "asvnav/analysis/sysid.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "asvnav/core/error.h"
 #include "asvnav/core/random.h"
@@ -131,43 +133,75 @@ TEST(Sysid, SwayYawAndSurgeDecaysRecoverTheirCoefficients) {
   EXPECT_NEAR(coef(cu, "d_x_nl_per_m"), p.d_x_nl_per_m, 0.02 * p.d_x_nl_per_m);
 }
 
-TEST(Sysid, WithSensorNoiseEachCoefficientIsWithinTwoReportedSigma) {
+// The reported standard errors against the scatter over seeds: for each coefficient, the sum
+// over kSeeds noise draws of z^2 = ((estimate - truth) / reported stderr)^2 is chi-square with
+// kSeeds degrees of freedom when the errors are unbiased and the stderr right; the test takes
+// its two-sided 0.998 interval (Wilson-Hilferty quantiles), so an understated or an
+// overstated stderr fails.
+TEST(Sysid, WithSensorNoiseTheReportedStandardErrorsMatchTheScatterOverSeeds) {
   const auto p = vessel::falcon360t_defaults();
-  core::RandomStream rs(2026);
   Vector6d eta0 = Vector6d::Zero();
   eta0[3] = 3.0 * kDegToRad;
-  auto roll =
+  const auto roll =
       decay(eta0, Vector6d::Zero(), 8.0, [](const sim::TruthSample& x) { return x.eta[3]; });
-  for (auto& v : roll.y)
-    v += 0.05 * kDegToRad * rs.normal(); // integrated-gyro-like angle noise
-  const auto cr = coefficients_for_axis("roll", fit_decay(DecayModel::kOscillator, roll.t, roll.y));
-  double se = 0.0;
-  double v = coef(cr, "d_phi_per_s", &se);
-  EXPECT_GT(se, 0.0);
-  EXPECT_NEAR(v, p.d_phi_per_s, 2.0 * se);
-  v = coef(cr, "B_phi_per_s2", &se);
-  EXPECT_NEAR(v, p.B_phi_per_s2, 2.0 * se);
-
   Vector6d nu0 = Vector6d::Zero();
   nu0[5] = 0.2;
-  auto yaw = decay(Vector6d::Zero(), nu0, 15.0, [](const sim::TruthSample& x) { return x.nu[5]; });
-  for (auto& y : yaw.y)
-    y += 0.002 * rs.normal(); // gyro noise after 100 Hz averaging
-  const auto cy = coefficients_for_axis("yaw", fit_decay(DecayModel::kExponential, yaw.t, yaw.y));
-  v = coef(cy, "d_psi_per_s", &se);
-  EXPECT_NEAR(v, p.d_psi_per_s, 2.0 * se);
-
+  const auto yaw =
+      decay(Vector6d::Zero(), nu0, 15.0, [](const sim::TruthSample& x) { return x.nu[5]; });
   nu0 = Vector6d::Zero();
   nu0[0] = 3.0;
-  auto surge =
+  const auto surge =
       decay(Vector6d::Zero(), nu0, 30.0, [](const sim::TruthSample& x) { return x.nu[0]; });
-  for (auto& y : surge.y)
-    y += 0.01 * rs.normal(); // GNSS velocity noise
-  const auto cu = coefficients_for_axis("surge", fit_decay(DecayModel::kSurge, surge.t, surge.y));
-  v = coef(cu, "d_x_per_s", &se);
-  EXPECT_NEAR(v, p.d_x_per_s, 2.0 * se);
-  v = coef(cu, "d_x_nl_per_m", &se);
-  EXPECT_NEAR(v, p.d_x_nl_per_m, 2.0 * se);
+  struct Case {
+    const char* axis;
+    DecayModel model;
+    const Series* clean;
+    double sigma; // noise of the observed quantity
+    std::vector<std::pair<const char*, double>> truth;
+  };
+  const std::vector<Case> cases = {
+      {"roll",
+       DecayModel::kOscillator,
+       &roll,
+       0.05 * kDegToRad, // integrated-gyro-like angle
+       {{"d_phi_per_s", p.d_phi_per_s}, {"B_phi_per_s2", p.B_phi_per_s2}}},
+      {"yaw",
+       DecayModel::kExponential,
+       &yaw,
+       0.002, // gyro noise after 100 Hz averaging
+       {{"d_psi_per_s", p.d_psi_per_s}}},
+      {"surge",
+       DecayModel::kSurge,
+       &surge,
+       0.01, // GNSS velocity noise
+       {{"d_x_per_s", p.d_x_per_s}, {"d_x_nl_per_m", p.d_x_nl_per_m}}},
+  };
+  constexpr int kSeeds = 12;
+  const auto chi2_quantile = [](double k, double z) {
+    const double a = 2.0 / (9.0 * k);
+    return k * std::pow(1.0 - a + z * std::sqrt(a), 3.0);
+  };
+  const double lo = chi2_quantile(kSeeds, -3.0902), hi = chi2_quantile(kSeeds, 3.0902);
+  for (const Case& c : cases) {
+    std::vector<double> z2(c.truth.size(), 0.0);
+    for (int k = 0; k < kSeeds; ++k) {
+      core::RandomStream rs(2026, static_cast<std::uint64_t>(k));
+      Series s = *c.clean;
+      for (auto& v : s.y)
+        v += c.sigma * rs.normal();
+      const auto cs = coefficients_for_axis(c.axis, fit_decay(c.model, s.t, s.y));
+      for (std::size_t i = 0; i < c.truth.size(); ++i) {
+        double se = 0.0;
+        const double v = coef(cs, c.truth[i].first, &se);
+        ASSERT_GT(se, 0.0) << c.truth[i].first;
+        z2[i] += std::pow((v - c.truth[i].second) / se, 2);
+      }
+    }
+    for (std::size_t i = 0; i < c.truth.size(); ++i) {
+      EXPECT_GT(z2[i], lo) << c.truth[i].first;
+      EXPECT_LT(z2[i], hi) << c.truth[i].first;
+    }
+  }
 }
 
 TEST(Sysid, BadInput) {

@@ -152,6 +152,20 @@ TEST(ScenarioConfig, RejectsWhatIsWrongNamingTheKey) {
                      "truth_perturbation:\n  coefficient_sigma_rel_of: {d_z_per_s: 0.1}\n")
                 .find("d_z_per_s"),
             std::string::npos);
+  EXPECT_NE(error_of(kHead + kGuidance + "rk4_rate_hz: 300\n").find("rk4_rate_hz"),
+            std::string::npos);
+  EXPECT_NE(error_of(kHead + kGuidance + "rk4_rate_hz: -200\n").find("rk4_rate_hz"),
+            std::string::npos);
+}
+
+// rk4_rate_hz: the default 200 Hz, a divisor of rate_hz, or at least rate_hz (one step per
+// sample); config.used.yaml's form keeps it.
+TEST(ScenarioConfig, Rk4RateDefaultsDividesAndRoundTrips) {
+  EXPECT_DOUBLE_EQ(parse(kHead + kGuidance).rk4_rate_hz, 200.0);
+  EXPECT_DOUBLE_EQ(parse(kHead + kGuidance + "rk4_rate_hz: 400\n").rk4_rate_hz, 400.0);
+  const sim::Scenario s = parse(kHead + kGuidance + "rate_hz: 1000\nrk4_rate_hz: 4000\n");
+  io::YamlMap m = io::YamlMap::load_string(YAML::Dump(io::scenario_to_yaml(s)), "used.yaml");
+  EXPECT_DOUBLE_EQ(io::read_scenario(m).rk4_rate_hz, 4000.0);
 }
 
 TEST(ScenarioConfig, EvaluationPerturbationFileGivesTheDefaultDraws) {

@@ -24,10 +24,14 @@ namespace {
 
 // True if a sample variance s2 from `dof` degrees of freedom is consistent with sigma^2 at
 // the two-sided 99 % level: dof s2 / sigma^2 ~ chi^2(dof).
-bool in_chi2_99(double s2, double sigma2, double dof) {
+// dof s2 / sigma2 inside the two-sided 1 - alpha interval of chi-square with dof degrees.
+bool in_chi2(double s2, double sigma2, double dof, double alpha) {
   const boost::math::chi_squared chi(dof);
   const double x = dof * s2 / sigma2;
-  return x > boost::math::quantile(chi, 0.005) && x < boost::math::quantile(chi, 0.995);
+  return x > boost::math::quantile(chi, alpha / 2) && x < boost::math::quantile(chi, 1 - alpha / 2);
+}
+bool in_chi2_99(double s2, double sigma2, double dof) {
+  return in_chi2(s2, sigma2, dof, 0.01);
 }
 
 ImuModelOptions noise_only() {
@@ -256,13 +260,16 @@ TEST(GnssModel, PositionNoisePerFixTypeAndSchedule) {
     none += m.measure(t).fix == FixQuality::kNone;
   }
   EXPECT_EQ(none, n);
+  // Eight variance checks of one draw: each at 0.01 / 8, so that all eight together wrongly
+  // fail with probability at most 0.01 (Bonferroni).
+  const double alpha = 0.01 / 8;
   for (int i = 0; i < 3; ++i) {
-    EXPECT_TRUE(in_chi2_99(s_rtk[i] / n, o.sigma_ned[4][i] * o.sigma_ned[4][i], n)) << i;
-    EXPECT_TRUE(in_chi2_99(s_aut[i] / n, o.sigma_ned[1][i] * o.sigma_ned[1][i], n)) << i;
+    EXPECT_TRUE(in_chi2(s_rtk[i] / n, o.sigma_ned[4][i] * o.sigma_ned[4][i], n, alpha)) << i;
+    EXPECT_TRUE(in_chi2(s_aut[i] / n, o.sigma_ned[1][i] * o.sigma_ned[1][i], n, alpha)) << i;
   }
   EXPECT_NEAR(o.sigma_ned[1][0] * o.sigma_ned[1][0], 0.146, 1e-12); // app. F
-  EXPECT_TRUE(in_chi2_99(s_h / n, o.heading_sigma_rad * o.heading_sigma_rad, n));
-  EXPECT_TRUE(in_chi2_99(s_v / n, o.velocity_sigma_m_per_s * o.velocity_sigma_m_per_s, n));
+  EXPECT_TRUE(in_chi2(s_h / n, o.heading_sigma_rad * o.heading_sigma_rad, n, alpha));
+  EXPECT_TRUE(in_chi2(s_v / n, o.velocity_sigma_m_per_s * o.velocity_sigma_m_per_s, n, alpha));
 }
 
 TEST(GnssModel, LeverArmAndLatency) {

@@ -131,6 +131,7 @@ TEST(Truth, Rk4ErrorDropsBySixteenWhenStepHalves) {
   auto final_state = [&](double rate) {
     Scenario r = s;
     r.rate_hz = rate;
+    r.rk4_rate_hz = rate; // one RK4 step per sample
     TruthSimulator sim(p, r, 3);
     while (!sim.done())
       sim.step();
@@ -199,7 +200,7 @@ TEST(Truth, SameSeedSameTruthOtherSeedOtherWaves) {
 // heave only through cos(phi) cos(theta) (1e-3 at these angles).
 TEST(Truth, WaveHeaveFollowsTheSurfaceThroughTheHeaveTransferFunction) {
   const vessel::VesselParams p = vessel::falcon360t_defaults();
-  Scenario s = quiet(40.0, 500.0);
+  Scenario s = quiet(40.0, 1000.0);
   s.waves.components = 1;
   s.waves.period_min_s = s.waves.period_max_s = 3.0;
   s.waves.slope_amplitude_min_rad = s.waves.slope_amplitude_max_rad = 0.03;

@@ -21,7 +21,8 @@ public:
   double uniform();
   /// Uniform in [a, b).
   double uniform(double a, double b) { return a + (b - a) * uniform(); }
-  /// Standard normal N(0, 1) (Marsaglia polar method).
+  /// Standard normal N(0, 1) (Marsaglia and Tsang's ziggurat, 256 layers, one 64-bit draw for
+  /// about 99 % of the numbers).
   double normal();
   /// N(mean, sigma^2).
   double normal(double mean, double sigma) { return mean + sigma * normal(); }
@@ -30,8 +31,6 @@ public:
 
 private:
   std::uint64_t s_[4];
-  bool has_spare_ = false;
-  double spare_ = 0.0;
 };
 
 } // namespace asvnav::core

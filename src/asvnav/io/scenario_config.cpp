@@ -192,6 +192,12 @@ sim::Scenario read_scenario(YamlMap& m) {
     if (std::abs(period_ns - std::round(period_ns)) > 1e-6)
       m.fail("rate_hz", "must give a whole number of nanoseconds per step (e.g. 2000)");
   }
+  s.rk4_rate_hz = m.get_positive("rk4_rate_hz", s.rk4_rate_hz);
+  if (s.rk4_rate_hz < s.rate_hz) {
+    const double r = s.rate_hz / s.rk4_rate_hz;
+    if (std::abs(r - std::round(r)) > 1e-9 * r)
+      m.fail("rk4_rate_hz", "must divide rate_hz (e.g. 200 for 2000) or be at least rate_hz");
+  }
   const long long seed = m.get_int("seed", 1);
   if (seed < 0)
     m.fail("seed", "must be >= 0");
@@ -328,6 +334,7 @@ YAML::Node scenario_to_yaml(const sim::Scenario& s) {
   n["name"] = s.name;
   n["duration_s"] = yaml_number(s.duration_s);
   n["rate_hz"] = yaml_number(s.rate_hz);
+  n["rk4_rate_hz"] = yaml_number(s.rk4_rate_hz);
   n["seed"] = static_cast<long long>(s.seed);
   n["initial"]["position_n_m"] = flow(s.eta0.head<3>());
   n["initial"]["attitude_deg"] = flow(s.eta0.tail<3>(), kRadToDeg);

@@ -57,7 +57,10 @@ sensors::GnssModelOptions apply_gnss_conditions(sensors::GnssModelOptions m,
 struct Scenario {
   std::string name = "unnamed";
   double duration_s = 120.0;
-  double rate_hz = 2000.0; ///< RK4 truth rate
+  double rate_hz = 2000.0; ///< truth sample rate (the IMU's, or a multiple of it)
+  /// RK4 step rate: the samples between steps are the steps' cubic Hermite interpolants
+  /// (sim/truth.h). At or above rate_hz, one RK4 step per sample; below, it must divide rate_hz.
+  double rk4_rate_hz = 200.0;
   std::uint64_t seed = 1;
   std::vector<InputSegment> inputs; ///< sorted by t_start_s; before the first: zero thrust
   /// Waypoint following instead of the input schedule (the schedule is then empty).

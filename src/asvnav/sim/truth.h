@@ -1,8 +1,10 @@
 #pragma once
 // Truth integration: the full 6-DOF model (vessel/dynamics.h) integrated by classical RK4 at the
-// scenario rate (default 2 kHz). The input is held constant over each step (the schedule value
-// at the step's start, or the waypoint follower's command, updated at its own rate).
-// Allocation-free per step.
+// scenario's RK4 rate (default 200 Hz) and sampled at the scenario rate (default 2 kHz) by the
+// cubic Hermite interpolant of each RK4 step (docs/model.md, "Truth integration"). The input
+// is held constant over each step (the schedule value at the step's start, or the waypoint
+// follower's command, updated at its own rate); a step ends early at an input change, so every
+// change falls on a step boundary. Allocation-free per step.
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -35,12 +37,16 @@ public:
 
   /// True when the scenario's duration is reached.
   bool done() const { return k_ >= n_steps_; }
-  /// Advances one RK4 step and returns the sample at the new time.
+  /// Advances one sample period (2 kHz by default) and returns the sample at the new time: the
+  /// RK4 solution at a step boundary, its Hermite interpolant between boundaries.
   const TruthSample& step();
   /// The sample at the current time (t = 0 before the first step).
   const TruthSample& current() const { return cur_; }
 
+  /// The sample period (scenario.rate_hz).
   TimeNs dt_ns() const { return dt_ns_; }
+  /// Sample periods per regular RK4 step (rate_hz / rk4_rate_hz, 1 when rk4_rate_hz >= rate_hz).
+  std::int64_t samples_per_rk4_step() const { return m_; }
   std::int64_t steps_total() const { return n_steps_; }
   std::int64_t steps_done() const { return k_; }
   const Scenario& scenario() const { return s_; }
@@ -51,6 +57,9 @@ public:
 
 private:
   void refresh_input_and_derivative();
+  void rk4_step();
+  std::int64_t next_input_change(std::int64_t k) const;
+  void set_sample(const vessel::Vector12d& x, const Vector6d& nu_dot);
 
   vessel::VesselParams p_;
   Scenario s_;
@@ -58,15 +67,23 @@ private:
   vessel::WaveTorques waves_;
   vessel::WaveStepper wave_steps_; ///< waves on the half-step grid
   TimeNs dt_ns_;
-  double h_;
-  std::int64_t n_steps_;
-  std::int64_t k_ = 0;
-  std::size_t seg_ = 0; ///< index of the active input segment + 1 (0: before the first)
+  double h_;                         ///< sample period [s]
+  std::int64_t m_ = 1;               ///< sample periods per regular RK4 step
+  std::int64_t n_steps_;             ///< sample periods of the scenario
+  std::int64_t k_ = 0;               ///< samples done
+  std::int64_t last_step_start_ = 0; ///< sample index of the last RK4 step's start
+  std::int64_t step_end_ = 0;   ///< sample index of its end (== k_: the next step() starts one)
+  std::int64_t wave_reset_ = 0; ///< sample index of the last wave re-synchronisation
+  std::size_t seg_ = 0;         ///< index of the active input segment + 1 (0: before the first)
   std::optional<LosGuidance> guidance_;
-  std::int64_t guidance_every_ = 1; ///< truth steps per guidance update
-  InputCommand command_;            ///< the guidance's held command
-  Vector6d tau_;                    ///< thrust of the active input
-  vessel::Vector12d x_, k1_;
+  std::int64_t guidance_every_ = 1;                     ///< truth steps per guidance update
+  InputCommand command_;                                ///< the guidance's held command
+  Vector6d tau_ = Vector6d::Zero();                     ///< thrust of the active input
+  InputCommand input_;                                  ///< the active input
+  vessel::Vector12d x_ = vessel::Vector12d::Zero();     ///< state at the last RK4 step's start
+  vessel::Vector12d k1_ = vessel::Vector12d::Zero();    ///< derivative there (active input)
+  vessel::Vector12d x_end_ = vessel::Vector12d::Zero(); ///< state at its end
+  vessel::Vector12d f_end_ = vessel::Vector12d::Zero(); ///< derivative there (active input)
   TruthSample cur_;
 };
 
