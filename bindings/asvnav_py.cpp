@@ -881,7 +881,8 @@ PYBIND11_MODULE(asvnav, m) {
   m.def("simulate", &simulate, py::arg("scenario"), py::arg("vessel") = py::none(),
         py::arg("seed") = py::none(), py::arg("output_rate_hz") = 200.0,
         "The truth of a scenario file as asvnav simulate integrates it (full 6-DOF model, RK4 "
-        "at the scenario rate), at output_rate_hz: dict of t [s], t_ns, eta (N x 6) [m, rad], "
+        "at the scenario's rk4_rate_hz sampled at its rate_hz), at output_rate_hz: dict of t "
+        "[s], t_ns, eta (N x 6) [m, rad], "
         "nu (N x 6) [m/s, rad/s], nu_dot (N x 6), thrust_N, thruster_angle_rad, "
         "throttle_lever_rad (the columns of truth.csv), scenario, seed.");
 

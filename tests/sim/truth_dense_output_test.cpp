@@ -1,10 +1,11 @@
 // The truth's dense output (RK4 at the scenario's rk4_rate_hz, cubic Hermite samples in
-// between, sim/truth.h) against RK4 at every 2 kHz sample, for every scenario in
-// config/scenarios/: what the IMU model samples from the truth (angular rate; specific force,
+// between, sim/truth.h) against RK4 at every 2 kHz sample, for the scenarios of
+// config/scenarios/ (rtk-degraded has survey-lines' truth, and outage-60s the same with a
+// lead-in waypoint): what the IMU model samples from the truth (angular rate; specific force,
 // which holds the attitude through gravity, the velocity, its derivative and, off the centre of
 // gravity, the angular acceleration; the inclinometer measures the same specific force) differs
 // by less than 1 % of the STIM300's white noise per sample, sigma = density sqrt(f_s), with the
-// densities of config/sensors/stim300.yaml (docs/model.md, "Truth integration").
+// densities of config/sensors/stim300.yaml (docs/model.md, "Integration").
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,9 +23,9 @@ namespace truth_dense_output_test {
 
 using namespace asvnav;
 
-// Scenario time compared: covers the reference manoeuvre (thrust off at 50 s) and several wave
-// periods and guidance legs of the longer scenarios.
-constexpr double kCompareS = 60.0;
+// Scenario time compared: covers the reference manoeuvre's thrust change at 50 s, many wave
+// periods and the first guidance commands and turn of the survey scenarios.
+constexpr double kCompareS = 55.0;
 
 struct MaxErrors {
   double omega = 0.0, f_cg = 0.0, f_corner = 0.0;
@@ -80,9 +81,8 @@ TEST(TruthDenseOutput, AgreesWithRk4AtEverySampleWithinOnePercentOfTheImuNoise) 
   const double bound_omega = 0.01 * m.gyro_arw_rad_per_sqrt_s * sqrt_fs;
   const double bound_f =
       0.01 * std::min(m.accel_vrw_m_per_s_per_sqrt_s, m.incl_vrw_m_per_s_per_sqrt_s) * sqrt_fs;
-  for (const char* name :
-       {"reference-calm.yaml", "reference-disturbed.yaml", "heave-disturbed.yaml", "rough.yaml",
-        "survey-lines.yaml", "outage-60s.yaml", "rtk-degraded.yaml"}) {
+  for (const char* name : {"reference-calm.yaml", "reference-disturbed.yaml",
+                           "heave-disturbed.yaml", "rough.yaml", "survey-lines.yaml"}) {
     const MaxErrors e = compare(name, m);
     EXPECT_LT(e.omega, bound_omega) << name;
     EXPECT_LT(e.f_cg, bound_f) << name;

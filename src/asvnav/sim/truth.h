@@ -1,7 +1,7 @@
 #pragma once
 // Truth integration: the full 6-DOF model (vessel/dynamics.h) integrated by classical RK4 at the
 // scenario's RK4 rate (default 200 Hz) and sampled at the scenario rate (default 2 kHz) by the
-// cubic Hermite interpolant of each RK4 step (docs/model.md, "Truth integration"). The input
+// cubic Hermite interpolant of each RK4 step (docs/model.md, "Integration"). The input
 // is held constant over each step (the schedule value at the step's start, or the waypoint
 // follower's command, updated at its own rate); a step ends early at an input change, so every
 // change falls on a step boundary. Allocation-free per step.
