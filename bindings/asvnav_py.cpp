@@ -1098,12 +1098,13 @@ PYBIND11_MODULE(asvnav, m) {
         py::arg("stim300") = py::none(), py::arg("gnss") = py::none(),
         py::arg("recording") = py::none(),
         "The truth of a scenario (a file, or a dict in the file's schema) as asvnav simulate "
-        "integrates it (full 6-DOF model, RK4 at the scenario rate), at output_rate_hz: dict of "
-        "t [s], t_ns, eta (N x 6) [m, rad], nu (N x 6) [m/s, rad/s], nu_dot (N x 6), thrust_N, "
-        "thruster_angle_rad, throttle_lever_rad (the columns of truth.csv), scenario, seed. "
-        "raw=True also emulates the sensors (asvnav simulate --raw; sensor files stim300, gnss): "
-        "raw = {stim300, gnss, encoders: {data (bytes), chunk_t_ns, chunk_offset}}. recording="
-        "DIR also writes them as a recording folder with DIR/truth.csv, for asvnav filter.");
+        "integrates it (full 6-DOF model, RK4 at the scenario's rk4_rate_hz sampled at its "
+        "rate_hz), at output_rate_hz: dict of t [s], t_ns, eta (N x 6) [m, rad], nu (N x 6) "
+        "[m/s, rad/s], nu_dot (N x 6), thrust_N, thruster_angle_rad, throttle_lever_rad (the "
+        "columns of truth.csv), scenario, seed. raw=True also emulates the sensors (asvnav "
+        "simulate --raw; sensor files stim300, gnss): raw = {stim300, gnss, encoders: {data "
+        "(bytes), chunk_t_ns, chunk_offset}}. recording=DIR also writes them as a recording "
+        "folder with DIR/truth.csv, for asvnav filter.");
 
   m.def("decode_stim300", &decode_stim300, py::arg("data"), py::arg("datagram") = 0x93,
         py::arg("gyro") = "rate", py::arg("acc_range") = 10, py::arg("chunk_t_ns") = py::none(),
