@@ -375,15 +375,23 @@ TEST(LiveCli, UnpluggedDevicesAreReopenedAndTheFilterCarriesOn) {
     EXPECT_EQ(status.find(zero), std::string::npos) << zero << " in " << status;
   // The solution's mode over the truth's time (utc - start_utc).
   const double start_utc = 1780308000.0;
-  double last_dr = -1, first_aided_after = -1, max_gap = 0, prev_t = -1;
+  // The IMU's gap (18 s for 1 s) and its reopening (0.5 s retries): the fixes received meanwhile
+  // are applied once the IMU is back if they are at most buffer_s (1 s) old; on a loaded machine
+  // the reopening can take longer, and the solution is then honestly in dead reckoning until the
+  // next fix, dead_reckoning_after_s (1 s) later at most. Dead reckoning anywhere else is an
+  // error.
+  const double imu_gap_from = 18.0, imu_gap_to = 18.0 + 1.0 + 0.5 + 1.0 + 1.0;
+  double last_dr = -1, first_aided_after = -1, max_gap = 0, prev_t = -1, stray_dr = -1;
   for (const std::string& l : lines(js)) {
     const auto j = nlohmann::json::parse(l);
     if (j["utc_unix_s"].is_null())
       continue;
     const double t = j["utc_unix_s"].get<double>() - start_utc;
     const int mode = j["mode"].get<int>();
-    if (mode == 2)
+    if (mode == 2 && t < imu_gap_from)
       last_dr = t;
+    if (mode == 2 && t >= imu_gap_to)
+      stray_dr = t;
     if (mode == 1 && t > 15.0 && first_aided_after < 0)
       first_aided_after = t;
     if (prev_t >= 0)
@@ -393,6 +401,7 @@ TEST(LiveCli, UnpluggedDevicesAreReopenedAndTheFilterCarriesOn) {
   // Dead reckoning from 1 s into the GNSS gap (dead_reckoning_after_s) until it is back.
   EXPECT_GT(last_dr, 11.0);
   EXPECT_LT(last_dr, 16.0);
+  EXPECT_LT(stray_dr, 0.0) << "dead reckoning at " << stray_dr << " s";
   ASSERT_GT(first_aided_after, 15.0);
   EXPECT_LT(first_aided_after, 16.0); // aided within 1 s of the receiver's return
   // Outputs stop only while the IMU is gone (1 s) and until it is read again (0.5 s retries).
