@@ -245,6 +245,12 @@ def main():
         recorder.wait(10)
     except subprocess.TimeoutExpired:
         pass
+    # `rosbag record` is a wrapper: it can exit before its recorder has closed the bag, which is
+    # written as raw.bag.active and renamed raw.bag when closed. Wait for that, 20 s at most.
+    deadline = time.monotonic() + 20.0
+    while (not os.path.exists(raw_bag) or os.path.exists(raw_bag + ".active")) and \
+            time.monotonic() < deadline:
+        time.sleep(0.1)
     n = {k: len(v) for k, v in got.items()}
     print("messages:", n, flush=True)
 
