@@ -1,7 +1,7 @@
 // `asvnav filter --recording DIR [--config FILE] [--estimator ekf|ins] --out DIR`: the live
 // pipeline on a recording (frame and decode, average, convert, the navigation estimator and the
-// complementary filter). In a build with ROS, `--bag FILE` instead runs the estimators on a bag's
-// sensor topics, as the node's fusion-only mode does (docs/ros.md). Writes estimates.csv,
+// complementary filter). In a build with ROS, `asvnav filter --bag FILE` runs the estimators on
+// a bag's sensor topics, as the node's fusion-only mode does (docs/ros.md). Writes estimates.csv,
 // summary.json and config.used.yaml; for simulated recordings (manifest "simulation" with a
 // truth_file) also the errors against the truth. Three threads: reading and decoding
 // (nav::run_threaded), the estimators, and the output (the truth comparison and
