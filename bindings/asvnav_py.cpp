@@ -730,16 +730,25 @@ py::dict ins_state_dict(const filter::InsState& x) {
 // when the block had no valid sample), the GNSS epochs (NaN for an absent part) and the
 // thruster inputs, and `order`, the kind of each event in arrival order (0 IMU and
 // inclinometer, 1 GNSS, 2 thruster), the order in which the pipeline processes them.
+// The configuration files of a pipeline run, as asvnav filter takes them (absent: defaults).
+io::PipelineFiles pipeline_files(const std::optional<Path>& config,
+                                 const std::optional<Path>& vessel,
+                                 const std::optional<Path>& stim300,
+                                 const std::optional<Path>& gnss) {
+  io::PipelineFiles f;
+  f.config = config ? config->string() : "";
+  f.vessel = vessel ? vessel->string() : "";
+  f.stim300 = stim300 ? stim300->string() : "";
+  f.gnss = gnss ? gnss->string() : "";
+  return f;
+}
+
 py::dict recording_measurements(const Path& recording, const std::optional<Path>& stim300,
                                 const std::optional<Path>& gnss,
                                 const std::optional<Path>& vessel) {
-  nav::PipelineOptions po;
-  const io::Stim300Config s =
-      stim300 ? io::load_stim300_config(stim300->string()) : io::default_stim300_config();
-  const io::GnssConfig g = gnss ? io::load_gnss_config(gnss->string()) : io::default_gnss_config();
-  po.stim300 = s.driver;
-  po.gnss = g.driver;
-  po.vessel = vessel_from(vessel);
+  io::FilterConfig fc;
+  const nav::PipelineOptions po =
+      io::pipeline_options(pipeline_files(std::nullopt, vessel, stim300, gnss), "ins", fc);
   io::RecordingReader rec(recording.string());
   nav::PipelineDecoder dec(po);
   std::vector<nav::PipelineEvent> ev;
@@ -845,13 +854,9 @@ py::dict recording_measurements(const Path& recording, const std::optional<Path>
 py::dict filter_recording(const Path& recording, const std::string& estimator,
                           const std::optional<Path>& config, const std::optional<Path>& vessel,
                           const std::optional<Path>& stim300, const std::optional<Path>& gnss) {
-  io::PipelineFiles files;
-  files.config = config ? config->string() : "";
-  files.vessel = vessel ? vessel->string() : "";
-  files.stim300 = stim300 ? stim300->string() : "";
-  files.gnss = gnss ? gnss->string() : "";
   io::FilterConfig fc;
-  const nav::PipelineOptions po = io::pipeline_options(files, estimator, fc);
+  const nav::PipelineOptions po =
+      io::pipeline_options(pipeline_files(config, vessel, stim300, gnss), estimator, fc);
   io::RecordingReader rec(recording.string());
   std::vector<filter::Estimate> est;
   std::vector<Vector3d> cf;
