@@ -79,7 +79,14 @@ ins:
     init_sigma_accel_bias_m_s2: 0.05   # payload 130-600 kg, drag within 20 % at survey speed
     accel_bias_rw_m_s2_per_sqrt_s: 0.0002
     max_input_age_s: 1.0               # no thruster input for this long: the model stops
+  # The GNSS receiver's correlated position error as three Gauss-Markov states (docs/filter.md,
+  # "Correlated GNSS error"); zero sigmas: white fixes only, the states left out.
+  # config/filter/near-structures.yaml sets them for surveys near bridges and quays.
+  gnss_correlated_error:
+    sigma_horizontal_m: 0.0            # at RTK fixed, 1 sigma
+    sigma_vertical_m: 0.0
+    time_constant_s: 30.0
   # asvnav smooth: a node of the backward pass (and a smoothed epoch) per interval, about
-  # 7.5 kB of the forward pass on disk per node
+  # 8.5 kB of the forward pass on disk per node
   smoother:
     node_interval_s: 0.1

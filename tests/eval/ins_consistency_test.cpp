@@ -1,8 +1,11 @@
-// The INS's covariance covers the error of the STIM300 draw only with the states chosen for it
-// (docs/filter.md, "The gyro's z column"): on a survey with turns and the truth perturbation
-// on, its attitude NEES leaves the 95 % bounds on most epochs when the gyro's error per unit z
-// rate is not estimated, and stays inside when it is. The check fails when the remedy is
-// missing: that is the first half of the test.
+// The INS's covariance covers the errors the truth has only with the states chosen for them:
+// - the STIM300 draw (docs/filter.md, "The gyro's z column"): on a survey with turns and the
+//   truth perturbation on, its attitude NEES leaves the 95 % bounds on most epochs when the
+//   gyro's error per unit z rate is not estimated, and stays inside when it is;
+// - the GNSS receiver's correlated position error (docs/filter.md, "Correlated GNSS error"): on
+//   rtk-degraded its position NEES leaves the bounds without the Gauss-Markov states and stays
+//   inside with the values of config/filter/near-structures.yaml.
+// Each check fails when the remedy is missing: that is the first half of each test.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,6 +13,7 @@
 
 #include "asvnav/eval/mc_run.h"
 #include "asvnav/eval/study.h"
+#include "asvnav/io/filter_config.h"
 #include "default_setup.h"
 
 using namespace asvnav;
@@ -34,6 +38,36 @@ double ins_attitude_nees_fraction(double init_sigma_gyro_z_column) {
   return 0.0;
 }
 
+// Four runs of the first 180 s of rtk-degraded (RTK fixed throughout, the correlated error of
+// 1.5 cm horizontal and 3 cm vertical over 30 s, multipath outliers, latency jitter, the truth
+// perturbation on); the fraction of epochs after the convergence time with the INS's
+// run-averaged position NEES inside its 95 % bounds. `model_error`: with the states of
+// config/filter/near-structures.yaml, else the default's (none).
+double ins_position_nees_fraction(bool model_error) {
+  const std::filesystem::path src(ASVNAV_SOURCE_DIR);
+  MonteCarloSetup S =
+      asvnav::testing::default_setup((src / "config/scenarios/rtk-degraded.yaml").string());
+  S.scenario.duration_s = 180.0;
+  if (model_error) {
+    io::FilterConfig base;
+    base.ekf = S.ekf;
+    base.complementary = S.complementary;
+    base.ins = S.ins;
+    S.ins = io::load_filter_config((src / "config/filter/near-structures.yaml").string(), base).ins;
+    if (!(S.ins.gnss_correlated_sigma_horizontal_m > 0.0)) {
+      ADD_FAILURE() << "near-structures.yaml sets no correlated GNSS error";
+      return 0.0;
+    }
+  }
+  const StudyResult R = asvnav::testing::run_study_here(S, 4);
+  if (const EstimatorResult* ins = asvnav::testing::estimator_result(R, "ins"))
+    for (const ConsistencyResult& c : ins->nees)
+      if (c.name == "position")
+        return c.fraction_inside;
+  ADD_FAILURE() << "no position NEES of the ins estimator";
+  return 0.0;
+}
+
 } // namespace
 
 // Bound: a consistent filter has 95 % of its epochs inside; its epochs are correlated over
@@ -45,4 +79,14 @@ TEST(InsConsistency, TheGyroZColumnStatesCoverTheStim300Draw) {
   const double with = ins_attitude_nees_fraction(1e-3);
   EXPECT_LT(without, 0.79) << "the model error is covered without the remedy";
   EXPECT_GE(with, 0.79);
+}
+
+// Bound: the position error is correlated over the GNSS error's 30 s, so the 170 s after
+// convergence are some 6 independent samples; their fraction inside has a binomial sigma of
+// sqrt(0.95 * 0.05 / 6) = 0.089: 0.68 is 3 sigma below 0.95.
+TEST(InsConsistency, TheGnssErrorStatesCoverACorrelatedGnssError) {
+  const double without = ins_position_nees_fraction(false);
+  const double with = ins_position_nees_fraction(true);
+  EXPECT_LT(without, 0.68) << "the correlated error is covered without the remedy";
+  EXPECT_GE(with, 0.68);
 }

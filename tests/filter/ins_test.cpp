@@ -36,6 +36,7 @@ InsState random_ins_state(core::RandomStream& rs, int i) {
     x.b_a(k) = rs.uniform(-0.05, 0.05);
   }
   x.k_g = random_vec(rs, 2e-3);
+  x.e_g = random_vec(rs, 0.05);
   for (int k = 0; k < 2; ++k) {
     x.c_n(k) = rs.uniform(-0.5, 0.5);
     x.nu_m(k) = rs.uniform(-2.0, 2.0);
@@ -62,6 +63,7 @@ InsErrorVector difference(const InsState& x1, const InsState& x0) {
   d.segment<2>(E::kModelVel) = x1.nu_m - x0.nu_m;
   d.segment<2>(E::kModelAccel) = x1.a_m - x0.a_m;
   d.segment<3>(E::kGyroZColumn) = x1.k_g - x0.k_g;
+  d.segment<3>(E::kGnssError) = x1.e_g - x0.e_g;
   return d;
 }
 
@@ -104,13 +106,30 @@ TEST(InsJacobians, Position) {
   core::RandomStream rs(41);
   for (int i = 0; i < kJacobianTrials; ++i) {
     const InsState x = random_ins_state(rs, i);
+    // The correlated error's scale: none, RTK fixed, or a float fix's (sigma ratios ~4 and 10).
+    const Vector3d sc = i % 3 == 0   ? Vector3d::Zero()
+                        : i % 3 == 1 ? Vector3d::Ones()
+                                     : Vector3d(4.2, 4.2, 10.0);
     InsJacobian<3> H;
-    ins_h_position(x, kLever, &H);
-    expect_close<3>(H,
-                    numeric_jacobian<3>(
-                        [](const InsState& s) { return ins_h_position(s, kLever, nullptr); }, x),
-                    i);
+    ins_h_position(x, kLever, &H, sc);
+    expect_close<3>(
+        H,
+        numeric_jacobian<3>(
+            [&](const InsState& s) { return ins_h_position(s, kLever, nullptr, sc); }, x),
+        i);
   }
+}
+
+// The position a receiver with a correlated error reports: the error scaled per axis.
+TEST(InsModels, PositionWithTheCorrelatedGnssError) {
+  InsState x;
+  x.p_n = Vector3d(1.0, 2.0, 3.0);
+  x.e_g = Vector3d(0.01, -0.02, 0.03);
+  const Vector3d h = ins_h_position(x, Vector3d::Zero(), nullptr, Vector3d(2.0, 2.0, 5.0));
+  EXPECT_NEAR(h(0), 1.02, 1e-15);
+  EXPECT_NEAR(h(1), 1.96, 1e-15);
+  EXPECT_NEAR(h(2), 3.15, 1e-15);
+  EXPECT_EQ(ins_h_position(x, Vector3d::Zero(), nullptr), x.p_n);
 }
 
 TEST(InsJacobians, Velocity) {
@@ -228,17 +247,20 @@ TEST(InsJacobians, TransitionMatchesTheMechanisation) {
   for (int i = 0; i < kJacobianTrials; ++i) {
     const InsState x = random_ins_state(rs, i);
     const Vector3d w = random_vec(rs, 1.0), f = random_vec(rs, 3.0) + Vector3d(0, 0, -9.81);
-    const InsCov Phi = ins_transition(x, w, f, dt, w_ie, Eigen::Matrix2d::Zero(), false);
+    const double rate = i % 2 == 0 ? 0.0 : 1.0 / rs.uniform(1.0, 100.0); // the GNSS error's 1/tau
+    const InsCov Phi = ins_transition(x, w, f, dt, w_ie, Eigen::Matrix2d::Zero(), false, rate);
     InsState x1 = x;
     ins_mechanise(x1, w, f, dt, g_n, w_ie);
+    ins_decay_gnss_error(x1, dt, rate);
     const InsJacobian<kInsErrorDim> N = numeric_jacobian<kInsErrorDim>(
         [&](const InsState& s) {
           InsState s1 = s;
           ins_mechanise(s1, w, f, dt, g_n, w_ie);
+          ins_decay_gnss_error(s1, dt, rate);
           return difference(s1, x1);
         },
         x);
-    const double normA = 1.0 + 2.0 * w_ie.norm() + f.norm() + 1.0 + w.norm() + 1.0;
+    const double normA = 1.0 + 2.0 * w_ie.norm() + f.norm() + 1.0 + w.norm() + 1.0 + rate;
     const double tol = 0.5 * normA * normA * dt * dt + 1e-8;
     for (int r = 0; r < kInsErrorDim; ++r)
       for (int c = 0; c < kInsErrorDim; ++c)
@@ -300,13 +322,14 @@ TEST(InsModels, BlockCovariancePropagationIsTheDenseProduct) {
     const Eigen::Matrix2d F =
         -Eigen::Vector2d(rs.uniform(0.05, 0.5), rs.uniform(0.05, 0.5)).asDiagonal().toDenseMatrix();
     const bool model = i % 2 == 0;
-    const InsCov Phi = ins_transition(x, w, f, 0.005, w_ie, F, model);
+    const double rate = i % 3 == 0 ? 0.0 : 1.0 / rs.uniform(1.0, 100.0); // the GNSS error's 1/tau
+    const InsCov Phi = ins_transition(x, w, f, 0.005, w_ie, F, model, rate);
     const InsCov dense = Phi * P * Phi.transpose();
     // The smoother's C Phi^T, for a C that is not symmetric.
     InsCov C = L;
     const InsCov dense_c = C * Phi.transpose();
-    ins_times_transition_transpose(C, x, w, f, 0.005, w_ie, F, model);
-    ins_propagate_covariance(P, x, w, f, 0.005, w_ie, F, model);
+    ins_times_transition_transpose(C, x, w, f, 0.005, w_ie, F, model, rate);
+    ins_propagate_covariance(P, x, w, f, 0.005, w_ie, F, model, rate);
     // Rounding only: the entries are sums of ~15 terms of order |P| ~ 15.
     ASSERT_LT((P - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff()) << i;
     ASSERT_LT((C - dense_c).cwiseAbs().maxCoeff(), 1e-12 * dense_c.cwiseAbs().maxCoeff()) << i;

@@ -23,6 +23,12 @@ Ins::Ins(const EkfOptions& shared, const InsOptions& opt, const vessel::VesselPa
   // Without model aiding the current and the model's states stay at zero with zero covariance.
   noise_.q_c = opt_.model_aiding ? sh_.current_rw_m_s_per_sqrt_s : 0.0;
   noise_.q_am = opt_.model_aiding ? opt_.model_accel_bias_rw_m_s2_per_sqrt_s : 0.0;
+  // A Gauss-Markov process of sigma and tau: de/dt = -e / tau + w, w of density sigma sqrt(2 /
+  // tau).
+  const double tau = opt_.gnss_correlated_time_constant_s;
+  noise_.q_eh = opt_.gnss_correlated_sigma_horizontal_m * std::sqrt(2.0 / tau);
+  noise_.q_ev = opt_.gnss_correlated_sigma_vertical_m * std::sqrt(2.0 / tau);
+  gnss_error_rate_ = 1.0 / tau;
   gate_model_ = chi2_gate(2, sh_.gate_probability_gnss);
   g_n_ = Vector3d(0.0, 0.0, sh_.gravity_m_s2);
   P_ = initial_covariance();
@@ -49,6 +55,8 @@ InsCov Ins::initial_covariance() const {
   s.segment<2>(E::kModelAccel)
       .setConstant(opt_.model_aiding ? opt_.init_sigma_model_accel_bias_m_s2 : 0.0);
   s.segment<3>(E::kGyroZColumn).setConstant(opt_.init_sigma_gyro_z_column);
+  s.segment<2>(E::kGnssError).setConstant(opt_.gnss_correlated_sigma_horizontal_m);
+  s(E::kGnssError + 2) = opt_.gnss_correlated_sigma_vertical_m;
   return s.array().square().matrix().asDiagonal();
 }
 
@@ -238,14 +246,18 @@ void Ins::propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double 
   if (model)
     nu_m_dot = model_acceleration(w, u, F_model);
   if (smoothing_ && track_.active) // C <- C Phi^T (FixedPointTrack::predict), by blocks
-    ins_times_transition_transpose(track_.C, x_, w, f, dt, sh_.earth_rate_n_rad_s, F_model, model);
-  ins_propagate_covariance(P_, x_, w, f, dt, sh_.earth_rate_n_rad_s, F_model, model); // prior
+    ins_times_transition_transpose(track_.C, x_, w, f, dt, sh_.earth_rate_n_rad_s, F_model, model,
+                                   gnss_error_rate_);
+  ins_propagate_covariance(P_, x_, w, f, dt, sh_.earth_rate_n_rad_s, F_model, model,
+                           gnss_error_rate_); // prior
   ins_mechanise(x_, w, f, dt, g_n_, sh_.earth_rate_n_rad_s);
+  ins_decay_gnss_error(x_, dt, gnss_error_rate_);
   x_.nu_m += nu_m_dot * dt;
   InsNoise q = noise_;
   q.q_m = model ? opt_.model_accel_noise_m_s_per_sqrt_s : 0.0;
-  P_ += ins_process_noise(q, dt);
-  P_ = (0.5 * (P_ + P_.transpose())).eval(); // the blocks' rounding differs across the diagonal
+  P_.diagonal() += ins_process_noise(q, dt);
+  // The blocks' rounding differs across the diagonal: keep the upper triangle's.
+  P_.triangularView<Eigen::StrictlyLower>() = P_.transpose();
   ++counters_.predict_steps;
 }
 
@@ -478,7 +490,8 @@ Status Ins::apply_gnss(const GnssMeasurement& m, const Epoch& e, bool first) {
     const Eigen::Matrix3d R = gnss_position_variance(m, sh_).asDiagonal();
     InsJacobian<3> H;
     // The fix's time of validity is within Ts/2 of the epoch: the antenna moves meanwhile.
-    const Vector3d h = ins_h_position(x_, lever, &H) + x_.v_n * ns_to_s(m.t_ns - e.t);
+    const Vector3d h =
+        ins_h_position(x_, lever, &H, gnss_error_scale(m.quality)) + x_.v_n * ns_to_s(m.t_ns - e.t);
     const Vector3d y = m.p_n_m - h;
     const Status s = gated_update<3>(y, H, R, gate_pos_, counters_.gnss_position, ch_pos_, first,
                                      out_.nis_gnss_position, out_.innovation_gnss_position,
@@ -519,6 +532,16 @@ Status Ins::apply_gnss(const GnssMeasurement& m, const Epoch& e, bool first) {
                           }));
   }
   return best;
+}
+
+Vector3d Ins::gnss_error_scale(FixQuality q) const {
+  // The correlated error grows with the fix's noise: its RTK-fixed size times the quality's
+  // sigma over the fixed one's (the position table), per axis.
+  const auto& fixed = sh_.gnss_position_noise[static_cast<int>(FixQuality::kRtkFixed)];
+  const auto& here = sh_.gnss_position_noise[static_cast<int>(q)];
+  const double h = fixed.horizontal_m > 0.0 ? here.horizontal_m / fixed.horizontal_m : 1.0;
+  const double v = fixed.vertical_m > 0.0 ? here.vertical_m / fixed.vertical_m : 1.0;
+  return {h, h, v};
 }
 
 Status Ins::process(const GnssMeasurement& m) {

@@ -2,9 +2,10 @@
 // A strapdown inertial navigation system with an error-state Kalman filter, beside the thesis's
 // EKF behind the same interface: the IMU drives the mechanisation (filter/ins_models.h) and
 // GNSS position, velocity and dual-antenna heading, the inclinometer and the vessel model's
-// velocity through the water correct it through a 24-state error filter (position, velocity,
+// velocity through the water correct it through a 27-state error filter (position, velocity,
 // attitude on SO(3), gyro and accelerometer biases, water current, the model's velocity and
-// acceleration bias, the gyro's error per unit z rate). Late measurements are applied at their
+// acceleration bias, the gyro's error per unit z rate, the GNSS receiver's correlated position
+// error). Late measurements are applied at their
 // own epoch and the epochs after it run again from a buffer, as in the EKF, so the output is
 // never held back. The forward pass of the smoother (filter/smoother.h) rides along on request.
 // docs/filter.md, "The strapdown INS".
@@ -122,6 +123,8 @@ private:
   // The accelerometer's specific force at epoch i's time less the inclinometer's delay.
   Vector3d delayed_accel(int i);
   Status apply_gnss(const GnssMeasurement& m, const Epoch& e, bool first);
+  // What a fix of quality q sees of the correlated GNSS error, per axis (ins_h_position's s).
+  Vector3d gnss_error_scale(FixQuality q) const;
   Status apply_model(const ImuMeasurement& imu, bool first);
   // The model's surge and sway acceleration through the water and its Jacobian F.
   Vector2d model_acceleration(const Vector3d& w_ib, const vessel::ThrusterInput& u,
@@ -149,6 +152,7 @@ private:
   vessel::VesselParams vessel_;
   vessel::Dynamics dyn_;
   InsNoise noise_;
+  double gnss_error_rate_ = 0.0; // 1 / tau of the correlated GNSS error
   Vector3d g_n_;
   // The model aiding.
   vessel::ThrusterInput u_;

@@ -29,7 +29,8 @@ void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double 
 }
 
 InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
-                      const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model, bool model) {
+                      const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model, bool model,
+                      double gnss_error_rate) {
   const Matrix3d R = x.R_nb();
   const Vector3d w = x.rate(w_ib);
   const Vector3d fb = f - x.b_a;
@@ -45,6 +46,7 @@ InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f
     A.block<2, 2>(E::kModelVel, E::kModelVel) = F_model;
     A.block<2, 2>(E::kModelVel, E::kModelAccel) = Eigen::Matrix2d::Identity();
   }
+  A.block<3, 3>(E::kGnssError, E::kGnssError) = -gnss_error_rate * Matrix3d::Identity();
   return InsCov::Identity() + A * dt;
 }
 
@@ -53,11 +55,12 @@ namespace {
 struct TransitionBlocks {
   Matrix3d vv, vth, va, thth;
   Eigen::Matrix2d mm;
-  double dt, wz_dt, ma;
+  double dt, wz_dt, ma, ee; // ee: the GNSS error's diagonal, 1 - dt / tau
 };
 TransitionBlocks transition_blocks(const InsState& x, const Vector3d& w_ib, const Vector3d& f,
                                    double dt, const Vector3d& w_ie_n,
-                                   const Eigen::Matrix2d& F_model, bool model) {
+                                   const Eigen::Matrix2d& F_model, bool model,
+                                   double gnss_error_rate) {
   const Matrix3d R = x.R_nb();
   TransitionBlocks b;
   b.vv = -2.0 * dt * skew(w_ie_n);
@@ -68,6 +71,7 @@ TransitionBlocks transition_blocks(const InsState& x, const Vector3d& w_ib, cons
   b.dt = dt;
   b.wz_dt = w_ib.z() * dt;
   b.ma = model ? dt : 0.0;
+  b.ee = 1.0 - gnss_error_rate * dt;
   return b;
 }
 // M <- M Phi^T by column blocks. Each uses the columns of M, which are still M's own until
@@ -87,13 +91,15 @@ void times_transition_transpose(InsCov& M, const TransitionBlocks& b) {
   M.middleCols<3>(E::kVel) = Cv;
   M.middleCols<3>(E::kAtt) = Cth;
   M.middleCols<2>(E::kModelVel) = Cm;
+  M.middleCols<3>(E::kGnssError) *= b.ee;
 }
 } // namespace
 
 void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib, const Vector3d& f,
                               double dt, const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model,
-                              bool model) {
-  const TransitionBlocks b = transition_blocks(x, w_ib, f, dt, w_ie_n, F_model, model);
+                              bool model, double gnss_error_rate) {
+  const TransitionBlocks b =
+      transition_blocks(x, w_ib, f, dt, w_ie_n, F_model, model, gnss_error_rate);
   // M = Phi P, row blocks (the rows of b_g and b_a are unchanged). Each uses the rows of P,
   // which are still P's own until M is complete: the position rows are written last.
   const Eigen::Matrix<double, 3, kInsErrorDim> Mv =
@@ -109,14 +115,17 @@ void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib
   P.middleRows<3>(E::kVel) = Mv;
   P.middleRows<3>(E::kAtt) = Mth;
   P.middleRows<2>(E::kModelVel) = Mm;
+  P.middleRows<3>(E::kGnssError) *= b.ee;
   // P' = M Phi^T, column blocks alike.
   times_transition_transpose(P, b);
 }
 
 void ins_times_transition_transpose(InsCov& C, const InsState& x, const Vector3d& w_ib,
                                     const Vector3d& f, double dt, const Vector3d& w_ie_n,
-                                    const Eigen::Matrix2d& F_model, bool model) {
-  times_transition_transpose(C, transition_blocks(x, w_ib, f, dt, w_ie_n, F_model, model));
+                                    const Eigen::Matrix2d& F_model, bool model,
+                                    double gnss_error_rate) {
+  times_transition_transpose(
+      C, transition_blocks(x, w_ib, f, dt, w_ie_n, F_model, model, gnss_error_rate));
 }
 
 Eigen::Matrix2d ins_model_jacobian(const vessel::VesselParams& p, const Vector2d& nu_m) {
@@ -126,7 +135,7 @@ Eigen::Matrix2d ins_model_jacobian(const vessel::VesselParams& p, const Vector2d
   return F;
 }
 
-InsCov ins_process_noise(const InsNoise& q, double dt) {
+InsErrorVector ins_process_noise(const InsNoise& q, double dt) {
   InsErrorVector d = InsErrorVector::Zero();
   d.segment<3>(E::kPos).setZero();
   d.segment<3>(E::kVel).setConstant(q.q_a * q.q_a * dt);
@@ -136,7 +145,9 @@ InsCov ins_process_noise(const InsNoise& q, double dt) {
   d.segment<2>(E::kCurrent).setConstant(q.q_c * q.q_c * dt);
   d.segment<2>(E::kModelVel).setConstant(q.q_m * q.q_m * dt);
   d.segment<2>(E::kModelAccel).setConstant(q.q_am * q.q_am * dt);
-  return d.asDiagonal();
+  d.segment<2>(E::kGnssError).setConstant(q.q_eh * q.q_eh * dt);
+  d(E::kGnssError + 2) = q.q_ev * q.q_ev * dt;
+  return d;
 }
 
 InsCov ins_inject(InsState& x, const InsErrorVector& dx) {
@@ -150,6 +161,7 @@ InsCov ins_inject(InsState& x, const InsErrorVector& dx) {
   x.nu_m += dx.segment<2>(E::kModelVel);
   x.a_m += dx.segment<2>(E::kModelAccel);
   x.k_g += dx.segment<3>(E::kGyroZColumn);
+  x.e_g += dx.segment<3>(E::kGnssError);
   InsCov G = InsCov::Identity();
   G.block<3, 3>(E::kAtt, E::kAtt) -= skew(0.5 * dth);
   return G;
@@ -159,14 +171,20 @@ InsCov ins_inject(InsState& x, const InsErrorVector& dx) {
 //   R a   ~ R_hat a - R_hat [a x] dtheta,
 //   R^T b ~ R_hat^T b + [(R_hat^T b) x] dtheta.
 
-Vector3d ins_h_position(const InsState& x, const Vector3d& l_b, InsJacobian<3>* H) {
+void ins_decay_gnss_error(InsState& x, double dt, double gnss_error_rate) {
+  x.e_g *= 1.0 - gnss_error_rate * dt;
+}
+
+Vector3d ins_h_position(const InsState& x, const Vector3d& l_b, InsJacobian<3>* H,
+                        const Vector3d& s) {
   const Matrix3d R = x.R_nb();
   if (H) {
     H->setZero();
     H->block<3, 3>(0, E::kPos).setIdentity();
     H->block<3, 3>(0, E::kAtt) = -R * skew(l_b);
+    H->block<3, 3>(0, E::kGnssError) = s.asDiagonal();
   }
-  return x.p_n + R * l_b;
+  return x.p_n + R * l_b + s.cwiseProduct(x.e_g);
 }
 
 Vector2d ins_h_velocity(const InsState& x, const Vector3d& l_b, const Vector3d& w_ib,

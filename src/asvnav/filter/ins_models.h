@@ -7,16 +7,19 @@
 // about 1e-6 of the Earth rate for a boat, is left out), {b} the body frame; the nominal
 // position and velocity are the IMU's. The error state is
 //   dx = [dp (3, {n}), dv (3, {n}), dtheta (3, {b}), db_g (3), db_a (3), dc (2), dnu_m (2),
-//         da_m (2), dk_g (3)],
+//         da_m (2), dk_g (3), de_g (3)],
 // dc the water current (north, east, a random walk), nu_m the vessel model's surge and sway
 // velocity through the water, integrated by the hull model inside the filter, and a_m the
 // model's acceleration bias (a random walk: payload, drag, thrust errors), all three used by
 // the model aiding only, and k_g
 // the gyro's error per unit of its z rate (its scale factor error on z and the misalignment of
-// z into x and y: the column of the gyro's error matrix that a turn excites),
-// with the attitude error a rotation vector on the body side: R_nb = R_hat Exp(dtheta)
-// (a "local" error, Sola 2017, sec. 7). After an update the error is moved into the nominal
-// state (inject) and the covariance transformed by the reset Jacobian.
+// z into x and y: the column of the gyro's error matrix that a turn excites), and e_g the GNSS
+// receiver's correlated position error (a first-order Gauss-Markov process per axis, at its
+// RTK-fixed size: a fix of another quality sees it scaled by that quality's sigma over the
+// fixed one's, docs/filter.md "Correlated GNSS error"), with the attitude error a rotation vector
+// on the body side: R_nb = R_hat Exp(dtheta) (a "local" error, Sola 2017, sec. 7). After an update
+// the error is moved into the nominal state (inject) and the covariance transformed by the reset
+// Jacobian.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -25,7 +28,7 @@
 
 namespace asvnav::filter {
 
-inline constexpr int kInsErrorDim = 24;
+inline constexpr int kInsErrorDim = 27;
 /// Offsets into the INS error state.
 struct InsErrorID {
   enum : int {
@@ -38,6 +41,7 @@ struct InsErrorID {
     kModelVel = 17,    ///< vessel model's surge, sway through the water [m/s]
     kModelAccel = 19,  ///< vessel model's surge, sway acceleration bias [m/s^2]
     kGyroZColumn = 21, ///< gyro error per unit z rate (scale on z, misalignment into x, y) [-]
+    kGnssError = 24,   ///< GNSS correlated position error at RTK fixed, north, east, down [m]
   };
 };
 using InsErrorVector = Eigen::Matrix<double, kInsErrorDim, 1>;
@@ -55,6 +59,7 @@ struct InsState {
   Vector2d nu_m = Vector2d::Zero(); ///< the model's surge, sway through the water [m/s]
   Vector2d a_m = Vector2d::Zero();  ///< the model's surge, sway acceleration bias [m/s^2]
   Vector3d k_g = Vector3d::Zero();  ///< gyro error per unit of its z rate [-]
+  Vector3d e_g = Vector3d::Zero();  ///< GNSS correlated position error at RTK fixed, {n} [m]
   Matrix3d R_nb() const { return q_nb.toRotationMatrix(); }
   /// The corrected angular rate w_ib - b_g - k_g w_z of a gyro reading.
   Vector3d rate(const Vector3d& w_ib) const { return w_ib - b_g - k_g * w_ib.z(); }
@@ -78,22 +83,27 @@ void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double 
 ///   d(dp)/dt = dv,
 ///   d(dv)/dt = -R [f_hat x] dtheta - R db_a - 2 [w_ie x] dv,
 ///   d(dtheta)/dt = -[w_hat x] dtheta - db_g - w_ib,z dk_g,
+///   d(de_g)/dt = -de_g / tau   (gnss_error_rate = 1 / tau; zero: a constant),
 /// (f_hat = f - b_a, w_hat = x.rate(w_ib); the biases, the current and the model bias are
-/// random walks, k_g a constant). `x` is the state at the start of the step.
+/// random walks, k_g a constant). `x` is the state at the start of the step. The nominal e_g
+/// decays alike (ins_decay_gnss_error); the mechanisation leaves it alone.
 InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
-                      const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model, bool model);
+                      const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model, bool model,
+                      double gnss_error_rate = 0.0);
 
 /// P <- Phi P Phi^T for the Phi of ins_transition, by blocks: Phi is the identity but for six
-/// 3x3 blocks, so the product costs a sixth of the dense one (the same result to rounding).
+/// 3x3 blocks and the GNSS error's diagonal, so the product costs a sixth of the dense one (the
+/// same result to rounding).
 void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib, const Vector3d& f,
                               double dt, const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model,
-                              bool model);
+                              bool model, double gnss_error_rate = 0.0);
 
 /// C <- C Phi^T for the same Phi, by the same blocks: the smoother's cross covariance
 /// (filter/smoother.h) through one step.
 void ins_times_transition_transpose(InsCov& C, const InsState& x, const Vector3d& w_ib,
                                     const Vector3d& f, double dt, const Vector3d& w_ie_n,
-                                    const Eigen::Matrix2d& F_model, bool model);
+                                    const Eigen::Matrix2d& F_model, bool model,
+                                    double gnss_error_rate = 0.0);
 
 /// The hull model's d(nu_dot)/d(nu) in surge and sway at the model velocity nu_m: the linear
 /// and quadratic damping of vessel/dynamics.h, -diag(d_x + 2 d_x,nl |u|, d_y). The Coriolis
@@ -110,19 +120,29 @@ struct InsNoise {
   double q_c = 0.0;  ///< current random walk [m/s/sqrt(s)]
   double q_m = 0.0;  ///< the model's white acceleration noise [m/s/sqrt(s)]
   double q_am = 0.0; ///< the model's acceleration bias random walk [m/s^2/sqrt(s)]
+  /// The GNSS error's driving noise, sigma sqrt(2 / tau) for a Gauss-Markov process of sigma
+  /// and tau (its stationary variance is sigma^2), horizontal and vertical [m/sqrt(s)].
+  double q_eh = 0.0, q_ev = 0.0;
 };
 
 /// The process noise of one step of dt, discretised as Q = G Qc G^T dt, which does not
-/// depend on the attitude (the noise is isotropic, R R^T = I).
-InsCov ins_process_noise(const InsNoise& q, double dt);
+/// depend on the attitude (the noise is isotropic, R R^T = I): Q is diagonal, and this is its
+/// diagonal.
+InsErrorVector ins_process_noise(const InsNoise& q, double dt);
 
 /// Moves the error into the nominal state (p += dp, v += dv, R <- R Exp(dtheta), the others
 /// added) and returns the reset Jacobian G, the identity but I - [dtheta/2 x] for the attitude;
 /// the covariance after the reset is G P G^T.
 InsCov ins_inject(InsState& x, const InsErrorVector& dx);
 
-/// Position of a point at lever arm l_b from the IMU in {b}: p_n + R l_b.
-Vector3d ins_h_position(const InsState& x, const Vector3d& l_b, InsJacobian<3>* H);
+/// The nominal GNSS error's decay over dt: e_g <- (1 - dt / tau) e_g (the transition's block).
+void ins_decay_gnss_error(InsState& x, double dt, double gnss_error_rate);
+
+/// Position of a point at lever arm l_b from the IMU in {b} as a receiver with the correlated
+/// error e_g measures it: p_n + R l_b + s .* e_g, `s` the fix quality's sigma over the RTK-fixed
+/// one's per axis (zero: the error left out).
+Vector3d ins_h_position(const InsState& x, const Vector3d& l_b, InsJacobian<3>* H,
+                        const Vector3d& s = Vector3d::Zero());
 
 /// Horizontal velocity (north, east) of the point at lever arm l_b: v_n + R (w x l_b) with
 /// w = x.rate(w_ib) the gyro's corrected rate (the Earth rate's part, below 1e-4 m/s for

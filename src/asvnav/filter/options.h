@@ -230,9 +230,22 @@ struct InsOptions {
   /// for this long [s].
   double model_max_input_age_s = 1.0;
 
+  // ---- The GNSS receiver's correlated position error (docs/filter.md, "Correlated GNSS
+  // error"): multipath and atmospheric residuals that last tens of seconds, which white fixes at
+  // 5 Hz would average away in the filter but not on the water. A first-order Gauss-Markov
+  // process per axis, three states of the filter, at its RTK-fixed size; a fix of another
+  // quality sees it scaled by that quality's sigma over the fixed one's (the GNSS position
+  // table of EkfOptions). Zero sigmas leave the states out (frozen at zero).
+  /// Stationary 1-sigma of the north and the east error at RTK fixed [m].
+  double gnss_correlated_sigma_horizontal_m = 0.0;
+  /// Stationary 1-sigma of the down error at RTK fixed [m].
+  double gnss_correlated_sigma_vertical_m = 0.0;
+  /// Correlation time [s].
+  double gnss_correlated_time_constant_s = 30.0;
+
   /// `asvnav smooth` (filter/smoother.h): a node of the backward pass per this interval [s],
   /// on the 200 Hz epochs; the smoothed solution is written at the nodes. Each node the forward
-  /// pass stores is about 7.5 kB.
+  /// pass stores is about 9.4 kB.
   double smoother_node_interval_s = 0.1;
 };
 

@@ -112,6 +112,7 @@ void pack_node(const filter::SmootherNode& n, double* out) {
   put(p, n.x.nu_m);
   put(p, n.x.a_m);
   put(p, n.x.k_g);
+  put(p, n.x.e_g);
   put_bits(p, n.imu.t_ns);
   put(p, n.imu.gyro_rad_s);
   put(p, n.imu.accel_m_s2);
@@ -138,6 +139,7 @@ void unpack_node(const double* in, filter::SmootherNode& n) {
   get(p, n.x.nu_m);
   get(p, n.x.a_m);
   get(p, n.x.k_g);
+  get(p, n.x.e_g);
   n.imu.t_ns = get_bits<TimeNs>(p);
   get(p, n.imu.gyro_rad_s);
   get(p, n.imu.accel_m_s2);
