@@ -79,6 +79,12 @@ ins:
     init_sigma_accel_bias_m_s2: 0.05   # payload 130-600 kg, drag within 20 % at survey speed
     accel_bias_rw_m_s2_per_sqrt_s: 0.0002
     max_input_age_s: 1.0               # no thruster input for this long: the model stops
+    # The hull's parameter uncertainty, 1 sigma: the change of the error it makes between two
+    # model measurements is added to the acceleration bias's covariance.
+    mass_sigma_kg: 234.0               # RMS of 225 kg + a payload of 130-600 kg against 400 kg
+    added_mass_sigma_rel: 0.29         # +-50 % uniform
+    damping_sigma_rel: 0.2             # app. B gives no standard errors
+    thrust_sigma_rel: 0.058            # +-10 % uniform
   # The GNSS receiver's correlated position error as three Gauss-Markov states (docs/filter.md,
   # "Correlated GNSS error"); zero sigmas: white fixes only, the states left out.
   # config/filter/near-structures.yaml sets them for surveys near bridges and quays.
@@ -87,6 +93,6 @@ ins:
     sigma_vertical_m: 0.0
     time_constant_s: 30.0
   # asvnav smooth: a node of the backward pass (and a smoothed epoch) per interval, about
-  # 8.5 kB of the forward pass on disk per node
+  # 9.4 kB of the forward pass on disk per node
   smoother:
     node_interval_s: 0.1

@@ -30,6 +30,31 @@ Ins::Ins(const EkfOptions& shared, const InsOptions& opt, const vessel::VesselPa
   noise_.q_ev = opt_.gnss_correlated_sigma_vertical_m * std::sqrt(2.0 / tau);
   gnss_error_rate_ = 1.0 / tau;
   gate_model_ = chi2_gate(2, sh_.gate_probability_gnss);
+  // The hull with one parameter at +1 sigma each (the order of ModelSensitivity's columns).
+  for (int i = 0; i < kModelParams - 1; ++i) {
+    vessel::VesselParams p = vessel_;
+    switch (i) {
+    case 0:
+      p.mass_kg += opt_.model_mass_sigma_kg;
+      break;
+    case 1:
+      p.added_mass_ratio_x *= 1.0 + opt_.model_added_mass_sigma_rel;
+      break;
+    case 2:
+      p.added_mass_ratio_y *= 1.0 + opt_.model_added_mass_sigma_rel;
+      break;
+    case 3:
+      p.d_x_per_s *= 1.0 + opt_.model_damping_sigma_rel;
+      break;
+    case 4:
+      p.d_x_nl_per_m *= 1.0 + opt_.model_damping_sigma_rel;
+      break;
+    default:
+      p.d_y_per_s *= 1.0 + opt_.model_damping_sigma_rel;
+      break;
+    }
+    dyn_plus_.emplace_back(p);
+  }
   g_n_ = Vector3d(0.0, 0.0, sh_.gravity_m_s2);
   P_ = initial_covariance();
   gate_incl_ = chi2_gate(2, sh_.gate_probability_inclinometer);
@@ -279,6 +304,39 @@ Vector2d Ins::model_acceleration(const Vector3d& w_ib, const vessel::ThrusterInp
   return nu_dot.head<2>() + x_.a_m;
 }
 
+Ins::ModelSensitivity Ins::model_sensitivity(const Vector3d& w_ib) const {
+  // As model_acceleration, for the hull at +1 sigma of each parameter, less the nominal's.
+  const Matrix3d R = x_.R_nb();
+  const Vector3d w = x_.rate(w_ib) - R.transpose() * sh_.earth_rate_n_rad_s;
+  const Vector3d v_r = R.transpose() * (x_.v_n - Vector3d(x_.c_n(0), x_.c_n(1), 0.0));
+  Vector6d eta = Vector6d::Zero();
+  eta.tail<3>() = core::euler_from_R(R);
+  Vector6d nu;
+  nu << x_.nu_m(0), x_.nu_m(1), v_r(2), w;
+  const Vector6d tau = vessel::thrust_tau(vessel_, u_);
+  const auto accel = [&](const vessel::Dynamics& d, const Vector6d& t) {
+    return Vector2d(d.nu_dot(eta, nu, t, Vector3d::Zero(), Vector2d::Zero()).head<2>());
+  };
+  const Vector2d a0 = accel(dyn_, tau);
+  ModelSensitivity S;
+  for (int i = 0; i < kModelParams - 1; ++i)
+    S.col(i) = accel(dyn_plus_[static_cast<std::size_t>(i)], tau) - a0;
+  S.col(kModelParams - 1) = accel(dyn_, (1.0 + opt_.model_thrust_sigma_rel) * tau) - a0;
+  return S;
+}
+
+void Ins::add_parameter_noise(const Vector3d& w_ib) {
+  // The parameters' errors are constants of the run, so the model's acceleration error they
+  // make is S dtheta with dtheta ~ N(0, I): the bias a_m holds it at the operating point of the
+  // last measurement, and what it must move by since then is (S_k - S_k-1) dtheta, whose
+  // covariance is added (the part of S_k-1 dtheta it held is taken as known: a first-order
+  // consider step, conservative in the change and blind to its correlation over time).
+  const ModelSensitivity S = model_sensitivity(w_ib);
+  const ModelSensitivity dS = S - model_S_;
+  P_.block<2, 2>(E::kModelAccel, E::kModelAccel) += dS * dS.transpose();
+  model_S_ = S;
+}
+
 void Ins::restart_model(const ImuMeasurement& m) {
   // The model's velocity from the INS's own (the CG's, through the water), with the INS's
   // uncertainty of it and no correlation: a fresh start after the input came back.
@@ -293,6 +351,7 @@ void Ins::restart_model(const ImuMeasurement& m) {
   P_(E::kModelVel, E::kModelVel) = P_(E::kModelVel + 1, E::kModelVel + 1) = s * s;
   if (smoothing_ && track_.active)
     track_.restart(E::kModelVel, 2);
+  model_S_ = model_sensitivity(m.gyro_rad_s); // a fresh start: no change yet
 }
 
 Status Ins::process(const ImuMeasurement& m) {
@@ -336,6 +395,7 @@ Status Ins::process(const ImuMeasurement& m) {
   e.dt = dt;
   e.u = u_;
   e.model_running = model;
+  e.S_prior = model_S_;
   if (smoothing_) {
     smoothing_epoch(t_, m);
     track_ring_[slot(static_cast<int>(size_) - 1)] = track_;
@@ -590,11 +650,14 @@ void Ins::replay_from(int i, bool late_is_incl) {
   const Estimate out_keep = out_;
   last_late_status_ = Status::kRejectedInvalid;
   const std::uint64_t steps = counters_.predict_steps;
+  const vessel::ThrusterInput u_now = u_;
   for (int j = i; j < static_cast<int>(size_); ++j) {
     Epoch& e = epoch(j);
+    u_ = e.u; // the input of that epoch (the model's parameter sensitivity)
     if (j == i) {
       x_ = e.x_prior;
       P_ = e.P_prior;
+      model_S_ = e.S_prior;
       if (smoothing_) {
         // The nodes closed after this epoch are closed again on the way.
         track_ = track_ring_[slot(j)];
@@ -609,6 +672,7 @@ void Ins::replay_from(int i, bool late_is_incl) {
         restart_model(e.imu);
       e.x_prior = x_;
       e.P_prior = P_;
+      e.S_prior = model_S_;
       if (smoothing_) {
         smoothing_epoch(e.t, e.imu);
         track_ring_[slot(j)] = track_;
@@ -630,6 +694,7 @@ void Ins::replay_from(int i, bool late_is_incl) {
         last_late_status_ = s;
     }
   }
+  u_ = u_now;
   counters_.predict_steps = steps; // the replay's steps are counted in replayed_epochs
   Estimate keep = out_keep;
   if (late_is_incl) {
@@ -682,6 +747,7 @@ Status Ins::process(const ThrusterMeasurement& m) {
 Status Ins::apply_model(const ImuMeasurement& imu, bool first) {
   if (first)
     ++counters_.vessel_model.received;
+  add_parameter_noise(imu.gyro_rad_s);
   InsJacobian<2> H;
   const Vector2d y = -ins_h_model_velocity(x_, sh_.imu_lever_arm_b_m, imu.gyro_rad_s, &H);
   const double s = opt_.model_velocity_sigma_m_s;

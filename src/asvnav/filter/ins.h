@@ -86,6 +86,10 @@ private:
   struct ChannelState {
     int consecutive_rejections = 0;
   };
+  // The model's surge and sway acceleration error per 1-sigma error of each hull parameter
+  // (mass, surge and sway added mass, surge linear and quadratic and sway damping, thrust).
+  static constexpr int kModelParams = 7;
+  using ModelSensitivity = Eigen::Matrix<double, 2, kModelParams>;
   // One filter epoch: the prior at its time and what was applied there (for the replay).
   struct Epoch {
     TimeNs t = 0;
@@ -100,6 +104,7 @@ private:
     vessel::ThrusterInput u;    // the thruster input from this epoch on
     bool model_running = false; // the model ran up to this epoch
     bool has_model = false;     // the model aiding's measurement was applied here
+    ModelSensitivity S_prior;   // model_S_ at the start of this epoch
   };
   enum class UpdateResult { kAccepted, kGated, kNumerical };
 
@@ -131,6 +136,10 @@ private:
                               Eigen::Matrix2d& F) const;
   // The model's velocity from the INS's (when the thruster input starts or comes back).
   void restart_model(const ImuMeasurement& m);
+  // The change of the parameters' error since the last model measurement into P's
+  // acceleration-bias block (InsOptions::model_mass_sigma_kg and the others).
+  void add_parameter_noise(const Vector3d& w_ib);
+  ModelSensitivity model_sensitivity(const Vector3d& w_ib) const;
   Status route_incl(const InclinometerMeasurement& m);
   Status route_gnss(const GnssMeasurement& m);
   void apply_due_pending();
@@ -151,6 +160,10 @@ private:
   InsOptions opt_;
   vessel::VesselParams vessel_;
   vessel::Dynamics dyn_;
+  // The hull with one parameter at +1 sigma each (mass, added mass x, y, damping x, x nl, y);
+  // the thrust's is the thrust scaled.
+  std::vector<vessel::Dynamics> dyn_plus_;
+  ModelSensitivity model_S_ = ModelSensitivity::Zero(); // at the last model measurement
   InsNoise noise_;
   double gnss_error_rate_ = 0.0; // 1 / tau of the correlated GNSS error
   Vector3d g_n_;

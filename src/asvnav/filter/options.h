@@ -229,6 +229,19 @@ struct InsOptions {
   /// The model stops (and restarts from the INS's velocity) when no thruster input has come
   /// for this long [s].
   double model_max_input_age_s = 1.0;
+  /// The hull's parameter uncertainty (docs/filter.md, "Vessel-model aiding"): the acceleration
+  /// bias takes up the model's error at one operating point; when the point changes (a turn, a
+  /// change of thrust, the speed building up) the error the parameters make changes with it,
+  /// and that change is added to the bias's covariance at each model measurement. 1-sigma of
+  /// the vessel's total mass against the vessel file's [kg] (default: the RMS deviation of a
+  /// payload uniform in 130-600 kg, thesis 1.2, from the file's 400 kg total), of the surge and
+  /// sway added-mass ratios and of the surge and sway damping coefficients, relative, and of
+  /// the thrust, relative (the honest evaluation's ranges: +-50 % and +-10 % uniform, 20 %).
+  /// Zeros leave it out.
+  double model_mass_sigma_kg = 234.0;
+  double model_added_mass_sigma_rel = 0.29;
+  double model_damping_sigma_rel = 0.2;
+  double model_thrust_sigma_rel = 0.058;
 
   // ---- The GNSS receiver's correlated position error (docs/filter.md, "Correlated GNSS
   // error"): multipath and atmospheric residuals that last tens of seconds, which white fixes at
