@@ -721,6 +721,7 @@ py::dict ins_state_dict(const filter::InsState& x) {
   d["nu_m"] = to_array(x.nu_m);
   d["a_m"] = to_array(x.a_m);
   d["k_g"] = to_array(x.k_g);
+  d["m_g"] = to_array(x.m_g);
   d["e_g"] = to_array(x.e_g);
   return d;
 }
@@ -1131,15 +1132,15 @@ PYBIND11_MODULE(asvnav, m) {
         py::arg("max_line") = protocol::NmeaOptions{}.max_line_length,
         "One NMEA sentence -> dict; ValueError with the reason when it is not accepted.");
 
-  py::class_<PyIns> ins(m, "Ins", "The strapdown INS with its 27-state error filter, stepwise.");
+  py::class_<PyIns> ins(m, "Ins", "The strapdown INS with its 31-state error filter, stepwise.");
   bind_estimator(ins);
   ins.def(
          "state", [](const PyIns& w) { return ins_state_dict(w.f.state()); },
          "The nominal state: p_n, v_n (IMU) [m, m/s], q_nb (w, x, y, z), R_nb, b_g, b_a, c_n, "
-         "nu_m, a_m, k_g, e_g.")
+         "nu_m, a_m, k_g, m_g, e_g.")
       .def(
           "P", [](const PyIns& w) { return to_array(w.f.P()); },
-          "The error covariance (27 x 27, in the order of filter::InsErrorID; states that are "
+          "The error covariance (31 x 31, in the order of filter::InsErrorID; states that are "
           "left out have zero rows and columns).");
 
   py::class_<PyEkf> ekf(m, "Ekf", "The thesis's EKF (37 states), stepwise.");

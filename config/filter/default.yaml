@@ -62,6 +62,8 @@ complementary:
 ins:
   # the gyro's error per unit z rate (scale on z, misalignment into x and y; STIM300 datasheet)
   init_sigma_gyro_z_column: 0.001
+  # the gyro's cross-axis errors of the x and y rates (y into x, x into y, x and y into z; 1 mrad)
+  init_sigma_gyro_cross_axis: 0.001
   use_inclinometer: true
   # true: against the accelerometer's angles (the non-gravitational part cancels; observes the
   # accelerometer bias); false: against gravity plus the centripetal acceleration
@@ -93,6 +95,6 @@ ins:
     sigma_vertical_m: 0.0
     time_constant_s: 30.0
   # asvnav smooth: a node of the backward pass (and a smoothed epoch) per interval, about
-  # 9.4 kB of the forward pass on disk per node
+  # 12.2 kB of the forward pass on disk per node
   smoother:
     node_interval_s: 0.1

@@ -2,6 +2,9 @@
 // - the STIM300 draw (docs/filter.md, "The gyro's z column"): on a survey with turns and the
 //   truth perturbation on, its attitude NEES leaves the 95 % bounds on most epochs when the
 //   gyro's error per unit z rate is not estimated, and stays inside when it is;
+// - the gyro's cross-axis errors of its x and y rates (docs/filter.md, "The gyro's cross-axis
+//   errors"): on rough (roll up to about 15 deg) its attitude NEES leaves the bounds without
+//   them and stays inside with them;
 // - the GNSS receiver's correlated position error (docs/filter.md, "Correlated GNSS error"): on
 //   rtk-degraded its position NEES leaves the bounds without the Gauss-Markov states and stays
 //   inside with the values of config/filter/near-structures.yaml.
@@ -21,14 +24,19 @@ using namespace asvnav::eval;
 
 namespace {
 
-// Four runs of the first 180 s of survey-lines (two turns) with the scenario's truth
+// Four runs of the first 180 s of a survey scenario (survey-lines: two turns) with its truth
 // perturbation; the fraction of epochs after the convergence time with the INS's run-averaged
 // attitude NEES inside its 95 % bounds.
-double ins_attitude_nees_fraction(double init_sigma_gyro_z_column) {
-  MonteCarloSetup S = asvnav::testing::default_setup(
-      (std::filesystem::path(ASVNAV_SOURCE_DIR) / "config/scenarios/survey-lines.yaml").string());
+double ins_attitude_nees_fraction(double init_sigma_gyro_z_column,
+                                  double init_sigma_gyro_cross_axis = 1e-3,
+                                  const char* scenario = "survey-lines") {
+  MonteCarloSetup S =
+      asvnav::testing::default_setup((std::filesystem::path(ASVNAV_SOURCE_DIR) /
+                                      "config/scenarios" / (std::string(scenario) + ".yaml"))
+                                         .string());
   S.scenario.duration_s = 180.0;
   S.ins.init_sigma_gyro_z_column = init_sigma_gyro_z_column;
+  S.ins.init_sigma_gyro_cross_axis = init_sigma_gyro_cross_axis;
   const StudyResult R = asvnav::testing::run_study_here(S, 4);
   if (const EstimatorResult* ins = asvnav::testing::estimator_result(R, "ins"))
     for (const ConsistencyResult& c : ins->nees)
@@ -78,6 +86,15 @@ TEST(InsConsistency, TheGyroZColumnStatesCoverTheStim300Draw) {
   const double without = ins_attitude_nees_fraction(0.0);
   const double with = ins_attitude_nees_fraction(1e-3);
   EXPECT_LT(without, 0.79) << "the model error is covered without the remedy";
+  EXPECT_GE(with, 0.79);
+}
+
+// The same bound as above (the attitude's correction time, 170 s after convergence), on the
+// first 180 s of rough.
+TEST(InsConsistency, TheGyroCrossAxisStatesCoverTheStim300DrawInWaves) {
+  const double without = ins_attitude_nees_fraction(1e-3, 0.0, "rough");
+  const double with = ins_attitude_nees_fraction(1e-3, 1e-3, "rough");
+  EXPECT_LT(without, 0.79) << "the cross-axis error is covered without the remedy";
   EXPECT_GE(with, 0.79);
 }
 

@@ -37,6 +37,8 @@ InsState random_ins_state(core::RandomStream& rs, int i) {
   }
   x.k_g = random_vec(rs, 2e-3);
   x.e_g = random_vec(rs, 0.05);
+  x.m_g = Eigen::Vector4d(rs.uniform(-2e-3, 2e-3), rs.uniform(-2e-3, 2e-3), rs.uniform(-2e-3, 2e-3),
+                          rs.uniform(-2e-3, 2e-3));
   for (int k = 0; k < 2; ++k) {
     x.c_n(k) = rs.uniform(-0.5, 0.5);
     x.nu_m(k) = rs.uniform(-2.0, 2.0);
@@ -63,6 +65,7 @@ InsErrorVector difference(const InsState& x1, const InsState& x0) {
   d.segment<2>(E::kModelVel) = x1.nu_m - x0.nu_m;
   d.segment<2>(E::kModelAccel) = x1.a_m - x0.a_m;
   d.segment<3>(E::kGyroZColumn) = x1.k_g - x0.k_g;
+  d.segment<4>(E::kGyroCross) = x1.m_g - x0.m_g;
   d.segment<3>(E::kGnssError) = x1.e_g - x0.e_g;
   return d;
 }

@@ -32,6 +32,7 @@ TEST(SmootherStore, NodesPackAndUnpackExactly) {
   n.x.q_nb = Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5);
   n.x.k_g = Vector3d(1e-4, -2e-4, 3e-4);
   n.x.e_g = Vector3d(0.01, -0.02, 0.03);
+  n.x.m_g = Eigen::Vector4d(1e-4, 2e-4, -3e-4, 4e-4);
   n.x.nu_m = Vector2d(1.5, -0.1);
   n.imu.t_ns = n.t_ns;
   n.imu.gyro_rad_s = Vector3d(0.1, -0.2, 0.3);
@@ -54,6 +55,7 @@ TEST(SmootherStore, NodesPackAndUnpackExactly) {
   EXPECT_EQ(m.x.q_nb.coeffs(), n.x.q_nb.coeffs());
   EXPECT_EQ(m.x.k_g, n.x.k_g);
   EXPECT_EQ(m.x.e_g, n.x.e_g);
+  EXPECT_EQ(m.x.m_g, n.x.m_g);
   EXPECT_EQ(m.x.nu_m, n.x.nu_m);
   EXPECT_EQ(m.imu.gyro_rad_s, n.imu.gyro_rad_s);
   EXPECT_EQ(m.dx, n.dx);

@@ -65,12 +65,12 @@ def test_ins_state_and_covariance(raw_sim):
     ins = asvnav.Ins()
     e = run_estimator(ins, asvnav.recording_measurements(raw_sim / "recording"))[-1]
     P = ins.P()
-    assert P.shape == (27, 27)
+    assert P.shape == (31, 31)
     np.testing.assert_array_equal(P, P.T)
     # The correlated GNSS error's three states (the last) are left out by default: zero rows and
     # columns; the others are positive definite.
-    np.testing.assert_array_equal(P[24:, :], 0)
-    assert np.linalg.eigvalsh(P[:24, :24]).min() > 0
+    np.testing.assert_array_equal(P[28:, :], 0)
+    assert np.linalg.eigvalsh(P[:28, :28]).min() > 0
     s = ins.state()
     assert s["q_nb"].shape == (4,) and s["R_nb"].shape == (3, 3)
     assert abs(np.linalg.norm(s["q_nb"]) - 1) < 1e-12

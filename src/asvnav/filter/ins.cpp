@@ -28,7 +28,10 @@ Ins::Ins(const EkfOptions& shared, const InsOptions& opt, const vessel::VesselPa
   const double tau = opt_.gnss_correlated_time_constant_s;
   noise_.q_eh = opt_.gnss_correlated_sigma_horizontal_m * std::sqrt(2.0 / tau);
   noise_.q_ev = opt_.gnss_correlated_sigma_vertical_m * std::sqrt(2.0 / tau);
-  gnss_error_rate_ = 1.0 / tau;
+  // Left out (zero sigmas): the states stay at zero and need no decay.
+  const bool gnss_error =
+      opt_.gnss_correlated_sigma_horizontal_m > 0.0 || opt_.gnss_correlated_sigma_vertical_m > 0.0;
+  gnss_error_rate_ = gnss_error ? 1.0 / tau : 0.0;
   gate_model_ = chi2_gate(2, sh_.gate_probability_gnss);
   // The hull with one parameter at +1 sigma each (the order of ModelSensitivity's columns).
   for (int i = 0; i < kModelParams - 1; ++i) {
@@ -80,6 +83,7 @@ InsCov Ins::initial_covariance() const {
   s.segment<2>(E::kModelAccel)
       .setConstant(opt_.model_aiding ? opt_.init_sigma_model_accel_bias_m_s2 : 0.0);
   s.segment<3>(E::kGyroZColumn).setConstant(opt_.init_sigma_gyro_z_column);
+  s.segment<4>(E::kGyroCross).setConstant(opt_.init_sigma_gyro_cross_axis);
   s.segment<2>(E::kGnssError).setConstant(opt_.gnss_correlated_sigma_horizontal_m);
   s(E::kGnssError + 2) = opt_.gnss_correlated_sigma_vertical_m;
   return s.array().square().matrix().asDiagonal();
@@ -280,9 +284,7 @@ void Ins::propagate(const ImuMeasurement& prev, const ImuMeasurement& m, double 
   x_.nu_m += nu_m_dot * dt;
   InsNoise q = noise_;
   q.q_m = model ? opt_.model_accel_noise_m_s_per_sqrt_s : 0.0;
-  P_.diagonal() += ins_process_noise(q, dt);
-  // The blocks' rounding differs across the diagonal: keep the upper triangle's.
-  P_.triangularView<Eigen::StrictlyLower>() = P_.transpose();
+  P_.diagonal() += ins_process_noise(q, dt); // P stays exactly symmetric
   ++counters_.predict_steps;
 }
 

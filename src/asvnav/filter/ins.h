@@ -2,12 +2,13 @@
 // A strapdown inertial navigation system with an error-state Kalman filter, beside the thesis's
 // EKF behind the same interface: the IMU drives the mechanisation (filter/ins_models.h) and
 // GNSS position, velocity and dual-antenna heading, the inclinometer and the vessel model's
-// velocity through the water correct it through a 27-state error filter (position, velocity,
+// velocity through the water correct it through a 31-state error filter (position, velocity,
 // attitude on SO(3), gyro and accelerometer biases, water current, the model's velocity and
-// acceleration bias, the gyro's error per unit z rate, the GNSS receiver's correlated position
-// error). Late measurements are applied at their
-// own epoch and the epochs after it run again from a buffer, as in the EKF, so the output is
-// never held back. The forward pass of the smoother (filter/smoother.h) rides along on request.
+// acceleration bias, the gyro's error per unit z rate and its cross-axis errors of the x and y
+// rates, the GNSS receiver's correlated position error). Late measurements are applied at
+// their own epoch and the epochs after it run again from a buffer, as in the EKF, so the
+// output is never held back. The forward pass of the smoother (filter/smoother.h) rides along
+// on request.
 // docs/filter.md, "The strapdown INS".
 #include <array>
 #include <deque>

@@ -9,6 +9,19 @@ namespace asvnav::filter {
 using E = InsErrorID;
 using core::skew;
 
+Eigen::Matrix<double, 3, 4> gyro_cross_axis(const Vector3d& w) {
+  Eigen::Matrix<double, 3, 4> C = Eigen::Matrix<double, 3, 4>::Zero();
+  C(0, 0) = w.y();
+  C(1, 1) = w.x();
+  C(2, 2) = w.x();
+  C(2, 3) = w.y();
+  return C;
+}
+
+Vector3d InsState::rate(const Vector3d& w_ib) const {
+  return w_ib - b_g - k_g * w_ib.z() - gyro_cross_axis(w_ib) * m_g;
+}
+
 Eigen::Quaterniond quat_exp(const Vector3d& phi) {
   const double a = phi.norm();
   if (a < 1e-12) // second order: (1, phi / 2), normalised
@@ -42,6 +55,7 @@ InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f
   A.block<3, 3>(E::kAtt, E::kAtt) = -skew(w);
   A.block<3, 3>(E::kAtt, E::kGyroBias) = -Matrix3d::Identity();
   A.block<3, 3>(E::kAtt, E::kGyroZColumn) = -w_ib.z() * Matrix3d::Identity();
+  A.block<3, 4>(E::kAtt, E::kGyroCross) = -gyro_cross_axis(w_ib);
   if (model) {
     A.block<2, 2>(E::kModelVel, E::kModelVel) = F_model;
     A.block<2, 2>(E::kModelVel, E::kModelAccel) = Eigen::Matrix2d::Identity();
@@ -54,6 +68,7 @@ namespace {
 // The nonzero blocks of A dt (ins_transition): Phi = I + A dt.
 struct TransitionBlocks {
   Matrix3d vv, vth, va, thth;
+  Eigen::Matrix<double, 3, 4> thm; // attitude from the gyro's cross-axis errors
   Eigen::Matrix2d mm;
   double dt, wz_dt, ma, ee; // ee: the GNSS error's diagonal, 1 - dt / tau
 };
@@ -67,6 +82,7 @@ TransitionBlocks transition_blocks(const InsState& x, const Vector3d& w_ib, cons
   b.vth = -dt * R * skew(f - x.b_a);
   b.va = -dt * R;
   b.thth = -dt * skew(x.rate(w_ib));
+  b.thm = -dt * gyro_cross_axis(w_ib);
   b.mm = model ? Eigen::Matrix2d(dt * F_model) : Eigen::Matrix2d::Zero();
   b.dt = dt;
   b.wz_dt = w_ib.z() * dt;
@@ -74,50 +90,92 @@ TransitionBlocks transition_blocks(const InsState& x, const Vector3d& w_ib, cons
   b.ee = 1.0 - gnss_error_rate * dt;
   return b;
 }
-// M <- M Phi^T by column blocks. Each uses the columns of M, which are still M's own until
-// the new ones are complete: the position columns are written last.
-void times_transition_transpose(InsCov& M, const TransitionBlocks& b) {
-  const Eigen::Matrix<double, kInsErrorDim, 3> Cv =
-      M.middleCols<3>(E::kVel) + M.middleCols<3>(E::kVel) * b.vv.transpose() +
-      M.middleCols<3>(E::kAtt) * b.vth.transpose() +
-      M.middleCols<3>(E::kAccelBias) * b.va.transpose();
-  const Eigen::Matrix<double, kInsErrorDim, 3> Cth =
-      M.middleCols<3>(E::kAtt) + M.middleCols<3>(E::kAtt) * b.thth.transpose() -
-      b.dt * M.middleCols<3>(E::kGyroBias) - b.wz_dt * M.middleCols<3>(E::kGyroZColumn);
-  const Eigen::Matrix<double, kInsErrorDim, 2> Cm =
-      M.middleCols<2>(E::kModelVel) + M.middleCols<2>(E::kModelVel) * b.mm.transpose() +
-      b.ma * M.middleCols<2>(E::kModelAccel);
-  M.middleCols<3>(E::kPos) += b.dt * M.middleCols<3>(E::kVel);
-  M.middleCols<3>(E::kVel) = Cv;
-  M.middleCols<3>(E::kAtt) = Cth;
-  M.middleCols<2>(E::kModelVel) = Cm;
-  M.middleCols<3>(E::kGnssError) *= b.ee;
+// M <- M Phi^T by column blocks, for any number of rows. Each uses the columns of M, which are
+// still M's own until the new ones are complete: the position columns are written last.
+template <int Rows>
+void times_transition_transpose(Eigen::Matrix<double, Rows, kInsErrorDim>& M,
+                                const TransitionBlocks& b) {
+  const Eigen::Matrix<double, Rows, 3> Cv =
+      M.template middleCols<3>(E::kVel) + M.template middleCols<3>(E::kVel) * b.vv.transpose() +
+      M.template middleCols<3>(E::kAtt) * b.vth.transpose() +
+      M.template middleCols<3>(E::kAccelBias) * b.va.transpose();
+  const Eigen::Matrix<double, Rows, 3> Cth =
+      M.template middleCols<3>(E::kAtt) + M.template middleCols<3>(E::kAtt) * b.thth.transpose() -
+      b.dt * M.template middleCols<3>(E::kGyroBias) -
+      b.wz_dt * M.template middleCols<3>(E::kGyroZColumn) +
+      M.template middleCols<4>(E::kGyroCross) * b.thm.transpose();
+  const Eigen::Matrix<double, Rows, 2> Cm =
+      M.template middleCols<2>(E::kModelVel) +
+      M.template middleCols<2>(E::kModelVel) * b.mm.transpose() +
+      b.ma * M.template middleCols<2>(E::kModelAccel);
+  M.template middleCols<3>(E::kPos) += b.dt * M.template middleCols<3>(E::kVel);
+  M.template middleCols<3>(E::kVel) = Cv;
+  M.template middleCols<3>(E::kAtt) = Cth;
+  M.template middleCols<2>(E::kModelVel) = Cm;
+  if (b.ee != 1.0)
+    M.template middleCols<3>(E::kGnssError) *= b.ee;
 }
+
+// The states Phi moves other than by a scalar: position, velocity, attitude (0-8) and the
+// model's velocity; the others are random walks or constants, and the GNSS error is scaled.
+constexpr int kMoved = 11;
 } // namespace
 
 void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib, const Vector3d& f,
                               double dt, const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model,
                               bool model, double gnss_error_rate) {
+  static_assert(E::kPos == 0 && E::kVel == 3 && E::kAtt == 6,
+                "the moved states 0-8 are contiguous");
   const TransitionBlocks b =
       transition_blocks(x, w_ib, f, dt, w_ie_n, F_model, model, gnss_error_rate);
-  // M = Phi P, row blocks (the rows of b_g and b_a are unchanged). Each uses the rows of P,
-  // which are still P's own until M is complete: the position rows are written last.
-  const Eigen::Matrix<double, 3, kInsErrorDim> Mv =
-      P.middleRows<3>(E::kVel) + b.vv * P.middleRows<3>(E::kVel) +
-      b.vth * P.middleRows<3>(E::kAtt) + b.va * P.middleRows<3>(E::kAccelBias);
-  const Eigen::Matrix<double, 3, kInsErrorDim> Mth =
-      P.middleRows<3>(E::kAtt) + b.thth * P.middleRows<3>(E::kAtt) -
-      dt * P.middleRows<3>(E::kGyroBias) - b.wz_dt * P.middleRows<3>(E::kGyroZColumn);
-  const Eigen::Matrix<double, 2, kInsErrorDim> Mm = P.middleRows<2>(E::kModelVel) +
-                                                    b.mm * P.middleRows<2>(E::kModelVel) +
-                                                    b.ma * P.middleRows<2>(E::kModelAccel);
-  P.middleRows<3>(E::kPos) += dt * P.middleRows<3>(E::kVel);
-  P.middleRows<3>(E::kVel) = Mv;
-  P.middleRows<3>(E::kAtt) = Mth;
-  P.middleRows<2>(E::kModelVel) = Mm;
-  P.middleRows<3>(E::kGnssError) *= b.ee;
-  // P' = M Phi^T, column blocks alike.
-  times_transition_transpose(P, b);
+  // P' = Phi P Phi^T. Its entries among the other states are P's own (times the GNSS error's
+  // scale), so only its columns of the moved states are formed: K = P Phi^T on those columns,
+  // by column blocks (P's columns are contiguous), then Phi K on K's moved rows, by row blocks;
+  // the moved rows of P' are K's transpose.
+  Eigen::Matrix<double, kInsErrorDim, kMoved> K;
+  K.middleCols<3>(0) = P.middleCols<3>(E::kPos) + b.dt * P.middleCols<3>(E::kVel);
+  K.middleCols<3>(3) = P.middleCols<3>(E::kVel) + P.middleCols<3>(E::kVel) * b.vv.transpose() +
+                       P.middleCols<3>(E::kAtt) * b.vth.transpose() +
+                       P.middleCols<3>(E::kAccelBias) * b.va.transpose();
+  K.middleCols<3>(6) = P.middleCols<3>(E::kAtt) + P.middleCols<3>(E::kAtt) * b.thth.transpose() -
+                       b.dt * P.middleCols<3>(E::kGyroBias) -
+                       b.wz_dt * P.middleCols<3>(E::kGyroZColumn) +
+                       P.middleCols<4>(E::kGyroCross) * b.thm.transpose();
+  K.middleCols<2>(9) = P.middleCols<2>(E::kModelVel) +
+                       P.middleCols<2>(E::kModelVel) * b.mm.transpose() +
+                       b.ma * P.middleCols<2>(E::kModelAccel);
+  // Phi K on the moved rows (each from K's rows before this step) and the GNSS error's rows.
+  const Eigen::Matrix<double, 3, kMoved> Kv =
+      K.middleRows<3>(E::kVel) + b.vv * K.middleRows<3>(E::kVel) +
+      b.vth * K.middleRows<3>(E::kAtt) + b.va * K.middleRows<3>(E::kAccelBias);
+  const Eigen::Matrix<double, 3, kMoved> Kth =
+      K.middleRows<3>(E::kAtt) + b.thth * K.middleRows<3>(E::kAtt) -
+      b.dt * K.middleRows<3>(E::kGyroBias) - b.wz_dt * K.middleRows<3>(E::kGyroZColumn) +
+      b.thm * K.middleRows<4>(E::kGyroCross);
+  const Eigen::Matrix<double, 2, kMoved> Km = K.middleRows<2>(E::kModelVel) +
+                                              b.mm * K.middleRows<2>(E::kModelVel) +
+                                              b.ma * K.middleRows<2>(E::kModelAccel);
+  K.middleRows<3>(E::kPos) += b.dt * K.middleRows<3>(E::kVel);
+  K.middleRows<3>(E::kVel) = Kv;
+  K.middleRows<3>(E::kAtt) = Kth;
+  K.middleRows<2>(E::kModelVel) = Km;
+  if (b.ee != 1.0) // the GNSS error's states, when they are in
+    K.middleRows<3>(E::kGnssError) *= b.ee;
+  // K's moved-by-moved block is symmetric up to rounding: average it, so P stays symmetric.
+  Eigen::Matrix<double, kMoved, kMoved> D;
+  D.topRows<9>() = K.topRows<9>();
+  D.bottomRows<2>() = K.middleRows<2>(E::kModelVel);
+  D = (0.5 * (D + D.transpose())).eval();
+  K.topRows<9>() = D.topRows<9>();
+  K.middleRows<2>(E::kModelVel) = D.bottomRows<2>();
+  if (b.ee != 1.0) {
+    P.middleRows<3>(E::kGnssError) *= b.ee;
+    P.middleCols<3>(E::kGnssError) *= b.ee;
+  }
+  P.middleRows<9>(E::kPos) = K.leftCols<9>().transpose();
+  P.middleRows<2>(E::kModelVel) = K.rightCols<2>().transpose();
+  P.middleCols<9>(E::kPos) = K.leftCols<9>();
+  P.middleCols<2>(E::kModelVel) = K.rightCols<2>();
 }
 
 void ins_times_transition_transpose(InsCov& C, const InsState& x, const Vector3d& w_ib,
@@ -161,6 +219,7 @@ InsCov ins_inject(InsState& x, const InsErrorVector& dx) {
   x.nu_m += dx.segment<2>(E::kModelVel);
   x.a_m += dx.segment<2>(E::kModelAccel);
   x.k_g += dx.segment<3>(E::kGyroZColumn);
+  x.m_g += dx.segment<4>(E::kGyroCross);
   x.e_g += dx.segment<3>(E::kGnssError);
   InsCov G = InsCov::Identity();
   G.block<3, 3>(E::kAtt, E::kAtt) -= skew(0.5 * dth);
@@ -199,6 +258,7 @@ Vector2d ins_h_velocity(const InsState& x, const Vector3d& l_b, const Vector3d& 
     // d(w x l)/d(b_g) = -d(w)/d(b_g) x l = [l x]
     H->block<2, 3>(0, E::kGyroBias) = (R * skew(l_b)).topRows<2>();
     H->block<2, 3>(0, E::kGyroZColumn) = w_ib.z() * H->block<2, 3>(0, E::kGyroBias);
+    H->block<2, 4>(0, E::kGyroCross) = H->block<2, 3>(0, E::kGyroBias) * gyro_cross_axis(w_ib);
   }
   return (x.v_n + R * wl).head<2>();
 }
@@ -248,6 +308,7 @@ Vector2d ins_h_inclinometer(const InsState& x, const Vector3d& w_ib, double g, I
   H->block<2, 3>(0, E::kAtt) = dang * (skew(w) * skew(v_b) - skew(g_b));
   H->block<2, 3>(0, E::kGyroBias) = dang * skew(v_b);
   H->block<2, 3>(0, E::kGyroZColumn) = w_ib.z() * H->block<2, 3>(0, E::kGyroBias);
+  H->block<2, 4>(0, E::kGyroCross) = H->block<2, 3>(0, E::kGyroBias) * gyro_cross_axis(w_ib);
   return a;
 }
 
@@ -264,6 +325,7 @@ Vector2d ins_h_model_velocity(const InsState& x, const Vector3d& l_imu, const Ve
     // -(w_hat - db_g) x l = -w_hat x l - l x db_g
     H->block<2, 3>(0, E::kGyroBias) = -skew(l_imu).topRows<2>();
     H->block<2, 3>(0, E::kGyroZColumn) = w_ib.z() * H->block<2, 3>(0, E::kGyroBias);
+    H->block<2, 4>(0, E::kGyroCross) = H->block<2, 3>(0, E::kGyroBias) * gyro_cross_axis(w_ib);
     H->block<2, 2>(0, E::kCurrent) = -R.transpose().topLeftCorner<2, 2>();
     H->block<2, 2>(0, E::kModelVel) = -Eigen::Matrix2d::Identity();
   }

@@ -7,13 +7,15 @@
 // about 1e-6 of the Earth rate for a boat, is left out), {b} the body frame; the nominal
 // position and velocity are the IMU's. The error state is
 //   dx = [dp (3, {n}), dv (3, {n}), dtheta (3, {b}), db_g (3), db_a (3), dc (2), dnu_m (2),
-//         da_m (2), dk_g (3), de_g (3)],
+//         da_m (2), dk_g (3), dm_g (4), de_g (3)],
 // dc the water current (north, east, a random walk), nu_m the vessel model's surge and sway
 // velocity through the water, integrated by the hull model inside the filter, and a_m the
 // model's acceleration bias (a random walk: payload, drag, thrust errors), all three used by
 // the model aiding only, and k_g
 // the gyro's error per unit of its z rate (its scale factor error on z and the misalignment of
-// z into x and y: the column of the gyro's error matrix that a turn excites), and e_g the GNSS
+// z into x and y: the column of the gyro's error matrix that a turn excites), m_g the gyro's
+// cross-axis errors of its x and y rates (the misalignment of y into x, x into y, and x and y
+// into z: what rolling and pitching in waves excites), and e_g the GNSS
 // receiver's correlated position error (a first-order Gauss-Markov process per axis, at its
 // RTK-fixed size: a fix of another quality sees it scaled by that quality's sigma over the
 // fixed one's, docs/filter.md "Correlated GNSS error"), with the attitude error a rotation vector
@@ -28,7 +30,7 @@
 
 namespace asvnav::filter {
 
-inline constexpr int kInsErrorDim = 27;
+inline constexpr int kInsErrorDim = 31;
 /// Offsets into the INS error state.
 struct InsErrorID {
   enum : int {
@@ -41,7 +43,8 @@ struct InsErrorID {
     kModelVel = 17,    ///< vessel model's surge, sway through the water [m/s]
     kModelAccel = 19,  ///< vessel model's surge, sway acceleration bias [m/s^2]
     kGyroZColumn = 21, ///< gyro error per unit z rate (scale on z, misalignment into x, y) [-]
-    kGnssError = 24,   ///< GNSS correlated position error at RTK fixed, north, east, down [m]
+    kGyroCross = 24,   ///< gyro cross-axis errors M_xy, M_yx, M_zx, M_zy of the x, y rates [-]
+    kGnssError = 28,   ///< GNSS correlated position error at RTK fixed, north, east, down [m]
   };
 };
 using InsErrorVector = Eigen::Matrix<double, kInsErrorDim, 1>;
@@ -59,11 +62,17 @@ struct InsState {
   Vector2d nu_m = Vector2d::Zero(); ///< the model's surge, sway through the water [m/s]
   Vector2d a_m = Vector2d::Zero();  ///< the model's surge, sway acceleration bias [m/s^2]
   Vector3d k_g = Vector3d::Zero();  ///< gyro error per unit of its z rate [-]
-  Vector3d e_g = Vector3d::Zero();  ///< GNSS correlated position error at RTK fixed, {n} [m]
+  Eigen::Vector4d m_g = Eigen::Vector4d::Zero(); ///< gyro M_xy, M_yx, M_zx, M_zy [-]
+  Vector3d e_g = Vector3d::Zero(); ///< GNSS correlated position error at RTK fixed, {n} [m]
   Matrix3d R_nb() const { return q_nb.toRotationMatrix(); }
-  /// The corrected angular rate w_ib - b_g - k_g w_z of a gyro reading.
-  Vector3d rate(const Vector3d& w_ib) const { return w_ib - b_g - k_g * w_ib.z(); }
+  /// The corrected angular rate w_ib - b_g - k_g w_z - C(w_ib) m_g of a gyro reading
+  /// (gyro_cross_axis).
+  Vector3d rate(const Vector3d& w_ib) const;
 };
+
+/// C(w) with C m_g the cross-axis part of the gyro's error for the rate w:
+/// [M_xy w_y, M_yx w_x, M_zx w_x + M_zy w_y].
+Eigen::Matrix<double, 3, 4> gyro_cross_axis(const Vector3d& w);
 
 /// Exp map of so(3): the rotation by the angle |phi| about phi / |phi|.
 Eigen::Quaterniond quat_exp(const Vector3d& phi);
@@ -71,7 +80,7 @@ Eigen::Quaterniond quat_exp(const Vector3d& phi);
 /// One mechanisation step of dt from the interval's mean angular rate w_ib (gyro) and specific
 /// force f (accelerometer), errors not yet removed, with gravity g_n and Earth rate w_ie_n in
 /// {n}:
-///   R <- Exp(-w_ie dt) R Exp(w dt),   w = w_ib - b_g - k_g w_ib,z,
+///   R <- Exp(-w_ie dt) R Exp(w dt),   w = w_ib - b_g - k_g w_ib,z - C(w_ib) m_g,
 ///   a_n = R_mid (f - b_a) + g_n - 2 w_ie x v_n   (R_mid: the attitude at mid-interval),
 ///   v <- v + a_n dt,   p <- p + (v_old + v_new) dt / 2.
 void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
@@ -82,18 +91,19 @@ void ins_mechanise(InsState& x, const Vector3d& w_ib, const Vector3d& f, double 
 ///                                          the model runs, `model`),
 ///   d(dp)/dt = dv,
 ///   d(dv)/dt = -R [f_hat x] dtheta - R db_a - 2 [w_ie x] dv,
-///   d(dtheta)/dt = -[w_hat x] dtheta - db_g - w_ib,z dk_g,
+///   d(dtheta)/dt = -[w_hat x] dtheta - db_g - w_ib,z dk_g - C(w_ib) dm_g,
 ///   d(de_g)/dt = -de_g / tau   (gnss_error_rate = 1 / tau; zero: a constant),
 /// (f_hat = f - b_a, w_hat = x.rate(w_ib); the biases, the current and the model bias are
-/// random walks, k_g a constant). `x` is the state at the start of the step. The nominal e_g
+/// random walks, k_g and m_g constants). `x` is the state at the start of the step. The nominal e_g
 /// decays alike (ins_decay_gnss_error); the mechanisation leaves it alone.
 InsCov ins_transition(const InsState& x, const Vector3d& w_ib, const Vector3d& f, double dt,
                       const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model, bool model,
                       double gnss_error_rate = 0.0);
 
-/// P <- Phi P Phi^T for the Phi of ins_transition, by blocks: Phi is the identity but for six
-/// 3x3 blocks and the GNSS error's diagonal, so the product costs a sixth of the dense one (the
-/// same result to rounding).
+/// P <- Phi P Phi^T for the Phi of ins_transition, by blocks: Phi is the identity but for a few
+/// blocks in the rows of position, velocity, attitude and the model's velocity and the GNSS
+/// error's diagonal, so only those rows are formed and the product costs a small part of the
+/// dense one (the same result to rounding). A symmetric P stays exactly symmetric.
 void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib, const Vector3d& f,
                               double dt, const Vector3d& w_ie_n, const Eigen::Matrix2d& F_model,
                               bool model, double gnss_error_rate = 0.0);

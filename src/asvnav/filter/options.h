@@ -190,6 +190,10 @@ struct InsOptions {
   /// k_g): the STIM300 datasheet's scale-factor accuracy (500 ppm) and misalignment (1 mrad)
   /// [-]; zero leaves the states out (frozen at zero).
   double init_sigma_gyro_z_column = 1e-3;
+  /// Initial sigma of the gyro's cross-axis errors of its x and y rates (filter/ins_models.h,
+  /// m_g: the misalignment of y into x, x into y, and x and y into z): the datasheet's 1 mrad
+  /// [-]; zero leaves the states out.
+  double init_sigma_gyro_cross_axis = 1e-3;
   /// Use the inclinometer at all.
   bool use_inclinometer = true;
   /// How its roll and pitch are predicted (filter/ins_models.h): true, as the angles of the
@@ -258,7 +262,7 @@ struct InsOptions {
 
   /// `asvnav smooth` (filter/smoother.h): a node of the backward pass per this interval [s],
   /// on the 200 Hz epochs; the smoothed solution is written at the nodes. Each node the forward
-  /// pass stores is about 9.4 kB.
+  /// pass stores is about 12.2 kB.
   double smoother_node_interval_s = 0.1;
 };
 

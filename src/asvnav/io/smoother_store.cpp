@@ -112,6 +112,7 @@ void pack_node(const filter::SmootherNode& n, double* out) {
   put(p, n.x.nu_m);
   put(p, n.x.a_m);
   put(p, n.x.k_g);
+  put(p, n.x.m_g);
   put(p, n.x.e_g);
   put_bits(p, n.imu.t_ns);
   put(p, n.imu.gyro_rad_s);
@@ -139,6 +140,7 @@ void unpack_node(const double* in, filter::SmootherNode& n) {
   get(p, n.x.nu_m);
   get(p, n.x.a_m);
   get(p, n.x.k_g);
+  get(p, n.x.m_g);
   get(p, n.x.e_g);
   n.imu.t_ns = get_bits<TimeNs>(p);
   get(p, n.imu.gyro_rad_s);

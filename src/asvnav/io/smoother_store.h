@@ -2,8 +2,8 @@
 // Disk storage for the smoother (`asvnav smooth`, docs/filter.md, "The smoother"): the forward
 // pass's nodes are appended in time order and the backward pass reads them from the last to the
 // first, one block of rows in memory at a time, so memory stays bounded whatever the length of
-// the recording; the file holds about 9.4 kB per node (10 nodes a second by default: 8.1 GB for
-// 24 h, about two thirds of the size of the recording itself).
+// the recording; the file holds about 12.2 kB per node (10 nodes a second by default: 10.6 GB for
+// 24 h, about four fifths of the size of the recording itself).
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -51,7 +51,7 @@ private:
 
 /// The number of doubles a node takes (pack_node).
 inline constexpr std::size_t kPackedNodeSize =
-    3 + 28 + 7 + filter::kInsErrorDim + filter::kInsErrorDim * (filter::kInsErrorDim + 1) / 2 +
+    3 + 32 + 7 + filter::kInsErrorDim + filter::kInsErrorDim * (filter::kInsErrorDim + 1) / 2 +
     filter::kInsErrorDim * filter::kInsErrorDim;
 /// A node as kPackedNodeSize doubles (the times' and the mode's bits as they are; D's upper
 /// triangle) and back, exactly.
