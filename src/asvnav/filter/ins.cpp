@@ -827,21 +827,25 @@ void ins_estimate(const InsState& x, const InsCov& P, const ImuMeasurement& imu,
   e.x.segment<2>(S::kCurrent) = x.c_n;
   e.sigma.segment<2>(S::kCurrent) = P.diagonal().segment<2>(E::kCurrent).cwiseMax(0.0).cwiseSqrt();
   // Covariances in the estimate's parametrisation, to first order:
-  //   CG position: dp + R [l x] dtheta;  Euler angles: T_nb dtheta (the body-rate map);
-  //   body velocity: R^T dv + [(R^T v_n) x] dtheta.
-  Eigen::Matrix<double, 3, kInsErrorDim> Jp = Eigen::Matrix<double, 3, kInsErrorDim>::Zero();
-  Jp.block<3, 3>(0, E::kPos).setIdentity();
-  Jp.block<3, 3>(0, E::kAtt) = R * core::skew(l);
-  Eigen::Matrix<double, 3, kInsErrorDim> Ja = Eigen::Matrix<double, 3, kInsErrorDim>::Zero();
-  if (std::abs(att(1)) < core::kMaxPitchForT)
-    Ja.block<3, 3>(0, E::kAtt) = core::T_nb(att(0), att(1));
-  Eigen::Matrix<double, 3, kInsErrorDim> Jv = Eigen::Matrix<double, 3, kInsErrorDim>::Zero();
-  Jv.block<3, 3>(0, E::kVel) = R.transpose();
-  Jv.block<3, 3>(0, E::kAtt) = core::skew(v_b);
-  e.P_pos = Jp * P * Jp.transpose();
-  e.P_att = Ja * P * Ja.transpose();
-  e.P_vel = Jv * P * Jv.transpose();
-  e.P_pos_att = Jp * P * Ja.transpose();
+  //   CG position: dp + A dtheta, A = R [l x];  Euler angles: T dtheta, T = T_nb (the body-rate
+  //   map);  body velocity: B dv + C dtheta, B = R^T, C = [(R^T v_n) x];
+  // each a map of two 3x3 blocks of P, J P J^T by those blocks.
+  const Matrix3d A = R * core::skew(l);
+  const Matrix3d T =
+      std::abs(att(1)) < core::kMaxPitchForT ? core::T_nb(att(0), att(1)) : Matrix3d::Zero().eval();
+  const Matrix3d B = R.transpose();
+  const Matrix3d C = core::skew(v_b);
+  const Matrix3d Ppp = P.block<3, 3>(E::kPos, E::kPos);
+  const Matrix3d Ppa = P.block<3, 3>(E::kPos, E::kAtt);
+  const Matrix3d Paa = P.block<3, 3>(E::kAtt, E::kAtt);
+  const Matrix3d Pvv = P.block<3, 3>(E::kVel, E::kVel);
+  const Matrix3d Pva = P.block<3, 3>(E::kVel, E::kAtt);
+  const Matrix3d A_Pap = A * Ppa.transpose();
+  e.P_pos = Ppp + A_Pap + A_Pap.transpose() + A * Paa * A.transpose();
+  e.P_att = T * Paa * T.transpose();
+  const Matrix3d B_Pva_Ct = B * Pva * C.transpose();
+  e.P_vel = B * Pvv * B.transpose() + B_Pva_Ct + B_Pva_Ct.transpose() + C * Paa * C.transpose();
+  e.P_pos_att = (Ppa + A * Paa) * T.transpose();
   e.sigma.segment<3>(S::kPos) = e.P_pos.diagonal().cwiseMax(0.0).cwiseSqrt();
   e.sigma.segment<3>(S::kAtt) = e.P_att.diagonal().cwiseMax(0.0).cwiseSqrt();
   e.sigma.segment<3>(S::kVel) = e.P_vel.diagonal().cwiseMax(0.0).cwiseSqrt();
