@@ -133,17 +133,19 @@ void ins_propagate_covariance(InsCov& P, const InsState& x, const Vector3d& w_ib
   // by column blocks (P's columns are contiguous), then Phi K on K's moved rows, by row blocks;
   // the moved rows of P' are K's transpose.
   Eigen::Matrix<double, kInsErrorDim, kMoved> K;
+  // (lazyProduct: products with an inner size of 2 to 4 are best formed coefficient by
+  // coefficient.)
   K.middleCols<3>(0) = P.middleCols<3>(E::kPos) + b.dt * P.middleCols<3>(E::kVel);
-  K.middleCols<3>(3) = P.middleCols<3>(E::kVel) + P.middleCols<3>(E::kVel) * b.vv.transpose() +
-                       P.middleCols<3>(E::kAtt) * b.vth.transpose() +
-                       P.middleCols<3>(E::kAccelBias) * b.va.transpose();
-  K.middleCols<3>(6) = P.middleCols<3>(E::kAtt) + P.middleCols<3>(E::kAtt) * b.thth.transpose() -
-                       b.dt * P.middleCols<3>(E::kGyroBias) -
-                       b.wz_dt * P.middleCols<3>(E::kGyroZColumn) +
-                       P.middleCols<4>(E::kGyroCross) * b.thm.transpose();
-  K.middleCols<2>(9) = P.middleCols<2>(E::kModelVel) +
-                       P.middleCols<2>(E::kModelVel) * b.mm.transpose() +
-                       b.ma * P.middleCols<2>(E::kModelAccel);
+  K.middleCols<3>(3) = P.middleCols<3>(E::kVel);
+  K.middleCols<3>(3).noalias() += P.middleCols<3>(E::kVel).lazyProduct(b.vv.transpose());
+  K.middleCols<3>(3).noalias() += P.middleCols<3>(E::kAtt).lazyProduct(b.vth.transpose());
+  K.middleCols<3>(3).noalias() += P.middleCols<3>(E::kAccelBias).lazyProduct(b.va.transpose());
+  K.middleCols<3>(6) = P.middleCols<3>(E::kAtt) - b.dt * P.middleCols<3>(E::kGyroBias) -
+                       b.wz_dt * P.middleCols<3>(E::kGyroZColumn);
+  K.middleCols<3>(6).noalias() += P.middleCols<3>(E::kAtt).lazyProduct(b.thth.transpose());
+  K.middleCols<3>(6).noalias() += P.middleCols<4>(E::kGyroCross).lazyProduct(b.thm.transpose());
+  K.middleCols<2>(9) = P.middleCols<2>(E::kModelVel) + b.ma * P.middleCols<2>(E::kModelAccel);
+  K.middleCols<2>(9).noalias() += P.middleCols<2>(E::kModelVel).lazyProduct(b.mm.transpose());
   // Phi K on the moved rows (each from K's rows before this step) and the GNSS error's rows.
   const Eigen::Matrix<double, 3, kMoved> Kv =
       K.middleRows<3>(E::kVel) + b.vv * K.middleRows<3>(E::kVel) +
