@@ -60,10 +60,12 @@ complementary:
 # The strapdown INS (`--estimator ins`; docs/filter.md, "The strapdown INS"). Its noise, gates,
 # timing, lever arms and initial sigmas are the `ekf` section's; these keys are its own.
 ins:
-  # the gyro's error per unit z rate (scale on z, misalignment into x and y; STIM300 datasheet)
-  init_sigma_gyro_z_column: 0.001
-  # the gyro's cross-axis errors of the x and y rates (y into x, x into y, x and y into z; 1 mrad)
-  init_sigma_gyro_cross_axis: 0.001
+  # the gyro's error per unit z rate (scale on z, misalignment into x and y; STIM300 datasheet:
+  # 1 mrad and 500 ppm as bounds of a uniform spread, sigma 1 mrad / sqrt(3))
+  init_sigma_gyro_z_column: 0.00058
+  # the gyro's cross-axis errors of the x and y rates (y into x, x into y, x and y into z; the
+  # same 1 mrad / sqrt(3))
+  init_sigma_gyro_cross_axis: 0.00058
   use_inclinometer: true
   # true: against the accelerometer's angles (the non-gravitational part cancels; observes the
   # accelerometer bias); false: against gravity plus the centripetal acceleration

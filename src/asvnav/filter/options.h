@@ -187,13 +187,14 @@ struct ComplementaryOptions {
 /// EkfOptions it is built with, so both estimators run on one sensor model; these are its own.
 struct InsOptions {
   /// Initial sigma of each element of the gyro's error per unit z rate (filter/ins_models.h,
-  /// k_g): the STIM300 datasheet's scale-factor accuracy (500 ppm) and misalignment (1 mrad)
-  /// [-]; zero leaves the states out (frozen at zero).
-  double init_sigma_gyro_z_column = 1e-3;
+  /// k_g): the STIM300 datasheet's misalignment (1 mrad) and scale-factor accuracy (500 ppm)
+  /// taken as bounds of a uniform spread, whose sigma is the bound over sqrt(3): 1 mrad / sqrt(3)
+  /// for all three [-]; zero leaves the states out (frozen at zero).
+  double init_sigma_gyro_z_column = 5.8e-4;
   /// Initial sigma of the gyro's cross-axis errors of its x and y rates (filter/ins_models.h,
   /// m_g: the misalignment of y into x, x into y, and x and y into z): the datasheet's 1 mrad
-  /// [-]; zero leaves the states out.
-  double init_sigma_gyro_cross_axis = 1e-3;
+  /// as the bound of a uniform spread, 1 mrad / sqrt(3) [-]; zero leaves the states out.
+  double init_sigma_gyro_cross_axis = 5.8e-4;
   /// Use the inclinometer at all.
   bool use_inclinometer = true;
   /// How its roll and pitch are predicted (filter/ins_models.h): true, as the angles of the
