@@ -3,6 +3,8 @@
 // files (sensor models, drivers, and the filter options derived from the sensors), for tests.
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "asvnav/eval/mc_run.h"
 #include "asvnav/eval/study.h"
 #include "asvnav/io/filter_config.h"
@@ -44,6 +46,18 @@ inline const eval::EstimatorResult* estimator_result(const eval::StudyResult& R,
     if (e.name == name)
       return &e;
   return nullptr;
+}
+
+/// The fraction of epochs inside its 95 % bounds of NEES block `block` ("position", "attitude",
+/// "velocity") of estimator `name` in R; a test failure and 0 when there is none.
+inline double nees_fraction_inside(const eval::StudyResult& R, const std::string& name,
+                                   const std::string& block) {
+  if (const eval::EstimatorResult* e = estimator_result(R, name))
+    for (const eval::ConsistencyResult& c : e->nees)
+      if (c.name == block)
+        return c.fraction_inside;
+  ADD_FAILURE() << "no " << block << " NEES of the " << name << " estimator";
+  return 0.0;
 }
 
 } // namespace asvnav::testing

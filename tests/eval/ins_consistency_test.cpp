@@ -37,13 +37,8 @@ double ins_attitude_nees_fraction(double init_sigma_gyro_z_column,
   S.scenario.duration_s = 180.0;
   S.ins.init_sigma_gyro_z_column = init_sigma_gyro_z_column;
   S.ins.init_sigma_gyro_cross_axis = init_sigma_gyro_cross_axis;
-  const StudyResult R = asvnav::testing::run_study_here(S, 4);
-  if (const EstimatorResult* ins = asvnav::testing::estimator_result(R, "ins"))
-    for (const ConsistencyResult& c : ins->nees)
-      if (c.name == "attitude")
-        return c.fraction_inside;
-  ADD_FAILURE() << "no attitude NEES of the ins estimator";
-  return 0.0;
+  return asvnav::testing::nees_fraction_inside(asvnav::testing::run_study_here(S, 4), "ins",
+                                               "attitude");
 }
 
 // Four runs of the first 180 s of rtk-degraded (RTK fixed throughout, the correlated error of
@@ -67,13 +62,8 @@ double ins_position_nees_fraction(bool model_error) {
       return 0.0;
     }
   }
-  const StudyResult R = asvnav::testing::run_study_here(S, 4);
-  if (const EstimatorResult* ins = asvnav::testing::estimator_result(R, "ins"))
-    for (const ConsistencyResult& c : ins->nees)
-      if (c.name == "position")
-        return c.fraction_inside;
-  ADD_FAILURE() << "no position NEES of the ins estimator";
-  return 0.0;
+  return asvnav::testing::nees_fraction_inside(asvnav::testing::run_study_here(S, 4), "ins",
+                                               "position");
 }
 
 } // namespace

@@ -51,13 +51,8 @@ double ins_velocity_nees_fraction_in_outage(bool parameter_noise) {
     S.ins.model_added_mass_sigma_rel = S.ins.model_damping_sigma_rel = 0.0;
     S.ins.model_thrust_sigma_rel = 0.0;
   }
-  const StudyResult R = asvnav::testing::run_study_here(S, 8);
-  if (const EstimatorResult* ins = asvnav::testing::estimator_result(R, "ins"))
-    for (const ConsistencyResult& c : ins->nees)
-      if (c.name == "velocity")
-        return c.fraction_inside;
-  ADD_FAILURE() << "no velocity NEES of the ins estimator";
-  return 0.0;
+  return asvnav::testing::nees_fraction_inside(asvnav::testing::run_study_here(S, 8), "ins",
+                                               "velocity");
 }
 
 } // namespace

@@ -132,6 +132,9 @@ private:
   // What a fix of quality q sees of the correlated GNSS error, per axis (ins_h_position's s).
   Vector3d gnss_error_scale(FixQuality q) const;
   Status apply_model(const ImuMeasurement& imu, bool first);
+  // The hull model's eta and nu from the INS's state (the model's surge and sway, the INS's
+  // heave velocity, attitude and rates).
+  void model_state(const Vector3d& w_ib, Vector6d& eta, Vector6d& nu) const;
   // The model's surge and sway acceleration through the water and its Jacobian F.
   Vector2d model_acceleration(const Vector3d& w_ib, const vessel::ThrusterInput& u,
                               Eigen::Matrix2d& F) const;
