@@ -15,9 +15,9 @@ ekf:
     att_rad_per_sqrt_s: 0.000005
     vel_m_s_per_sqrt_s: 0.0002         # ... and of nu = nu + Ts nu_dot
     rate_rad_s_per_sqrt_s: 0.0005
-    accel_disturbance_m_s2: 0.002      # white part of the nu_dot rows, per step
+    accel_disturbance_m_s2: 0.002      # white part of the nu_dot rows, per step (heave: wave-scaled)
     ang_accel_disturbance_rad_s2: 0.005
-    heave_reference_rw_m_per_sqrt_s: 0.00005  # the heave equilibrium (draught, tide)
+    heave_reference_rw_m_per_sqrt_s: 0.00005  # the water level (draught, tide): moves the hull with it
   # The vessel model's acceleration error (waves, model mismatch) as first-order Gauss-Markov
   # states per axis (docs/filter.md, "Why model-error and equilibrium states").
   model_error:

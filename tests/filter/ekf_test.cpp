@@ -416,7 +416,7 @@ TEST(Ekf, ImuStepEqualsTheTextbookFormula) {
   StateCov F;
   f.process_model().step(x0, vessel::ThrusterInput{}, xp, &F);
   xp(S::kYaw) = core::wrap_angle(xp(S::kYaw));
-  const StateCov Pp = F * P0 * F.transpose() + StateCov(f.process_model().Q_diag().asDiagonal());
+  const StateCov Pp = F * P0 * F.transpose() + f.process_model().Q();
   MeasJacobian<6> H;
   const Eigen::Matrix<double, 6, 1> h =
       h_imu(xp, o.imu_lever_arm_b_m, o.gravity_m_s2, o.earth_rate_n_rad_s, &H);
@@ -730,9 +730,9 @@ TEST(Ekf, AdaptiveWaveNoiseFallsInCalmWaterAndStaysInWaves) {
     const ProcessModel ref(vessel::falcon360t_defaults(), o);
     for (int i = 0; i < kStateDim; ++i) {
       const bool wave = (i >= S::kPos && i < S::kPos + 3) || (i >= S::kVel && i < S::kVel + 3) ||
-                        i == S::kLinModelError + 2 || i == S::kAngModelError ||
+                        i == S::kAcc + 2 || i == S::kLinModelError + 2 || i == S::kAngModelError ||
                         i == S::kAngModelError + 1;
-      EXPECT_DOUBLE_EQ(pm.Q_diag()(i), (wave ? last : 1.0) * ref.Q_diag()(i)) << i;
+      EXPECT_DOUBLE_EQ(pm.Q_independent()(i), (wave ? last : 1.0) * ref.Q_independent()(i)) << i;
     }
     return std::pair{sum / static_cast<double>(n), last};
   };

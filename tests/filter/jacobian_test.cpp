@@ -257,7 +257,7 @@ TEST_P(ProcessJacobian, BlockPredictEqualsDenseProduct) {
     StateVector xn;
     StateCov F;
     pm.step(x, u, xn, &F);
-    const StateCov expected = F * P * F.transpose() + StateCov(pm.Q_diag().asDiagonal());
+    const StateCov expected = F * P * F.transpose() + pm.Q();
     pm.predict(x, P, u);
     EXPECT_LT((P - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.cwiseAbs().maxCoeff());
     EXPECT_TRUE(P == P.transpose()) << "the predicted covariance is not exactly symmetric";
@@ -274,19 +274,48 @@ TEST(ProcessModel, QFromDensities) {
   EkfOptions o;
   o.inclinometer_colored = true;
   const ProcessModel pm(vessel::falcon360t_defaults(), o);
-  EXPECT_DOUBLE_EQ(pm.Q_diag()(S::kGyroBias),
+  EXPECT_DOUBLE_EQ(pm.Q_independent()(S::kGyroBias),
                    o.gyro_bias_rw_rad_s_per_sqrt_s * o.gyro_bias_rw_rad_s_per_sqrt_s * o.Ts_s);
   const double d = std::exp(-o.inclinometer_colored_rate_per_s * o.Ts_s);
   EXPECT_DOUBLE_EQ(pm.colored_decay(), d);
-  EXPECT_NEAR(pm.Q_diag()(S::kInclRoll),
+  EXPECT_NEAR(pm.Q_independent()(S::kInclRoll),
               std::pow(o.inclinometer_colored_sigma_rad, 2) * (1 - d * d), 1e-20);
   // The lag states are a copy: no noise of their own.
-  EXPECT_EQ(pm.Q_diag()(S::kInclRollPrev), 0.0);
-  EXPECT_EQ(pm.Q_diag()(S::kInclPitchPrev), 0.0);
+  EXPECT_EQ(pm.Q_independent()(S::kInclRollPrev), 0.0);
+  EXPECT_EQ(pm.Q_independent()(S::kInclPitchPrev), 0.0);
   o.inclinometer_colored = false;
   const ProcessModel pm0(vessel::falcon360t_defaults(), o);
-  EXPECT_EQ(pm0.Q_diag()(S::kInclRoll), 0.0);
+  EXPECT_EQ(pm0.Q_independent()(S::kInclRoll), 0.0);
   EXPECT_EQ(pm0.colored_decay(), 0.0);
+}
+
+// The water level (tide, draught) lifts the floating hull with it: its random walk moves the
+// down position and the heave equilibrium together, so z - z_eq, on which the stiff restoring
+// acts, and the heave velocity see none of it. With the level as the only noise, from P = 0 at
+// rest, var(z - z_eq) and P_ww stay zero (to rounding), while each of z and z_eq walks.
+TEST(ProcessModel, TheWaterLevelMovesTheHullWithoutHeavingIt) {
+  EkfOptions o;
+  o.pos_noise_m_per_sqrt_s = o.pos_noise_down_m_per_sqrt_s = o.att_noise_rad_per_sqrt_s = 0.0;
+  o.vel_noise_m_s_per_sqrt_s = o.rate_noise_rad_s_per_sqrt_s = 0.0;
+  o.accel_disturbance_m_s2 = o.ang_accel_disturbance_rad_s2 = 0.0;
+  o.model_error_accel_sigma_m_s2 = o.model_error_heave_sigma_m_s2 = 0.0;
+  o.model_error_roll_pitch_sigma_rad_s2 = o.model_error_yaw_sigma_rad_s2 = 0.0;
+  o.gyro_bias_rw_rad_s_per_sqrt_s = o.accel_bias_rw_m_s2_per_sqrt_s = 0.0;
+  o.current_rw_m_s_per_sqrt_s = 0.0;
+  o.heave_reference_rw_m_per_sqrt_s = 1e-3;
+  const ProcessModel pm(vessel::falcon360t_defaults(), o);
+  StateVector x = StateVector::Zero();
+  StateCov P = StateCov::Zero();
+  const int n = 200;
+  for (int k = 0; k < n; ++k)
+    pm.predict(x, P, vessel::ThrusterInput{0.0, 0.0});
+  constexpr int z = S::kPos + 2, zr = S::kHeaveRef, w = S::kVel + 2;
+  const double walk =
+      n * o.heave_reference_rw_m_per_sqrt_s * o.heave_reference_rw_m_per_sqrt_s * o.Ts_s;
+  EXPECT_NEAR(P(zr, zr), walk, 1e-12 * walk);
+  EXPECT_NEAR(P(z, z), walk, 1e-12 * walk);
+  EXPECT_LT(std::abs(P(z, z) + P(zr, zr) - 2 * P(z, zr)), 1e-12 * walk);
+  EXPECT_LT(std::abs(P(w, w)), 1e-12 * walk);
 }
 
 } // namespace

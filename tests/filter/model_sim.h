@@ -66,7 +66,8 @@ inline std::vector<SimEpoch> simulate(const EkfOptions& o, const SimConfig& c) {
   using S = StateID;
   const ProcessModel pm(vessel::falcon360t_defaults(), o);
   core::RandomStream rs(c.seed, c.run);
-  const StateVector q_sd = pm.Q_diag().cwiseSqrt();
+  const StateVector q_sd = pm.Q_independent().cwiseSqrt();
+  const double level_sd = std::sqrt(pm.Q_level());
   const int n = static_cast<int>(std::lround(c.duration_s / o.Ts_s));
   const int gnss_every = static_cast<int>(std::lround(c.gnss_period_s / o.Ts_s));
   StateVector x = StateVector::Zero();
@@ -83,6 +84,9 @@ inline std::vector<SimEpoch> simulate(const EkfOptions& o, const SimConfig& c) {
       pm.step(x, sim_input(c, t - o.Ts_s), xn, nullptr);
       for (int i = 0; i < kStateDim; ++i)
         xn(i) += q_sd(i) * rs.normal();
+      const double level = level_sd * rs.normal(); // the water level moves the hull with it
+      xn(S::kPos + 2) += level;
+      xn(S::kHeaveRef) += level;
       xn(S::kYaw) = core::wrap_angle(xn(S::kYaw));
       x = xn;
     }

@@ -117,7 +117,7 @@ const K kEkfKeys[] = {
      ekf<&E::rate_noise_rad_s_per_sqrt_s>, kSi, closed(0, 10), "angular rate [rad/s/sqrt(s)]"},
     {"process_noise.accel_disturbance_m_s2", "accel_disturbance_m_s2",
      ekf<&E::accel_disturbance_m_s2>, kSi, closed(0, 100),
-     "white part of the nu_dot rows, per step [m/s^2]"},
+     "white part of the nu_dot rows, per step (heave: wave-scaled) [m/s^2]"},
     {"process_noise.ang_accel_disturbance_rad_s2", "ang_accel_disturbance_rad_s2",
      ekf<&E::ang_accel_disturbance_rad_s2>, kSi, closed(0, 100),
      "white part of the angular nu_dot rows, per step [rad/s^2]"},
@@ -129,7 +129,8 @@ const K kEkfKeys[] = {
      "accelerometer bias random walk (thesis eq. 5.21) [m/s^2/sqrt(s)]"},
     {"process_noise.heave_reference_rw_m_per_sqrt_s", "heave_reference_rw_m_per_sqrt_s",
      ekf<&E::heave_reference_rw_m_per_sqrt_s>, kSi, closed(0, 1),
-     "random walk of the heave equilibrium (draught, tide) [m/sqrt(s)]"},
+     "random walk of the water level (draught, tide), shared by the heave equilibrium and "
+     "the down position [m/sqrt(s)]"},
     // Model error: first-order Gauss-Markov per axis (docs/filter.md).
     {"model_error.accel_sigma_m_s2", "model_error_accel_sigma_m_s2",
      ekf<&E::model_error_accel_sigma_m_s2>, kSi, closed(0, 100),

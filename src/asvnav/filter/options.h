@@ -64,8 +64,9 @@ struct EkfOptions {
   // are the rough-water values. The filter estimates the variance of the roll/pitch model error
   // as the average of e^2 + P_ee over `wave_noise_window_s` (E[e^2] = E[e_hat^2] + E[P_ee] for
   // a consistent filter) and scales the variances of the wave-driven noise (position, velocity,
-  // roll/pitch and heave model error) by that variance over `wave_noise_full_fraction` times
-  // the configured one, between `wave_noise_min_scale` (calm water) and 1 (waves).
+  // the white heave acceleration, roll/pitch and heave model error) by that variance over
+  // `wave_noise_full_fraction` times the configured one, between `wave_noise_min_scale` (calm
+  // water) and 1 (waves).
   bool adaptive_wave_noise = true;
   double wave_noise_window_s = 10.0;
   double wave_noise_min_scale = 2e-4;
@@ -75,8 +76,9 @@ struct EkfOptions {
   /// Accelerometer bias random walk (thesis eq. 5.21) [m/s^2/sqrt(s)].
   double accel_bias_rw_m_s2_per_sqrt_s = 5e-5;
 
-  /// Random walk of the heave equilibrium (the CG's down position at rest in {n}: draught,
-  /// tide) [m/sqrt(s)].
+  /// Random walk of the water level (draught, tide) [m/sqrt(s)]: it moves the heave equilibrium
+  /// (the CG's down position at rest in {n}) and the down position together, since the hull
+  /// floats on the water.
   double heave_reference_rw_m_per_sqrt_s = 5e-5;
 
   // ---- The water current and the Coriolis terms (docs/deviations.md, docs/filter.md "Water

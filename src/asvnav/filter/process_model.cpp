@@ -50,7 +50,10 @@ ProcessModel::ProcessModel(const vessel::VesselParams& params, const EkfOptions&
   gm(S::kLinModelError + 2, 1, o.model_error_heave_sigma_m_s2, o.model_error_accel_time_s);
   gm(S::kAngModelError, 2, o.model_error_roll_pitch_sigma_rad_s2, o.model_error_roll_pitch_time_s);
   gm(S::kAngModelError + 2, 1, o.model_error_yaw_sigma_rad_s2, o.model_error_yaw_time_s);
-  q_(S::kHeaveRef) = o.heave_reference_rw_m_per_sqrt_s * o.heave_reference_rw_m_per_sqrt_s * Ts;
+  // The water level (tide, draught) moves the hull with it: one random walk shared by the
+  // equilibrium and the down position, so that z - z_eq, which the restoring acts on, does not
+  // see it (docs/filter.md, "Q").
+  q_level_ = o.heave_reference_rw_m_per_sqrt_s * o.heave_reference_rw_m_per_sqrt_s * Ts;
   if (o.water_current)
     q_.segment<kCurrentStates>(S::kCurrent)
         .setConstant(o.current_rw_m_s_per_sqrt_s * o.current_rw_m_s_per_sqrt_s * Ts);
@@ -159,6 +162,21 @@ void ProcessModel::predict(StateVector& x, StateCov& P, const vessel::ThrusterIn
   const StateCov FPFt = F_times(Fm, Fc, FP_t);
   P = 0.5 * (FPFt + FPFt.transpose());
   P.diagonal() += q_;
+  add_level_noise(P);
+}
+
+void ProcessModel::add_level_noise(StateCov& P) const {
+  constexpr int z = S::kPos + 2, zr = S::kHeaveRef;
+  P(z, z) += q_level_;
+  P(zr, zr) += q_level_;
+  P(z, zr) += q_level_;
+  P(zr, z) += q_level_;
+}
+
+StateCov ProcessModel::Q() const {
+  StateCov Q = q_.asDiagonal();
+  add_level_noise(Q);
+  return Q;
 }
 
 void ProcessModel::set_wave_scale(double s) {
@@ -166,6 +184,7 @@ void ProcessModel::set_wave_scale(double s) {
   q_.segment<3>(S::kPos) = s * q_base_.segment<3>(S::kPos);
   q_.segment<3>(S::kVel) = s * q_base_.segment<3>(S::kVel);
   q_.segment<2>(S::kAngModelError) = s * q_base_.segment<2>(S::kAngModelError);
+  q_(S::kAcc + 2) = s * q_base_(S::kAcc + 2);
   q_(S::kLinModelError + 2) = s * q_base_(S::kLinModelError + 2);
 }
 

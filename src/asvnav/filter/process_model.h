@@ -3,8 +3,9 @@
 // [eta, nu, nu_dot], random-walk IMU biases (eq. 5.21-5.22), the inclinometer's Gauss-Markov
 // states (eq. 5.17-5.18), the Gauss-Markov error of the model's nu_dot and the random-walk
 // heave equilibrium, the random-walk water current, and the shift of the colored states into
-// their one-step lag states, one step of Ts. Q is diagonal; its wave-driven part can be scaled
-// (set_wave_scale).
+// their one-step lag states, one step of Ts. Q is diagonal apart from the water level, which
+// moves the down position and the heave equilibrium together; its wave-driven part can be
+// scaled (set_wave_scale).
 #include "asvnav/filter/options.h"
 #include "asvnav/filter/state.h"
 #include "asvnav/vessel/discrete_model.h"
@@ -41,12 +42,17 @@ public:
   /// be symmetric and stays exactly so.
   void predict(StateVector& x, StateCov& P, const vessel::ThrusterInput& u) const;
 
-  /// Scales the variances of the wave-driven process noise: position, velocity, and the roll,
-  /// pitch and heave model error (EkfOptions::adaptive_wave_noise); 1 = as configured.
+  /// Scales the variances of the wave-driven process noise: position, velocity, the heave
+  /// acceleration, and the roll, pitch and heave model error (EkfOptions::adaptive_wave_noise);
+  /// 1 = as configured.
   void set_wave_scale(double s);
   double wave_scale() const { return wave_scale_; }
-  /// diag(Q) of one step [SI units squared].
-  const StateVector& Q_diag() const { return q_; }
+  /// Q of one step = diag(Q_independent()) + Q_level() g g^T with g = e_z + e_z_eq: independent
+  /// noise per state, and the water level's random walk shared by the down position and the
+  /// heave equilibrium [SI units squared].
+  StateCov Q() const;
+  const StateVector& Q_independent() const { return q_; }
+  double Q_level() const { return q_level_; }
   double Ts() const { return model_.Ts(); }
   /// exp(-beta Ts) of the colored states (0 when disabled).
   double colored_decay() const { return decay_; }
@@ -74,7 +80,9 @@ private:
   StateCov F_times(const vessel::ModelJacobian& Fm, const CurrentJacobian& Fc,
                    const StateCov& X) const;
   vessel::DiscreteModel model_;
-  StateVector q_, q_base_; ///< Q as used, and as configured
+  void add_level_noise(StateCov& P) const;
+  StateVector q_, q_base_; ///< the independent part of Q, as used and as configured
+  double q_level_;         ///< the water level's variance per step
   double wave_scale_ = 1.0;
   double decay_;
   Eigen::Matrix<double, kAuxStates, 1> aux_;
