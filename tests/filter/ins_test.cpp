@@ -451,13 +451,14 @@ EkfOptions table_options() {
 struct Truth {
   Vector3d p_cg = Vector3d(3.0, -2.0, 0.0);
   Vector3d euler = Vector3d(deg2rad(2.0), deg2rad(-1.0), deg2rad(40.0));
-  Vector3d b_g, b_a;
+  Vector3d b_g = Vector3d::Zero(), b_a = Vector3d::Zero();
 };
 
 // A level table: IMU samples at 200 Hz, inclinometer with them, GNSS at 5 Hz; the fix is
 // delivered `gnss_delay_s` after its time of validity. Returns the filter after T seconds.
 void run_table(Ins& ins, const EkfOptions& o, const Truth& tr, std::uint64_t seed, double T,
-               double gnss_delay_s, const std::function<void()>& after_imu = {}) {
+               double gnss_delay_s, const std::function<void()>& after_imu = {},
+               int gnss_every = 40) {
   core::RandomStream rs(seed);
   const Matrix3d R = core::R_nb(tr.euler);
   const Vector3d g_n(0, 0, o.gravity_m_s2);
@@ -482,7 +483,7 @@ void run_table(Ins& ins, const EkfOptions& o, const Truth& tr, std::uint64_t see
     c.roll_rad = tr.euler(0) + rs.normal(0.0, o.inclinometer_noise_rad);
     c.pitch_rad = tr.euler(1) + rs.normal(0.0, o.inclinometer_noise_rad);
     ins.process(c);
-    if (k % 40 == 0) {
+    if (k % gnss_every == 0) {
       GnssMeasurement g;
       g.t_ns = t;
       g.quality = FixQuality::kRtkFixed;
@@ -569,6 +570,39 @@ TEST(Ins, LateFixesGiveTheSameEstimateAsFixesOnTime) {
     EXPECT_NEAR(a.x(i), b.x(i), 1e-9 * std::max(1.0, std::abs(a.x(i)))) << i;
   EXPECT_GT(late.counters().gnss_position.applied_late, 100u);
   EXPECT_EQ(late.counters().gnss_position.rejected_too_late, 0u);
+}
+
+// The replay starts from the checkpoint at or before a late fix's epoch (Ins::kCheckpointEvery):
+// fixes every 41 epochs fall between checkpoints three times in four.
+TEST(Ins, LateFixesBetweenCheckpointsGiveTheSameEstimateAsFixesOnTime) {
+  const EkfOptions o = table_options();
+  Truth tr;
+  tr.b_g = Vector3d(1e-5, -2e-5, 3e-5);
+  tr.b_a = Vector3d(1e-3, 2e-3, -1e-3);
+  Ins on_time(o), late(o);
+  run_table(on_time, o, tr, 8, 30.0, 0.0, {}, 41);
+  run_table(late, o, tr, 8, 30.0, 0.12, {}, 41);
+  const Estimate a = on_time.estimate(), b = late.estimate();
+  for (int i = 0; i < 24; ++i)
+    EXPECT_NEAR(a.x(i), b.x(i), 1e-9 * std::max(1.0, std::abs(a.x(i)))) << i;
+  EXPECT_GT(late.counters().gnss_position.applied_late, 100u);
+  EXPECT_EQ(late.counters().gnss_position.rejected_too_late, 0u);
+}
+
+// Late measurements are taken up to buffer_s old, not older, although the ring keeps the few
+// epochs before that window for its checkpoints: a fix 1.0 s late (200 epochs, inside the 1 s
+// buffer) is applied, one 1.015 s late (203 epochs) is too late (all but the first, on time, and
+// the few still in flight at the end of the run, which arrive less late).
+TEST(Ins, TheLateWindowIsTheBuffer) {
+  const EkfOptions o = table_options();
+  ASSERT_EQ(o.buffer_s, 1.0);
+  const Truth tr;
+  Ins inside(o), outside(o);
+  run_table(inside, o, tr, 9, 10.0, 1.0, {}, 41);
+  run_table(outside, o, tr, 9, 10.0, 1.015, {}, 41);
+  EXPECT_GT(inside.counters().gnss_position.applied_late, 40u);
+  EXPECT_EQ(inside.counters().gnss_position.rejected_too_late, 0u);
+  EXPECT_GT(outside.counters().gnss_position.rejected_too_late, 40u);
 }
 
 // ---- The smoother's forward pass (filter/smoother.h; its algebra: smoother_test.cpp) -------

@@ -57,7 +57,8 @@ Ins::Ins(const EkfOptions& shared, const InsOptions& opt, const vessel::VesselPa
   gate_pos_ = chi2_gate(3, sh_.gate_probability_gnss);
   gate_head_ = chi2_gate(1, sh_.gate_probability_gnss);
   gate_vel_ = chi2_gate(2, sh_.gate_probability_gnss);
-  ring_.resize(static_cast<std::size_t>(std::max(2.0, std::ceil(sh_.buffer_s / sh_.Ts_s) + 1)));
+  window_ = static_cast<std::size_t>(std::max(2.0, std::ceil(sh_.buffer_s / sh_.Ts_s) + 1));
+  ring_.resize(window_ + kCheckpointEvery - 1);
   pending_incl_.reserve(8);
   pending_gnss_.reserve(8);
 }
@@ -92,12 +93,14 @@ void Ins::initialise(TimeNs t_ns, const InsState& x0, const InsCov& P0) {
   last_fix_t_ = t_ns;
   size_ = 0;
   head_ = 0;
+  pushed_ = 0;
   pending_incl_.clear();
   pending_gnss_.clear();
-  Epoch& e = push_epoch();
+  Epoch& e = push_epoch(); // a checkpoint
   e.t = t_;
   e.x_prior = x_;
   e.P_prior = P_;
+  e.S_prior = model_S_;
   e.imu = last_imu_;
   e.imu.t_ns = t_ns;
   e.dt = 0.0;
@@ -159,6 +162,7 @@ Ins::Epoch& Ins::push_epoch() {
   else
     head_ = (head_ + 1) % cap;
   Epoch& e = epoch(static_cast<int>(size_) - 1);
+  e.checkpoint = pushed_++ % kCheckpointEvery == 0;
   e.has_incl = e.has_model = false;
   e.n_gnss = 0;
   return e;
@@ -166,7 +170,7 @@ Ins::Epoch& Ins::push_epoch() {
 
 int Ins::find_epoch(TimeNs t) const {
   const TimeNs half = s_to_ns(sh_.Ts_s) / 2;
-  for (std::size_t k = size_; k-- > 0;) {
+  for (std::size_t k = size_; k-- > size_ - std::min(size_, window_);) {
     const Epoch& e = ring_[(head_ + k) % ring_.size()];
     if (t >= e.t - half)
       return static_cast<int>(k);
@@ -316,13 +320,15 @@ Status Ins::process(const ImuMeasurement& m) {
   model_running_ = model;
   Epoch& e = push_epoch();
   e.t = t_;
-  e.x_prior = x_;
-  e.P_prior = P_;
+  if (e.checkpoint) {
+    e.x_prior = x_;
+    e.P_prior = P_;
+    e.S_prior = model_S_;
+  }
   e.imu = m;
   e.dt = dt;
   e.u = u_;
   e.model_running = model;
-  e.S_prior = model_S_;
   if (smoothing_) {
     smoothing_epoch(t_, m);
     track_ring_[slot(static_cast<int>(size_) - 1)] = track_;
@@ -571,17 +577,21 @@ Status Ins::route_gnss(const GnssMeasurement& m) {
 
 void Ins::replay_from(int i, bool late_is_incl) {
   // Epoch i's newest measurement is the late one; everything else is applied again silently on
-  // the way back to the present, as the on-time run applied it.
+  // the way back to the present, as the on-time run applied it, from the checkpoint at or
+  // before epoch i.
+  int c = i;
+  while (!epoch(c).checkpoint)
+    --c;
   ++counters_.replays;
-  counters_.replayed_epochs += size_ - static_cast<std::size_t>(i);
+  counters_.replayed_epochs += size_ - static_cast<std::size_t>(c);
   const Estimate out_keep = out_;
   last_late_status_ = Status::kRejectedInvalid;
   const std::uint64_t steps = counters_.predict_steps;
   const vessel::ThrusterInput u_now = u_;
-  for (int j = i; j < static_cast<int>(size_); ++j) {
+  for (int j = c; j < static_cast<int>(size_); ++j) {
     Epoch& e = epoch(j);
     u_ = e.u; // the input of that epoch (the model's parameter sensitivity)
-    if (j == i) {
+    if (j == c) {
       x_ = e.x_prior;
       P_ = e.P_prior;
       model_S_ = e.S_prior;
@@ -597,9 +607,11 @@ void Ins::replay_from(int i, bool late_is_incl) {
       propagate(prev.imu, e.imu, e.dt, prev.u, prev.model_running && e.model_running);
       if (e.model_running && !prev.model_running)
         restart_model(e.imu);
-      e.x_prior = x_;
-      e.P_prior = P_;
-      e.S_prior = model_S_;
+      if (e.checkpoint) {
+        e.x_prior = x_;
+        e.P_prior = P_;
+        e.S_prior = model_S_;
+      }
       if (smoothing_) {
         smoothing_epoch(e.t, e.imu);
         track_ring_[slot(j)] = track_;

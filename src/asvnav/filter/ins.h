@@ -91,9 +91,13 @@ private:
   // (mass, surge and sway added mass, surge linear and quadratic and sway damping, thrust).
   static constexpr int kModelParams = 7;
   using ModelSensitivity = Eigen::Matrix<double, 2, kModelParams>;
-  // One filter epoch: the prior at its time and what was applied there (for the replay).
+  // One filter epoch: what was applied there, and at every kCheckpointEvery-th epoch the prior
+  // at its time (for the replay, which starts from the checkpoint at or before a late
+  // measurement's epoch).
+  static constexpr int kCheckpointEvery = 4;
   struct Epoch {
     TimeNs t = 0;
+    bool checkpoint = false; // x_prior, P_prior and S_prior are kept
     InsState x_prior;
     InsCov P_prior;
     ImuMeasurement imu; // the sample of this epoch
@@ -193,8 +197,11 @@ private:
   Estimate out_; // NIS and innovations of the current epoch
   bool late_ = false;
   Status last_late_status_ = Status::kRejectedInvalid;
+  // The epochs of the last buffer_s (window_) and the kCheckpointEvery - 1 before them, so
+  // that every epoch a late measurement can reach has a checkpoint at or before it.
   std::vector<Epoch> ring_;
-  std::size_t head_ = 0, size_ = 0;
+  std::size_t head_ = 0, size_ = 0, window_ = 0;
+  std::uint64_t pushed_ = 0; // epochs pushed since the initialisation
   std::vector<InclinometerMeasurement> pending_incl_;
   std::vector<GnssMeasurement> pending_gnss_;
   // The smoother's forward pass: the node followed, its state at each buffered epoch (for the
