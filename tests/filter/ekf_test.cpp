@@ -552,10 +552,11 @@ TEST(Ekf, LateReplayMatchesOnTimeExactlyUpToTheBufferLength) {
   EXPECT_EQ(late.counters().replays, 0u);
 }
 
-// In real time every fix comes late. The filter keeps every buffered epoch's prior, so a late fix
-// replays from its own epoch: fixes every 41 epochs, each delivered 7 epochs late, replay 8
-// epochs each. The result is the on-time run's, exactly.
-TEST(Ekf, LateFixReplaysFromItsOwnEpoch) {
+// In real time every fix comes late. The filter keeps the prior at every fourth buffered epoch
+// (Ekf::kCheckpointEvery), so a late fix replays from the checkpoint at or before its epoch:
+// fixes every 41 epochs, each delivered 7 epochs late, replay 8 epochs each and the 0 to 3
+// before them back to the checkpoint. The result is the on-time run's, exactly.
+TEST(Ekf, LateFixReplaysFromTheCheckpointAtOrBeforeItsEpoch) {
   const EkfOptions o = test::matched_options();
   test::SimConfig c;
   c.duration_s = 3.0;
@@ -573,7 +574,7 @@ TEST(Ekf, LateFixReplaysFromItsOwnEpoch) {
     if (k > kDelay && sim[k - kDelay].has_gnss) {
       const std::size_t kf = k - kDelay;
       ++n_fix;
-      expected_replayed += kDelay + 1;
+      expected_replayed += kDelay + 1 + kf % Ekf::kCheckpointEvery; // epoch kf is sim[kf]'s
       EXPECT_EQ(late.process(sim[kf].gnss), Status::kAppliedLate) << kf;
     }
     late.process(sim[k].thruster);
@@ -581,13 +582,14 @@ TEST(Ekf, LateFixReplaysFromItsOwnEpoch) {
   ASSERT_EQ(n_fix, 14u);
   EXPECT_EQ(late.counters().replays, 14u);
   EXPECT_EQ(late.counters().replayed_epochs, expected_replayed);
-  EXPECT_EQ(expected_replayed, 14u * (kDelay + 1));
+  EXPECT_GT(expected_replayed, 14u * (kDelay + 1)); // some fixes fall between checkpoints
   EXPECT_LT((on_time.x() - late.x()).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
 }
 
 // Inclinometer samples held back for 100 epochs (while fixes arrive on time at 20 Hz) and then
-// delivered in order: each replays from its own epoch, and the result is the on-time run's.
+// delivered in order: each replays from the checkpoint at or before its own epoch, and the result
+// is the on-time run's.
 TEST(Ekf, LateSamplesReplayFromTheirOwnEpochs) {
   const EkfOptions o = test::matched_options();
   test::SimConfig c;
@@ -605,7 +607,7 @@ TEST(Ekf, LateSamplesReplayFromTheirOwnEpochs) {
       late.process(sim[k].incl);
     if (k == kAt) {
       EXPECT_EQ(late.process(sim[kLate].incl), Status::kAppliedLate);
-      EXPECT_EQ(late.counters().replayed_epochs, kAt - kLate + 1);
+      EXPECT_EQ(late.counters().replayed_epochs, kAt - kLate + 1 + kLate % Ekf::kCheckpointEvery);
       for (std::size_t j = kLate + 1; j <= kAt; ++j)
         EXPECT_NE(late.process(sim[j].incl), Status::kRejectedTooLate) << j;
     }

@@ -39,7 +39,8 @@ Ekf::Ekf(const vessel::VesselParams& params, const Options& opt)
   gate_pos_ = chi2_gate(3, opt_.gate_probability_gnss);
   gate_head_ = chi2_gate(1, opt_.gate_probability_gnss);
   gate_vel_ = chi2_gate(2, opt_.gate_probability_gnss);
-  ring_.resize(static_cast<std::size_t>(std::max(2.0, std::ceil(opt_.buffer_s / opt_.Ts_s) + 1)));
+  window_ = static_cast<std::size_t>(std::max(2.0, std::ceil(opt_.buffer_s / opt_.Ts_s) + 1));
+  ring_.resize(window_ + kCheckpointEvery - 1);
   pending_incl_.reserve(8);
   pending_gnss_.reserve(8);
 }
@@ -110,9 +111,10 @@ void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0) {
   last_fix_t_ = t_ns;
   size_ = 0;
   head_ = 0;
+  pushed_ = 0;
   pending_incl_.clear();
   pending_gnss_.clear();
-  Epoch& e = push_epoch();
+  Epoch& e = push_epoch(); // a checkpoint
   e.t = t_;
   e.x_prior = x_;
   e.P_prior = P_;
@@ -128,6 +130,7 @@ Ekf::Epoch& Ekf::push_epoch() {
   else
     head_ = (head_ + 1) % cap;
   Epoch& e = epoch(static_cast<int>(size_) - 1);
+  e.checkpoint = pushed_++ % kCheckpointEvery == 0;
   e.has_imu = e.has_incl = false;
   e.n_gnss = 0;
   return e;
@@ -135,7 +138,7 @@ Ekf::Epoch& Ekf::push_epoch() {
 
 int Ekf::find_epoch(TimeNs t) const {
   const TimeNs half = s_to_ns(opt_.Ts_s) / 2;
-  for (std::size_t k = size_; k-- > 0;) {
+  for (std::size_t k = size_; k-- > size_ - std::min(size_, window_);) {
     const Epoch& e = ring_[(head_ + k) % ring_.size()];
     if (t >= e.t - half)
       return static_cast<int>(k);
@@ -354,8 +357,10 @@ Status Ekf::process(const ImuMeasurement& m) {
   clear_epoch_outputs();
   Epoch& e = push_epoch();
   e.t = t_;
-  e.x_prior = x_;
-  e.P_prior = P_;
+  if (e.checkpoint) {
+    e.x_prior = x_;
+    e.P_prior = P_;
+  }
   e.u = u_;
   e.nsteps = static_cast<int>(nsteps);
   e.wave_moment = wave_moment_;
@@ -523,15 +528,18 @@ Status Ekf::route_gnss(const GnssMeasurement& m) {
 void Ekf::replay_from(int i) {
   // Epoch i's newest measurement is the late one (its first application); everything else is
   // applied again silently (no counters) on the way back to the present, as the on-time run
-  // applied it.
+  // applied it, from the checkpoint at or before epoch i.
+  int c = i;
+  while (!epoch(c).checkpoint)
+    --c;
   ++counters_.replays;
-  counters_.replayed_epochs += size_ - static_cast<std::size_t>(i);
+  counters_.replayed_epochs += size_ - static_cast<std::size_t>(c);
   const bool late_is_incl = late_kind_incl_;
   const Estimate out_keep = out_;
   last_late_status_ = Status::kRejectedInvalid;
-  for (int j = i; j < static_cast<int>(size_); ++j) {
+  for (int j = c; j < static_cast<int>(size_); ++j) {
     Epoch& e = epoch(j);
-    if (j == i) {
+    if (j == c) {
       x_ = e.x_prior;
       P_ = e.P_prior;
       wave_moment_ = e.wave_moment;
@@ -540,8 +548,10 @@ void Ekf::replay_from(int i) {
       adapt_wave_noise(static_cast<double>(e.nsteps) * opt_.Ts_s);
       for (int k = 0; k < e.nsteps; ++k)
         model_.predict(x_, P_, e.u);
-      e.x_prior = x_;
-      e.P_prior = P_;
+      if (e.checkpoint) {
+        e.x_prior = x_;
+        e.P_prior = P_;
+      }
       e.wave_moment = wave_moment_;
     }
     const bool here = j == i;

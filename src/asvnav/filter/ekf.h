@@ -63,16 +63,22 @@ public:
   const ProcessModel& process_model() const { return model_; }
   /// The inclinometer measurement model these options give (for residual analysis).
   const InclinometerModel& inclinometer_model() const { return incl_model_; }
+  /// The replay buffer keeps the prior at every kCheckpointEvery-th epoch; a late measurement is
+  /// replayed from the checkpoint at or before its epoch (docs/filter.md, "Multi-rate fusion
+  /// and late measurements").
+  static constexpr int kCheckpointEvery = 4;
 
 private:
   struct ChannelState {
     int consecutive_rejections = 0;
   };
-  // One filter epoch in the buffer: its prior (x_{k|k-1}, P_{k|k-1}) and everything applied
-  // there, so that a late measurement can be applied at its own epoch and the newer epochs run
-  // again from it.
+  // One filter epoch in the buffer: everything applied there and, at every
+  // kCheckpointEvery-th epoch, its prior (x_{k|k-1}, P_{k|k-1}), so that a late measurement can
+  // be applied at its own epoch and the newer epochs run again, from the checkpoint at or
+  // before it.
   struct Epoch {
     TimeNs t = 0;
+    bool checkpoint = false; // x_prior and P_prior are kept
     StateVector x_prior;
     StateCov P_prior;
     vessel::ThrusterInput u;  // input of the prediction that led to this epoch
@@ -147,8 +153,11 @@ private:
   bool late_kind_incl_ = false; // the late measurement is an inclinometer sample
   Status last_late_status_ = Status::kRejectedInvalid;
   // Ring buffer of the last epochs (EkfOptions::buffer_s).
+  // The epochs of the last buffer_s (window_) and the kCheckpointEvery - 1 before them, so
+  // that every epoch a late measurement can reach has a checkpoint at or before it.
   std::vector<Epoch> ring_;
-  std::size_t head_ = 0, size_ = 0;
+  std::size_t head_ = 0, size_ = 0, window_ = 0;
+  std::uint64_t pushed_ = 0; // epochs pushed since the initialisation
   // Measurements ahead of the filter time.
   std::vector<InclinometerMeasurement> pending_incl_;
   std::vector<GnssMeasurement> pending_gnss_;

@@ -82,6 +82,10 @@ public:
   /// node, the filter's state now (the same epoch as the one before it when a node fell on the
   /// last epoch).
   void finish_smoothing();
+  /// The replay buffer keeps the prior at every kCheckpointEvery-th epoch; a late measurement is
+  /// replayed from the checkpoint at or before its epoch (docs/filter.md, "Multi-rate fusion
+  /// and late measurements").
+  static constexpr int kCheckpointEvery = 4;
 
 private:
   struct ChannelState {
@@ -94,7 +98,6 @@ private:
   // One filter epoch: what was applied there, and at every kCheckpointEvery-th epoch the prior
   // at its time (for the replay, which starts from the checkpoint at or before a late
   // measurement's epoch).
-  static constexpr int kCheckpointEvery = 4;
   struct Epoch {
     TimeNs t = 0;
     bool checkpoint = false; // x_prior, P_prior and S_prior are kept
