@@ -152,7 +152,6 @@ private:
   bool late_ = false;           // first application of a late measurement in progress
   bool late_kind_incl_ = false; // the late measurement is an inclinometer sample
   Status last_late_status_ = Status::kRejectedInvalid;
-  // Ring buffer of the last epochs (EkfOptions::buffer_s).
   // The epochs of the last buffer_s (window_) and the kCheckpointEvery - 1 before them, so
   // that every epoch a late measurement can reach has a checkpoint at or before it.
   std::vector<Epoch> ring_;
