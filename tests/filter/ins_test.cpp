@@ -557,14 +557,16 @@ TEST(Ins, LevelTableConvergesRollPitchAndGyroBiasesWithinTheirSigmas) {
   EXPECT_LE(outside, 2);
 }
 
-TEST(Ins, LateFixesGiveTheSameEstimateAsFixesOnTime) {
+// The same table run with its fixes on time and 0.12 s (24 epochs) late, within the 1 s buffer:
+// the estimates agree to rounding, and every late fix is applied.
+void expect_late_fixes_match_on_time(std::uint64_t seed, int gnss_every) {
   const EkfOptions o = table_options();
   Truth tr;
   tr.b_g = Vector3d(1e-5, -2e-5, 3e-5);
   tr.b_a = Vector3d(1e-3, 2e-3, -1e-3);
   Ins on_time(o), late(o);
-  run_table(on_time, o, tr, 7, 30.0, 0.0);
-  run_table(late, o, tr, 7, 30.0, 0.12); // 24 epochs late, within the 1 s buffer
+  run_table(on_time, o, tr, seed, 30.0, 0.0, {}, gnss_every);
+  run_table(late, o, tr, seed, 30.0, 0.12, {}, gnss_every);
   const Estimate a = on_time.estimate(), b = late.estimate();
   for (int i = 0; i < 24; ++i)
     EXPECT_NEAR(a.x(i), b.x(i), 1e-9 * std::max(1.0, std::abs(a.x(i)))) << i;
@@ -572,21 +574,14 @@ TEST(Ins, LateFixesGiveTheSameEstimateAsFixesOnTime) {
   EXPECT_EQ(late.counters().gnss_position.rejected_too_late, 0u);
 }
 
+TEST(Ins, LateFixesGiveTheSameEstimateAsFixesOnTime) {
+  expect_late_fixes_match_on_time(7, 40);
+}
+
 // The replay starts from the checkpoint at or before a late fix's epoch (Ins::kCheckpointEvery):
 // fixes every 41 epochs fall between checkpoints three times in four.
 TEST(Ins, LateFixesBetweenCheckpointsGiveTheSameEstimateAsFixesOnTime) {
-  const EkfOptions o = table_options();
-  Truth tr;
-  tr.b_g = Vector3d(1e-5, -2e-5, 3e-5);
-  tr.b_a = Vector3d(1e-3, 2e-3, -1e-3);
-  Ins on_time(o), late(o);
-  run_table(on_time, o, tr, 8, 30.0, 0.0, {}, 41);
-  run_table(late, o, tr, 8, 30.0, 0.12, {}, 41);
-  const Estimate a = on_time.estimate(), b = late.estimate();
-  for (int i = 0; i < 24; ++i)
-    EXPECT_NEAR(a.x(i), b.x(i), 1e-9 * std::max(1.0, std::abs(a.x(i)))) << i;
-  EXPECT_GT(late.counters().gnss_position.applied_late, 100u);
-  EXPECT_EQ(late.counters().gnss_position.rejected_too_late, 0u);
+  expect_late_fixes_match_on_time(8, 41);
 }
 
 // Late measurements are taken up to buffer_s old, not older, although the ring keeps the few
