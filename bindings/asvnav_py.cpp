@@ -29,7 +29,7 @@
 #include "asvnav/eval/mc_run.h"
 #include "asvnav/eval/montecarlo.h"
 #include "asvnav/eval/study.h"
-#include "asvnav/filter/ekf.h"
+#include "asvnav/filter/ekf_bank.h"
 #include "asvnav/filter/ins.h"
 #include "asvnav/io/filter_config.h"
 #include "asvnav/io/montecarlo_config.h"
@@ -638,7 +638,7 @@ struct PyIns {
   PyIns(const io::FilterConfig& fc, const vessel::VesselParams& v) : f(fc.ekf, fc.ins, v) {}
 };
 struct PyEkf {
-  filter::Ekf f;
+  filter::EkfBank f;
   PyEkf(const io::FilterConfig& fc, const vessel::VesselParams& v) : f(v, fc.ekf) {}
 };
 
@@ -1143,13 +1143,17 @@ PYBIND11_MODULE(asvnav, m) {
           "The error covariance (31 x 31, in the order of filter::InsErrorID; states that are "
           "left out have zero rows and columns).");
 
-  py::class_<PyEkf> ekf(m, "Ekf", "The thesis's EKF (37 states), stepwise.");
+  py::class_<PyEkf> ekf(m, "Ekf",
+                        "The thesis's EKF (37 states, with its start for the water current: a bank "
+                        "of EKFs for the first seconds), stepwise.");
   bind_estimator(ekf);
   ekf.def(
          "state", [](const PyEkf& w) { return to_array(w.f.x()); },
-         "The state vector (37, in the order of filter::StateID).")
+         "The state vector (37, in the order of filter::StateID; the bank's mixture while it "
+         "runs).")
       .def(
-          "P", [](const PyEkf& w) { return to_array(w.f.P()); }, "The covariance (37 x 37).");
+          "P", [](const PyEkf& w) { return to_array(w.f.P()); },
+          "The covariance (37 x 37; the bank's mixture while it runs).");
 
   m.def("recording_measurements", &recording_measurements, py::arg("recording"),
         py::arg("stim300") = py::none(), py::arg("gnss") = py::none(),

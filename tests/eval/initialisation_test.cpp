@@ -1,11 +1,14 @@
 // The first seconds after the automatic initialisation (from the first fix and the last
 // inclinometer sample, in waves): the initial covariance covers the initialisation's own
-// errors, so the NEES is consistent from the start, and the EKF reports kInitialising until its
-// attitude is known to the configured initial sigma.
+// errors, the bank of EKFs over the current's prior (filter/ekf_bank.h) keeps the NEES
+// consistent through the seconds in which one EKF's current estimate still moves, and the EKF
+// reports kInitialising while the bank runs and until its attitude is known to the configured
+// initial sigma.
 #include <gtest/gtest.h>
 
 #include <boost/math/distributions/chi_squared.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
@@ -41,9 +44,12 @@ double chi2_quantile(double dof, double p) {
 
 // The NEES of the first evaluation epoch after the initialisation, of each block, averaged
 // over M independent runs: for a consistent initial covariance chi2(M n) / M, n = 3; the test
-// takes its 99 % interval. The initial covariance alone sets this epoch's NEES.
+// takes its 99 % interval. The initial covariance alone sets this epoch's NEES. One EKF: this
+// is the initialisation every member of the bank starts from (the bank's mixture is tested
+// below).
 TEST(Initialisation, NeesOfTheFirstEpochIsConsistentOverRuns) {
-  const MonteCarloSetup S = disturbed_setup(1.0);
+  MonteCarloSetup S = disturbed_setup(1.0);
+  S.ekf.current_bank = false;
   constexpr std::size_t kRuns = 10;
   double sum[kNeesBlocks] = {0, 0, 0};
   for (std::size_t run = 0; run < kRuns; ++run) {
@@ -71,10 +77,46 @@ TEST(Initialisation, NeesOfTheFirstEpochIsConsistentOverRuns) {
   }
 }
 
-// Mode sequence of one run: initialising from the first estimate, then aided once the attitude
-// sigma is at most the configured initial sigma, and never initialising again.
+// The attitude and velocity NEES of the bank's estimate at 1 s and 2 s after the start of the
+// disturbed scenario (0.8 s and 1.8 s after the initialisation: the bank's mixture), averaged
+// over M = 16 independent runs: chi2(3 M) / M for a consistent filter; each of the four means
+// is checked against its 99.5 % interval (family-wise false alarm below 2 %). One EKF with the
+// current's 0.5 m/s prior fails it (attitude about 8, velocity about 11 at 1 s).
+TEST(Initialisation, TheBankKeepsTheFirstSecondsConsistent) {
+  const MonteCarloSetup S = disturbed_setup(2.5);
+  ASSERT_TRUE(S.ekf.current_bank);
+  constexpr std::size_t kRuns = 16;
+  const double times_s[] = {1.0, 2.0};
+  double sum[2][kNeesBlocks] = {};
+  for (std::size_t run = 0; run < kRuns; ++run) {
+    const RunRecord rec = montecarlo_run(S, run, false, {});
+    const EstimatorRecord& ekf = rec.estimators.at(0);
+    for (int k = 0; k < 2; ++k) {
+      // Evaluation epoch i is at t = i / eval_rate_hz.
+      const auto i = static_cast<std::size_t>(std::lround(times_s[k] * S.study.eval_rate_hz));
+      ASSERT_LT(i, rec.epochs);
+      for (int b = 0; b < kNeesBlocks; ++b)
+        sum[k][b] += ekf.nees[static_cast<std::size_t>(b)][i];
+    }
+  }
+  const double dof = 3.0 * kRuns;
+  const double lo = chi2_quantile(dof, 0.0025) / kRuns, hi = chi2_quantile(dof, 0.9975) / kRuns;
+  for (int k = 0; k < 2; ++k)
+    for (int b = kNeesAttitude; b <= kNeesVelocity; ++b) {
+      const double mean = sum[k][b] / static_cast<double>(kRuns);
+      std::printf("NEES %s at %.0f s: %.2f in [%.2f, %.2f]\n", nees_block_name(b), times_s[k], mean,
+                  lo, hi);
+      EXPECT_GE(mean, lo) << nees_block_name(b) << " at " << times_s[k] << " s";
+      EXPECT_LE(mean, hi) << nees_block_name(b) << " at " << times_s[k] << " s";
+    }
+}
+
+// Mode sequence of one run, with one EKF: initialising from the first estimate, then aided
+// once the attitude sigma is at most the configured initial sigma, and never initialising
+// again.
 TEST(Initialisation, ModeIsInitialisingUntilTheAttitudeHasSettled) {
   MonteCarloSetup S = disturbed_setup(6.0);
+  S.ekf.current_bank = false;
   // A threshold below the attitude sigma the first measurements give (a few tenths of a
   // degree in these waves), so that the filter starts initialising.
   S.ekf.init_sigma_roll_pitch_rad = deg2rad(0.05);
@@ -98,4 +140,28 @@ TEST(Initialisation, ModeIsInitialisingUntilTheAttitudeHasSettled) {
   EXPECT_EQ(e.front().mode, filter::Mode::kInitialising);
   EXPECT_GT(first_aided, 0u);
   EXPECT_LT(first_aided, e.size());
+}
+
+// With the bank: initialising while it runs (EkfOptions::current_bank_s from the
+// initialisation), then aided for good.
+TEST(Initialisation, ModeIsInitialisingWhileTheBankRuns) {
+  const MonteCarloSetup S = disturbed_setup(6.0);
+  ASSERT_TRUE(S.ekf.current_bank);
+  std::vector<filter::Estimate> e;
+  montecarlo_run(S, 1, false, [&](const PipelineEpoch& pe) { e.push_back(pe.ekf); });
+  ASSERT_GT(e.size(), 500u);
+  const auto first = std::find_if(e.begin(), e.end(), [](const filter::Estimate& x) {
+    return x.mode != filter::Mode::kUninitialised;
+  });
+  ASSERT_NE(first, e.end());
+  // The initialising fix is applied after the epoch's IMU sample, so the first estimate is of
+  // the epoch after it: the bank ends one filter step before first + current_bank_s.
+  const TimeNs t_end = first->t_ns + s_to_ns(S.ekf.current_bank_s - S.ekf.Ts_s);
+  std::size_t bad = 0;
+  for (auto it = first; it != e.end(); ++it) {
+    const filter::Mode want = it->t_ns < t_end ? filter::Mode::kInitialising : filter::Mode::kAided;
+    bad += it->mode == want ? 0 : 1;
+  }
+  EXPECT_EQ(bad, 0u);
+  EXPECT_GT(e.back().t_ns, t_end);
 }

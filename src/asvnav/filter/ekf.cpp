@@ -45,6 +45,15 @@ Ekf::Ekf(const vessel::VesselParams& params, const Options& opt)
   pending_gnss_.reserve(8);
 }
 
+void Ekf::set_initial_current(double north_m_s, double east_m_s, double sigma_m_s) {
+  Options o = opt_;
+  o.init_current_north_m_s = north_m_s;
+  o.init_current_east_m_s = east_m_s;
+  o.init_sigma_current_m_s = sigma_m_s;
+  validate(o);
+  opt_ = o;
+}
+
 StateCov Ekf::initial_covariance() const {
   StateVector s = StateVector::Zero();
   s.segment<3>(S::kPos).setConstant(opt_.init_sigma_pos_m);
@@ -159,6 +168,7 @@ Ekf::UpdateResult Ekf::try_update(const Eigen::Matrix<double, M, 1>& y, const Me
   const Eigen::LLT<MatMM> llt(S);
   if (llt.info() != Eigen::Success || !S.allFinite())
     return UpdateResult::kNumerical;
+  log_det_S_ = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
   const MatMM S_inv = llt.solve(MatMM::Identity()); // S^-1 from the Cholesky factor
   nis = y.dot(S_inv * y);
   if (!std::isfinite(nis))
@@ -205,6 +215,8 @@ Status Ekf::gated_update(const Eigen::Matrix<double, M, 1>& y, const MeasJacobia
   if (first) {
     nis_out = nis;
     innovation_out = y;
+    // ln N(y; 0, S) less the constant M/2 ln(2 pi), gated or not: the evidence for this filter.
+    log_likelihood_ -= 0.5 * (nis + log_det_S_);
   }
   if (r == UpdateResult::kGated) {
     if (!first)
@@ -644,6 +656,10 @@ bool Ekf::try_initialise(const GnssMeasurement& m) {
   x0.segment<3>(S::kGyroBias) = opt_.initial_gyro_bias_rad_s;
   x0.segment<3>(S::kAccelBias) = opt_.initial_accel_bias_m_s2;
   x0(S::kHeaveRef) = x0(S::kPos + 2);
+  if (opt_.water_current) {
+    x0(S::kCurrent) = opt_.init_current_north_m_s;
+    x0(S::kCurrent + 1) = opt_.init_current_east_m_s;
+  }
   // Its covariance follows from the errors of those measurements: start from the configured
   // prior with roll, pitch, yaw and the position unknown, and apply the first inclinometer
   // sample and the fix as Kalman updates (thesis eq. 4.13-4.17). The inclinometer reads the

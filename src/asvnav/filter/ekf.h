@@ -49,6 +49,10 @@ public:
   /// equilibrium draught in {n} (the automatic initialisation takes the first fix's).
   void initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0);
   double heave_reference_m() const { return x_(StateID::kHeaveRef); }
+  /// The water current's prior for the next automatic initialisation: mean (north, east) and
+  /// sigma per axis [m/s] (EkfOptions::init_current_north_m_s, init_current_east_m_s,
+  /// init_sigma_current_m_s); a running filter is not changed.
+  void set_initial_current(double north_m_s, double east_m_s, double sigma_m_s);
   /// The configured initial covariance (thesis eq. 5.20 for the biases).
   StateCov initial_covariance() const;
 
@@ -56,6 +60,9 @@ public:
   const StateCov& P() const { return P_; }
   TimeNs time_ns() const { return t_; }
   Mode mode() const { return mode_; }
+  /// ln p(y_1..y_k) of the innovations of every measurement at its first application, less the
+  /// constants: the bank's weight of this filter (filter/ekf_bank.h).
+  double log_likelihood() const { return log_likelihood_; }
   /// The factor on the wave-driven process noise variances (1 = as configured; always 1 unless
   /// EkfOptions::adaptive_wave_noise).
   double wave_noise_scale() const { return model_.wave_scale(); }
@@ -133,6 +140,8 @@ private:
   ProcessModel model_;
   InclinometerModel incl_model_;
   bool initialised_ = false;
+  double log_likelihood_ = 0.0;
+  double log_det_S_ = 0.0; // ln det S of the last try_update
   TimeNs t_ = 0;
   StateVector x_;
   StateCov P_;

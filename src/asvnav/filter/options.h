@@ -88,6 +88,14 @@ struct EkfOptions {
   bool water_current = true;
   double current_rw_m_s_per_sqrt_s = 0.002;
   double init_sigma_current_m_s = 0.5;
+  /// The current's initial estimate (a tidal prediction, say) [m/s], north and east.
+  double init_current_north_m_s = 0.0;
+  double init_current_east_m_s = 0.0;
+  /// The start of the current as a bank of EKFs (filter/ekf_bank.h): with an initial sigma this
+  /// large, one EKF's linearisation at its changing current estimate makes its first seconds
+  /// over-confident (docs/filter.md, "The current's start").
+  bool current_bank = true;
+  double current_bank_s = 3.0; ///< how long the bank runs before its likeliest member carries on
   /// The Coriolis and centripetal terms C(nu_r) nu_r in the vessel model (thesis eq. 3.1;
   /// eq. 5.8 leaves them out).
   bool coriolis = true;

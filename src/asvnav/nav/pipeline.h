@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "asvnav/filter/complementary.h"
-#include "asvnav/filter/ekf.h"
+#include "asvnav/filter/ekf_bank.h"
 #include "asvnav/filter/ins.h"
 #include "asvnav/nav/solution.h"
 #include "asvnav/sensors/encoders.h"
@@ -212,7 +212,7 @@ public:
              const std::optional<geo::GeodeticPoint>& gnss_reference);
 
   /// The estimators (one that does not run stays uninitialised).
-  const filter::Ekf& ekf() const { return ekf_; }
+  const filter::EkfBank& ekf() const { return ekf_; }
   const filter::Ins& ins() const { return ins_; }
   /// The INS itself, for its smoother's forward pass (filter::Ins::enable_smoothing before the
   /// first event, finish_smoothing after finish()).
@@ -251,7 +251,7 @@ private:
   std::vector<PipelineEvent> events_; ///< feed()'s decoded events, applied at once
   PipelineEpoch epoch_;               ///< the epoch handed to the sink (reused)
   std::optional<geo::GeodeticPoint> gnss_ref_;
-  filter::Ekf ekf_;
+  filter::EkfBank ekf_;
   filter::Ins ins_;
   filter::ComplementaryFilter cf_;
   EpochSink sink_;
