@@ -40,7 +40,11 @@ Ekf::Ekf(const vessel::VesselParams& params, const Options& opt)
   gate_head_ = chi2_gate(1, opt_.gate_probability_gnss);
   gate_vel_ = chi2_gate(2, opt_.gate_probability_gnss);
   window_ = static_cast<std::size_t>(std::max(2.0, std::ceil(opt_.buffer_s / opt_.Ts_s) + 1));
-  ring_.resize(window_ + kCheckpointEvery - 1);
+  // Rounded up to whole checkpoint intervals, so that the n-th epoch since the initialisation,
+  // in slot n % size, is a checkpoint exactly when its slot is a multiple of kCheckpointEvery.
+  const std::size_t every = kCheckpointEvery;
+  ring_.resize((window_ + every - 1 + every - 1) / every * every);
+  priors_.resize(ring_.size() / every);
   pending_incl_.reserve(8);
   pending_gnss_.reserve(8);
 }
@@ -125,8 +129,7 @@ void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0) {
   pending_gnss_.clear();
   Epoch& e = push_epoch(); // a checkpoint
   e.t = t_;
-  e.x_prior = x_;
-  e.P_prior = P_;
+  prior_of(e) = {x_, P_};
   e.u = u_;
   e.nsteps = 0;
   e.wave_moment = wave_moment_;
@@ -370,8 +373,7 @@ Status Ekf::process(const ImuMeasurement& m) {
   Epoch& e = push_epoch();
   e.t = t_;
   if (e.checkpoint) {
-    e.x_prior = x_;
-    e.P_prior = P_;
+    prior_of(e) = {x_, P_};
   }
   e.u = u_;
   e.nsteps = static_cast<int>(nsteps);
@@ -552,8 +554,8 @@ void Ekf::replay_from(int i) {
   for (int j = c; j < static_cast<int>(size_); ++j) {
     Epoch& e = epoch(j);
     if (j == c) {
-      x_ = e.x_prior;
-      P_ = e.P_prior;
+      x_ = prior_of(e).x;
+      P_ = prior_of(e).P;
       wave_moment_ = e.wave_moment;
     } else {
       // The sea-state estimate as the on-time run had it: from the posterior of epoch j - 1.
@@ -561,8 +563,7 @@ void Ekf::replay_from(int i) {
       for (int k = 0; k < e.nsteps; ++k)
         model_.predict(x_, P_, e.u);
       if (e.checkpoint) {
-        e.x_prior = x_;
-        e.P_prior = P_;
+        prior_of(e) = {x_, P_};
       }
       e.wave_moment = wave_moment_;
     }

@@ -5,6 +5,7 @@
 // last epochs' priors and measurements: a late measurement is applied at its own epoch and the
 // epochs after it are run again (exact replay). docs/filter.md describes it in full.
 #include <array>
+#include <cassert>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -80,14 +81,12 @@ private:
     int consecutive_rejections = 0;
   };
   // One filter epoch in the buffer: everything applied there and, at every
-  // kCheckpointEvery-th epoch, its prior (x_{k|k-1}, P_{k|k-1}), so that a late measurement can
-  // be applied at its own epoch and the newer epochs run again, from the checkpoint at or
-  // before it.
+  // kCheckpointEvery-th epoch, its prior (x_{k|k-1}, P_{k|k-1}, in priors_), so that a late
+  // measurement can be applied at its own epoch and the newer epochs run again, from the
+  // checkpoint at or before it.
   struct Epoch {
     TimeNs t = 0;
-    bool checkpoint = false; // x_prior and P_prior are kept
-    StateVector x_prior;
-    StateCov P_prior;
+    bool checkpoint = false;  // its prior is kept (prior_of)
     vessel::ThrusterInput u;  // input of the prediction that led to this epoch
     int nsteps = 0;           // prediction steps of Ts that led to it
     double wave_moment = 0.0; // the wave-noise estimate that set this epoch's prediction
@@ -123,6 +122,15 @@ private:
   // Index (0 = oldest) of the buffered epoch nearest to t, or -1 if older than the buffer.
   int find_epoch(TimeNs t) const;
   Epoch& epoch(int i) { return ring_[(head_ + static_cast<std::size_t>(i)) % ring_.size()]; }
+  struct Prior {
+    StateVector x;
+    StateCov P;
+  };
+  // The prior of a checkpoint epoch: one per kCheckpointEvery slots of the ring.
+  Prior& prior_of(const Epoch& e) {
+    assert(e.checkpoint);
+    return priors_[static_cast<std::size_t>(&e - ring_.data()) / kCheckpointEvery];
+  }
   Epoch& push_epoch();
   // Runs the buffer again from epoch i, whose newest measurement is the late one.
   void replay_from(int i);
@@ -164,6 +172,7 @@ private:
   // The epochs of the last buffer_s (window_) and the kCheckpointEvery - 1 before them, so
   // that every epoch a late measurement can reach has a checkpoint at or before it.
   std::vector<Epoch> ring_;
+  std::vector<Prior> priors_;
   std::size_t head_ = 0, size_ = 0, window_ = 0;
   std::uint64_t pushed_ = 0; // epochs pushed since the initialisation
   // Measurements ahead of the filter time.
