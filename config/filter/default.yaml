@@ -40,7 +40,7 @@ ekf:
     init_east_m_s: 0.0
     start_bank:                        # a bank of EKFs over the current's prior for its first seconds
       enabled: true
-      duration_s: 3.0
+      duration_s: 2.0
   # Sea-state-adaptive wave noise (docs/filter.md, "Adaptive wave noise"): the densities above
   # are for rough water; the variances of the position, velocity and roll/pitch/heave model
   # error noise are scaled by the estimated roll/pitch model-error variance (mean of e^2 + P_ee

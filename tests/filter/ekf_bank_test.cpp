@@ -72,7 +72,7 @@ TEST(EkfBank, StartsAsTheMixtureOfTheGridOverThePrior) {
     const int i = static_cast<int>(k) / 3 - 1, j = static_cast<int>(k) % 3 - 1;
     EXPECT_NEAR(f.weights()[k], std::exp(-0.5 * (i * i + j * j) / 0.75) / z, 1e-15);
   }
-  feed_until_initialised(f, sim);
+  const std::size_t next = feed_until_initialised(f, sim);
   ASSERT_TRUE(f.initialised());
   ASSERT_TRUE(f.banking());
   const StateVector x = f.x();
@@ -85,6 +85,22 @@ TEST(EkfBank, StartsAsTheMixtureOfTheGridOverThePrior) {
   EXPECT_NEAR(P(S::kCurrent, S::kCurrent + 1), 0.0, 1e-12);
   EXPECT_EQ(f.estimate().mode, Mode::kInitialising);
   EXPECT_EQ(f.mode(), Mode::kInitialising);
+  // Some epochs on, the estimate's moments (formed for its blocks only) are P()'s.
+  ASSERT_LT(next + 40, sim.size());
+  for (std::size_t k = next; k < next + 40; ++k)
+    test::feed(f, sim[k]);
+  ASSERT_TRUE(f.banking());
+  const Estimate e = f.estimate();
+  const StateCov Pm = f.P();
+  const StateVector xm = f.x();
+  EXPECT_TRUE(e.x == xm);
+  for (int i = 0; i < kStateDim; ++i)
+    EXPECT_NEAR(e.sigma(i) * e.sigma(i), Pm(i, i), 1e-12 * (1.0 + Pm(i, i))) << i;
+  const double tol = 1e-12 * Pm.block<9, 9>(S::kPos, S::kPos).cwiseAbs().maxCoeff();
+  EXPECT_LT((e.P_pos - Pm.block<3, 3>(S::kPos, S::kPos)).cwiseAbs().maxCoeff(), tol);
+  EXPECT_LT((e.P_att - Pm.block<3, 3>(S::kAtt, S::kAtt)).cwiseAbs().maxCoeff(), tol);
+  EXPECT_LT((e.P_vel - Pm.block<3, 3>(S::kVel, S::kVel)).cwiseAbs().maxCoeff(), tol);
+  EXPECT_LT((e.P_pos_att - Pm.block<3, 3>(S::kPos, S::kAtt)).cwiseAbs().maxCoeff(), tol);
 }
 
 // current_bank_s after the initialisation the likeliest member carries on alone; until then
@@ -119,19 +135,23 @@ TEST(EkfBank, CollapsesToTheLikeliestMemberAfterItsDuration) {
   EXPECT_GT(f.likeliest().log_likelihood(), -kInf);
 }
 
-// A divergence after the collapse (a gyro reading of 30 rad/s in pitch, accepted after the
-// re-acquisition count, drives the pitch to 90 deg) restarts the EKF; the next fix starts a new
-// bank, and the counters carry on.
-TEST(EkfBank, ARestartStartsANewBank) {
+// A divergence (a gyro reading of 30 rad/s in pitch, accepted after the re-acquisition count,
+// drives the pitch to 90 deg) restarts the EKF, after the collapse (param false) or while the
+// bank runs (true); the next fix starts a new bank, which runs its full duration again, and
+// the counters carry on.
+class EkfBankRestart : public ::testing::TestWithParam<bool> {};
+
+TEST_P(EkfBankRestart, StartsANewBank) {
+  const bool during = GetParam();
   EkfOptions o = test::matched_options();
-  o.current_bank_s = 0.5;
+  o.current_bank_s = during ? 5.0 : 0.5;
   test::SimConfig c;
   c.duration_s = 2.0;
   const auto sim = test::simulate(o, c);
   EkfBank f(vessel::falcon360t_defaults(), o);
   for (const test::SimEpoch& e : sim)
     test::feed(f, e);
-  ASSERT_EQ(f.members(), 1u);
+  ASSERT_EQ(f.members(), during ? 9u : 1u);
   const std::uint64_t imu_before = f.counters().imu.received;
   ImuMeasurement m = sim.back().imu;
   m.gyro_rad_s = Vector3d(0.0, 30.0, 0.0);
@@ -160,7 +180,19 @@ TEST(EkfBank, ARestartStartsANewBank) {
   EXPECT_TRUE(f.initialised());
   EXPECT_EQ(f.estimate().mode, Mode::kInitialising);
   EXPECT_TRUE(f.estimate().x.allFinite());
+  // The new bank runs current_bank_s from this fix.
+  const TimeNs t_fix = f.time_ns();
+  while (f.time_ns() - t_fix < s_to_ns(o.current_bank_s) - s_to_ns(o.Ts_s)) {
+    m.t_ns += s_to_ns(o.Ts_s);
+    f.process(m);
+    ASSERT_TRUE(f.banking()) << ns_to_s(f.time_ns() - t_fix) << " s after the fix";
+  }
+  m.t_ns += s_to_ns(o.Ts_s);
+  f.process(m);
+  EXPECT_FALSE(f.banking());
 }
+
+INSTANTIATE_TEST_SUITE_P(AfterAndDuringTheBank, EkfBankRestart, ::testing::Bool());
 
 } // namespace
 } // namespace asvnav::filter

@@ -53,11 +53,13 @@ template <class M> Status EkfBank::feed(const M& m) {
 Status EkfBank::process(const ImuMeasurement& m) {
   const bool was_initialised = initialised();
   const Status s = feed(m);
-  if (bank_ && !banking() && was_initialised && !initialised())
-    spawn(); // the EKF restarted after a divergence: start as at power-up
   // The weights move once per filter epoch, here, so that every output of one epoch (its
   // residuals, its estimate) is of the same member.
   reweigh();
+  if (bank_ && was_initialised && !initialised()) {
+    spawn(); // every member restarted after a divergence: start as at power-up
+    reweigh();
+  }
   if (banking() && initialised()) {
     if (ns_to_s(time_ns() - t_init_) >= opt_.current_bank_s) {
       // The collapse: the likeliest member carries on alone.
@@ -85,10 +87,14 @@ Status EkfBank::process(const ThrusterMeasurement& m) {
 
 void EkfBank::reweigh() {
   w_.resize(members_.size());
+  // A member that lost its estimate (a restart after a divergence) while others run on has
+  // no weight.
+  const bool any =
+      std::any_of(members_.begin(), members_.end(), [](const Ekf& f) { return f.initialised(); });
   double top = -kInf;
   for (std::size_t k = 0; k < w_.size(); ++k) {
     const double l = log_prior_[k] + members_[k].log_likelihood();
-    w_[k] = std::isfinite(l) ? l : -kInf;
+    w_[k] = std::isfinite(l) && (members_[k].initialised() || !any) ? l : -kInf;
     if (w_[k] > top) {
       top = w_[k];
       best_ = k;
@@ -108,43 +114,40 @@ void EkfBank::reweigh() {
     v /= sum;
 }
 
-void EkfBank::mixture(StateVector& x, StateCov& P) const {
-  // Moment matching: x = sum w_k x_k, P = sum w_k (P_k + d_k d_k^T) with d_k = x_k - x; the yaw
-  // differences are taken about the likeliest member's, wrapped.
-  const std::vector<double>& w = w_;
+void EkfBank::mixture_mean(StateVector& x, std::array<StateVector, kMembers>& d) const {
+  // The yaw differences are taken about the likeliest member's, wrapped.
   const Ekf& ref = likeliest();
-  auto diff = [&](const StateVector& a) {
-    StateVector d = a - ref.x();
-    d(S::kYaw) = core::wrap_angle(d(S::kYaw));
-    return d;
-  };
   StateVector mean_d = StateVector::Zero();
+  for (std::size_t k = 0; k < members_.size(); ++k) {
+    d[k] = members_[k].x() - ref.x();
+    d[k](S::kYaw) = core::wrap_angle(d[k](S::kYaw));
+    mean_d += w_[k] * d[k];
+  }
   for (std::size_t k = 0; k < members_.size(); ++k)
-    mean_d += w[k] * diff(members_[k].x());
+    d[k] -= mean_d;
   x = ref.x() + mean_d;
   x(S::kYaw) = core::wrap_angle(x(S::kYaw));
-  P.setZero();
-  for (std::size_t k = 0; k < members_.size(); ++k) {
-    const StateVector d = diff(members_[k].x()) - mean_d;
-    P += w[k] * (members_[k].P() + d * d.transpose());
-  }
 }
 
 StateVector EkfBank::x() const {
   if (!banking())
     return members_.front().x();
   StateVector x;
-  StateCov P;
-  mixture(x, P);
+  std::array<StateVector, kMembers> d;
+  mixture_mean(x, d);
   return x;
 }
 
 StateCov EkfBank::P() const {
   if (!banking())
     return members_.front().P();
+  // Moment matching: P = sum w_k (P_k + d_k d_k^T), d_k = x_k - x.
   StateVector x;
-  StateCov P;
-  mixture(x, P);
+  std::array<StateVector, kMembers> d;
+  mixture_mean(x, d);
+  StateCov P = StateCov::Zero();
+  for (std::size_t k = 0; k < members_.size(); ++k)
+    P += w_[k] * (members_[k].P() + d[k] * d[k].transpose());
   return P;
 }
 
@@ -158,14 +161,25 @@ void EkfBank::estimate(Estimate& e) const {
   likeliest().estimate(e);
   if (!banking() || !initialised())
     return;
-  StateCov P;
-  mixture(e.x, P);
+  // The mixture's moments as P() has them, of the diagonal and the position, attitude and
+  // velocity block only (kPos, kAtt, kVel are contiguous).
+  static_assert(S::kAtt == S::kPos + 3 && S::kVel == S::kAtt + 3);
+  std::array<StateVector, kMembers> d;
+  mixture_mean(e.x, d);
+  StateVector var = StateVector::Zero();
+  Eigen::Matrix<double, 9, 9> B = Eigen::Matrix<double, 9, 9>::Zero();
+  for (std::size_t k = 0; k < members_.size(); ++k) {
+    const StateCov& Pk = members_[k].P();
+    var += w_[k] * (Pk.diagonal() + d[k].cwiseAbs2());
+    const auto dk = d[k].segment<9>(S::kPos);
+    B += w_[k] * (Pk.block<9, 9>(S::kPos, S::kPos) + dk * dk.transpose());
+  }
   e.mode = Mode::kInitialising;
-  e.sigma = P.diagonal().cwiseMax(0.0).cwiseSqrt();
-  e.P_pos = P.block<3, 3>(S::kPos, S::kPos);
-  e.P_att = P.block<3, 3>(S::kAtt, S::kAtt);
-  e.P_vel = P.block<3, 3>(S::kVel, S::kVel);
-  e.P_pos_att = P.block<3, 3>(S::kPos, S::kAtt);
+  e.sigma = var.cwiseMax(0.0).cwiseSqrt();
+  e.P_pos = B.block<3, 3>(0, 0);
+  e.P_att = B.block<3, 3>(3, 3);
+  e.P_vel = B.block<3, 3>(6, 6);
+  e.P_pos_att = B.block<3, 3>(0, 3);
 }
 
 } // namespace asvnav::filter

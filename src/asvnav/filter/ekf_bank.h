@@ -15,6 +15,7 @@
 // mixture's mean and covariance, with mode kInitialising, until EkfOptions::current_bank_s
 // after the initialisation; then the likeliest member carries on alone. A restart after a
 // divergence starts the bank again.
+#include <array>
 #include <cstddef>
 #include <string_view>
 #include <vector>
@@ -26,9 +27,10 @@ namespace asvnav::filter {
 class EkfBank final : public Estimator {
 public:
   using Options = EkfOptions;
+  static constexpr std::size_t kMembers = 9; ///< the 3 x 3 grid
 
-  /// A bank of 9 when opt.current_bank and opt.water_current and the current's initial sigma is
-  /// positive; otherwise one EKF with opt.
+  /// A bank of kMembers when opt.current_bank and opt.water_current and the current's initial sigma
+  /// is positive; otherwise one EKF with opt.
   EkfBank(const vessel::VesselParams& params, const Options& opt);
   explicit EkfBank(const vessel::VesselParams& params) : EkfBank(params, Options{}) {}
 
@@ -65,7 +67,8 @@ private:
   void spawn();
   // The posterior weights from the priors and the members' log-likelihoods, and the largest.
   void reweigh();
-  void mixture(StateVector& x, StateCov& P) const;
+  // The mixture's mean x and the members' deviations from it, d_k = x_k - x.
+  void mixture_mean(StateVector& x, std::array<StateVector, kMembers>& d) const;
 
   Options opt_;
   bool bank_;

@@ -95,7 +95,7 @@ struct EkfOptions {
   /// large, one EKF's linearisation at its changing current estimate makes its first seconds
   /// over-confident (docs/filter.md, "The current's start").
   bool current_bank = true;
-  double current_bank_s = 3.0; ///< how long the bank runs before its likeliest member carries on
+  double current_bank_s = 2.0; ///< how long the bank runs before its likeliest member carries on
   /// The Coriolis and centripetal terms C(nu_r) nu_r in the vessel model (thesis eq. 3.1;
   /// eq. 5.8 leaves them out).
   bool coriolis = true;
