@@ -303,8 +303,7 @@ Status Ekf::apply_gnss(const GnssMeasurement& m, bool first) {
         });
     if (s == Status::kApplied) {
       last_fix_t_ = std::max(last_fix_t_, m.t_ns);
-      if (ns_to_s(t_ - last_fix_t_) <= opt_.dead_reckoning_after_s)
-        mode_ = Mode::kAided;
+      update_mode(0.0); // aided, or initialising while the attitude has not settled
     }
     merge(s);
   }
