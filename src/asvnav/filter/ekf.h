@@ -169,8 +169,9 @@ private:
   bool late_ = false;           // first application of a late measurement in progress
   bool late_kind_incl_ = false; // the late measurement is an inclinometer sample
   Status last_late_status_ = Status::kRejectedInvalid;
-  // The epochs of the last buffer_s (window_) and the kCheckpointEvery - 1 before them, so
-  // that every epoch a late measurement can reach has a checkpoint at or before it.
+  // The epochs of the last buffer_s (window_) and at least the kCheckpointEvery - 1 before
+  // them (whole checkpoint intervals), so that every epoch a late measurement can reach has a
+  // checkpoint at or before it.
   std::vector<Epoch> ring_;
   std::vector<Prior> priors_;
   std::size_t head_ = 0, size_ = 0, window_ = 0;
