@@ -681,6 +681,8 @@ bool Ins::try_initialise(const GnssMeasurement& m) {
            x0.v_n * ns_to_s(last_imu_.t_ns - m.t_ns);
   x0.b_g = sh_.initial_gyro_bias_rad_s;
   x0.b_a = sh_.initial_accel_bias_m_s2;
+  if (opt_.model_aiding) // the current's states exist with the model aiding only
+    x0.c_n = Vector2d(sh_.init_current_north_m_s, sh_.init_current_east_m_s);
   initialise(last_imu_.t_ns, x0, initial_covariance());
   ++counters_.gnss_position.applied;
   return true;
