@@ -11,6 +11,7 @@
 
 #include "asvnav/core/units.h"
 #include "model_sim.h"
+#include "test_support.h"
 
 namespace asvnav::filter {
 namespace {
@@ -171,12 +172,7 @@ TEST_P(EkfBankRestart, StartsANewBank) {
   m.t_ns += s_to_ns(o.Ts_s);
   f.process(m);
   f.process(InclinometerMeasurement{m.t_ns, 0.0, 0.0});
-  GnssMeasurement g;
-  g.t_ns = m.t_ns;
-  g.quality = FixQuality::kRtkFixed;
-  g.has_position = g.has_heading = true;
-  g.heading_rad = 0.3;
-  EXPECT_EQ(f.process(g), Status::kApplied);
+  EXPECT_EQ(f.process(test::fix_with_heading(m.t_ns)), Status::kApplied);
   EXPECT_TRUE(f.initialised());
   EXPECT_EQ(f.estimate().mode, Mode::kInitialising);
   EXPECT_TRUE(f.estimate().x.allFinite());

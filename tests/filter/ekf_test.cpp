@@ -7,6 +7,7 @@
 #include "asvnav/core/error.h"
 #include "asvnav/filter/ekf.h"
 #include "model_sim.h"
+#include "test_support.h"
 
 namespace asvnav::filter {
 namespace {
@@ -776,12 +777,7 @@ TEST(Ekf, PitchAtNinetyDegreesRestartsTheFilter) {
   m.t_ns += s_to_ns(o.Ts_s);
   EXPECT_EQ(f.process(m), Status::kNotInitialised);
   EXPECT_EQ(f.process(InclinometerMeasurement{m.t_ns, 0.0, 0.0}), Status::kNotInitialised);
-  GnssMeasurement g;
-  g.t_ns = m.t_ns;
-  g.quality = FixQuality::kRtkFixed;
-  g.has_position = g.has_heading = true;
-  g.heading_rad = 0.3;
-  EXPECT_EQ(f.process(g), Status::kApplied);
+  EXPECT_EQ(f.process(test::fix_with_heading(m.t_ns)), Status::kApplied);
   EXPECT_TRUE(f.initialised());
   EXPECT_TRUE(f.estimate().x.allFinite());
 }

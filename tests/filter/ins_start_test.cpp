@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "asvnav/filter/ins.h"
+#include "test_support.h"
 
 namespace asvnav::filter {
 namespace {
@@ -17,12 +18,7 @@ Ins started(const EkfOptions& shared, const InsOptions& opt) {
   m.accel_m_s2 = Vector3d(0.0, 0.0, -shared.gravity_m_s2);
   ins.process(m);
   ins.process(InclinometerMeasurement{m.t_ns, 0.0, 0.0});
-  GnssMeasurement g;
-  g.t_ns = m.t_ns;
-  g.quality = FixQuality::kRtkFixed;
-  g.has_position = g.has_heading = true;
-  g.heading_rad = 0.3;
-  EXPECT_EQ(ins.process(g), Status::kApplied);
+  EXPECT_EQ(ins.process(test::fix_with_heading(m.t_ns)), Status::kApplied);
   EXPECT_TRUE(ins.initialised());
   return ins;
 }

@@ -1,13 +1,26 @@
 #pragma once
-// Shared helpers for the filter tests: random states and central-difference Jacobians.
+// Shared helpers for the filter tests: random states, central-difference Jacobians and a fix
+// that starts an estimator.
 #include <functional>
 
 #include "asvnav/core/random.h"
 #include "asvnav/core/rotation.h"
 #include "asvnav/core/units.h"
 #include "asvnav/filter/state.h"
+#include "asvnav/filter/types.h"
 
 namespace asvnav::filter::test {
+
+/// An RTK-fixed fix at the origin with a dual-antenna heading of 0.3 rad: with an inclinometer
+/// sample before it, the automatic initialisation of the EKF and the INS starts from it.
+inline GnssMeasurement fix_with_heading(TimeNs t_ns) {
+  GnssMeasurement g;
+  g.t_ns = t_ns;
+  g.quality = FixQuality::kRtkFixed;
+  g.has_position = g.has_heading = true;
+  g.heading_rad = 0.3;
+  return g;
+}
 
 /// A random state with roll and pitch up to 30 deg; every third state has its heading within
 /// 1e-3 rad of +-180 deg so that wrapping is exercised.
