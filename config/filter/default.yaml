@@ -44,12 +44,13 @@ ekf:
   # Sea-state-adaptive wave noise (docs/filter.md, "Adaptive wave noise"): the densities above
   # are for rough water; the variances of the position, velocity and roll/pitch/heave model
   # error noise are scaled by the estimated roll/pitch model-error variance (mean of e^2 + P_ee
-  # over window_s) over full_fraction times its configured value, within [min_scale, 1].
+  # over window_s) over full_fraction times its configured value, within [min_scale, 1]; 1 until
+  # one window of data has come after a start.
   adaptive_wave_noise:
     enabled: true
     window_s: 10.0
     min_scale: 0.0002
-    full_fraction: 0.5
+    full_fraction: 0.18                # 5 % quantile of chi-square(4) / 4: a 10 s estimate's spread
   gating:
     probability_imu: 0.999999999
     probability_inclinometer: 0.9999

@@ -14,20 +14,6 @@ namespace {
 
 using S = StateID;
 
-Ekf start_filter(const EkfOptions& o, const test::SimEpoch& e0, std::uint64_t seed) {
-  Ekf f(vessel::falcon360t_defaults(), o);
-  core::RandomStream rs(seed, 99);
-  const StateCov P0 = f.initial_covariance();
-  StateVector x0 = e0.x;
-  x0.segment<3>(S::kGyroBias) = o.initial_gyro_bias_rad_s;
-  x0.segment<3>(S::kAccelBias) = o.initial_accel_bias_m_s2;
-  // Truth biases lie inside P0, so draw the other states around the truth.
-  StateVector xd = test::draw_initial(e0.x, P0, rs);
-  xd.segment<6>(S::kGyroBias) = x0.segment<6>(S::kGyroBias);
-  f.initialise(e0.t_ns, xd, P0);
-  return f;
-}
-
 TEST(Ekf, EstimatesConstantImuBiasesWithinThreeSigma) {
   // Gyro bias 10 deg/h and accelerometer bias 5 mg on every axis, initial bias estimate zero.
   EkfOptions o = test::matched_options();
@@ -43,7 +29,7 @@ TEST(Ekf, EstimatesConstantImuBiasesWithinThreeSigma) {
   filter_opt.gyro_bias_rw_rad_s_per_sqrt_s = 5e-7;
   filter_opt.accel_bias_rw_m_s2_per_sqrt_s = 5e-5;
   const auto sim = test::simulate(o, c);
-  Ekf f = start_filter(filter_opt, sim[0], 4);
+  Ekf f = test::start_ekf(filter_opt, sim[0], 4);
   for (std::size_t k = 1; k < sim.size(); ++k)
     test::feed(f, sim[k]);
   const Estimate e = f.estimate();
@@ -65,7 +51,7 @@ TEST(Ekf, OutageDeadReckonsInsideThreeSigmaAndReconverges) {
   c.outage_start_s = 15.0;
   c.outage_end_s = 45.0;
   const auto sim = test::simulate(o, c);
-  Ekf f = start_filter(o, sim[0], 5);
+  Ekf f = test::start_ekf(o, sim[0], 5);
   double sigma_before = 0.0;
   bool saw_dr = false;
   int outside = 0, dr_epochs = 0;
@@ -116,7 +102,7 @@ TEST(Ekf, GatesPositionAndHeadingOutliers) {
       k_head = k;
     }
   }
-  Ekf clean = start_filter(o, sim[0], 6), dirty = start_filter(o, bad[0], 6);
+  Ekf clean = test::start_ekf(o, sim[0], 6), dirty = test::start_ekf(o, bad[0], 6);
   for (std::size_t k = 1; k < sim.size(); ++k) {
     test::feed(clean, sim[k]);
     test::feed(dirty, bad[k]);
@@ -147,7 +133,7 @@ TEST(Ekf, ZeroModelErrorSigmaFreezesThoseStatesAndKeepsUpdating) {
   c.duration_s = 5.0;
   c.seed = 9;
   const auto sim = test::simulate(o, c);
-  Ekf f = start_filter(o, sim[0], 9);
+  Ekf f = test::start_ekf(o, sim[0], 9);
   for (std::size_t k = 1; k < sim.size(); ++k)
     test::feed(f, sim[k]);
   EXPECT_EQ(f.counters().covariance_repairs, 0u);
@@ -172,7 +158,7 @@ TEST(Ekf, ReacquiresAfterPersistentJump) {
   for (auto& e : sim)
     if (e.has_gnss && ns_to_s(e.t_ns) > 10.0)
       e.gnss.p_n_m(0) += 10.0;
-  Ekf f = start_filter(o, sim[0], 7);
+  Ekf f = test::start_ekf(o, sim[0], 7);
   for (std::size_t k = 1; k < sim.size(); ++k)
     test::feed(f, sim[k]);
   EXPECT_EQ(f.counters().gnss_position.rejected_gate,
@@ -188,7 +174,7 @@ TEST(Ekf, RejectsAndCountsBadInput) {
   c.duration_s = 5.0;
   c.seed = 8;
   const auto sim = test::simulate(o, c);
-  Ekf f = start_filter(o, sim[0], 8);
+  Ekf f = test::start_ekf(o, sim[0], 8);
   std::uint64_t nan_imu = 0, back_imu = 0, dup_imu = 0, nan_gnss = 0, dup_gnss = 0, nan_incl = 0;
   for (std::size_t k = 1; k < sim.size(); ++k) {
     test::feed(f, sim[k]);
@@ -247,7 +233,7 @@ TEST(Ekf, GatedImuSampleLeavesThePredictedPrior) {
   c.duration_s = 3.0;
   c.seed = 12;
   const auto sim = test::simulate(o, c);
-  Ekf f = start_filter(o, sim[0], 12);
+  Ekf f = test::start_ekf(o, sim[0], 12);
   const std::size_t k_spike = 400;
   for (std::size_t k = 1; k < k_spike; ++k)
     test::feed(f, sim[k]);
@@ -276,7 +262,7 @@ TEST(Ekf, LateGnssIsAppliedAtItsOwnTime) {
   c.duration_s = 10.0;
   c.seed = 9;
   const auto sim = test::simulate(o, c);
-  Ekf on_time = start_filter(o, sim[0], 9), late = start_filter(o, sim[0], 9);
+  Ekf on_time = test::start_ekf(o, sim[0], 9), late = test::start_ekf(o, sim[0], 9);
   std::vector<GnssMeasurement> queue;
   for (std::size_t k = 1; k < sim.size(); ++k) {
     test::feed(on_time, sim[k]);
@@ -499,7 +485,7 @@ TEST(Ekf, LateReplayMatchesOnTimeExactly) {
   c.duration_s = 3.0;
   c.seed = 10;
   const auto sim = test::simulate(o, c);
-  Ekf on_time = start_filter(o, sim[0], 10), late = start_filter(o, sim[0], 10);
+  Ekf on_time = test::start_ekf(o, sim[0], 10), late = test::start_ekf(o, sim[0], 10);
   run_with_a_late_fix(on_time, late, sim);
   EXPECT_LT((on_time.x() - late.x()).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
@@ -517,7 +503,7 @@ TEST(Ekf, LateReplayMatchesOnTimeExactlyWhileTheWaveNoiseAdapts) {
   c.duration_s = 3.0;
   c.seed = 10;
   const auto sim = test::simulate(truth, c);
-  Ekf on_time = start_filter(o, sim[0], 10), late = start_filter(o, sim[0], 10);
+  Ekf on_time = test::start_ekf(o, sim[0], 10), late = test::start_ekf(o, sim[0], 10);
   const double scale_at_fix = run_with_a_late_fix(on_time, late, sim);
   EXPECT_LT(scale_at_fix, 1.0);
   EXPECT_GT(scale_at_fix, o.wave_noise_min_scale); // still moving
@@ -541,13 +527,13 @@ TEST(Ekf, LateReplayMatchesOnTimeExactlyUpToTheBufferLength) {
     ++kg;
   for (std::size_t delay : {15u, 100u}) {
     SCOPED_TRACE(delay);
-    Ekf on_time = start_filter(o, sim[0], 13), late = start_filter(o, sim[0], 13);
+    Ekf on_time = test::start_ekf(o, sim[0], 13), late = test::start_ekf(o, sim[0], 13);
     run_with_a_late_fix(on_time, late, sim, kg, delay, kg + delay + 20);
     EXPECT_GT(late.counters().replays, 0u);
     EXPECT_LT((on_time.x() - late.x()).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LT((on_time.P() - late.P()).cwiseAbs().maxCoeff(), 1e-15);
   }
-  Ekf on_time = start_filter(o, sim[0], 13), late = start_filter(o, sim[0], 13);
+  Ekf on_time = test::start_ekf(o, sim[0], 13), late = test::start_ekf(o, sim[0], 13);
   run_with_a_late_fix(on_time, late, sim, kg, 101, kg + 121, Status::kRejectedTooLate);
   EXPECT_EQ(late.counters().gnss_position.rejected_too_late, 1u);
   EXPECT_EQ(late.counters().replays, 0u);
@@ -565,7 +551,7 @@ TEST(Ekf, LateFixReplaysFromTheCheckpointAtOrBeforeItsEpoch) {
   c.gnss_period_s = 0.205; // fixes at epochs 41, 82, 123, ...
   const auto sim = test::simulate(o, c);
   constexpr std::size_t kDelay = 7;
-  Ekf on_time = start_filter(o, sim[0], 14), late = start_filter(o, sim[0], 14);
+  Ekf on_time = test::start_ekf(o, sim[0], 14), late = test::start_ekf(o, sim[0], 14);
   std::size_t n_fix = 0;
   std::uint64_t expected_replayed = 0;
   for (std::size_t k = 1; k < sim.size(); ++k) {
@@ -600,7 +586,7 @@ TEST(Ekf, LateSamplesReplayFromTheirOwnEpochs) {
   const auto sim = test::simulate(o, c);
   constexpr std::size_t kLate = 30, kAt = 130;
   ASSERT_TRUE(sim[kLate].has_gnss);
-  Ekf on_time = start_filter(o, sim[0], 15), late = start_filter(o, sim[0], 15);
+  Ekf on_time = test::start_ekf(o, sim[0], 15), late = test::start_ekf(o, sim[0], 15);
   for (std::size_t k = 1; k < sim.size(); ++k) {
     test::feed(on_time, sim[k]);
     late.process(sim[k].imu);
@@ -628,7 +614,7 @@ TEST(Ekf, RejectsMeasurementOlderThanBuffer) {
   c.duration_s = 3.0;
   c.seed = 11;
   const auto sim = test::simulate(o, c);
-  Ekf f = start_filter(o, sim[0], 11);
+  Ekf f = test::start_ekf(o, sim[0], 11);
   for (std::size_t k = 1; k < sim.size(); ++k) {
     f.process(sim[k].imu);
     f.process(sim[k].thruster);
@@ -681,7 +667,7 @@ TEST(Ekf, FixQualitySetsPositionNoise) {
   c.seed = 13;
   const auto sim = test::simulate(o, c);
   for (FixQuality q : {FixQuality::kRtkFloat, FixQuality::kRtkFixed}) {
-    Ekf f = start_filter(o, sim[0], 13);
+    Ekf f = test::start_ekf(o, sim[0], 13);
     for (std::size_t k = 1; k < 520; ++k)
       test::feed(f, sim[k]);
     ASSERT_TRUE(sim[520].has_gnss);
@@ -702,61 +688,6 @@ TEST(Ekf, FixQualitySetsPositionNoise) {
 // estimate, a 10 s mean of two Gauss-Markov axes with T = 10 s, has about 4 degrees of freedom:
 // below half its mean (the knee, where the scale leaves 1) with chi2_4 probability P(X < 2) =
 // 0.26, which gives a mean scale of about 0.9; 0.75 leaves room for the filter's own error.
-TEST(Ekf, AdaptiveWaveNoiseFallsInCalmWaterAndStaysInWaves) {
-  // The floor of the earlier default, 0.05: in calm water the scale must fall to it. (The
-  // default floor, 2e-4, is below what the filter's own model-error estimate reads in calm water,
-  // a scale of 0.01-0.04 here, so the scale does not reach it.)
-  EkfOptions o = test::matched_options();
-  o.wave_noise_min_scale = 0.05;
-  ASSERT_TRUE(o.adaptive_wave_noise);
-  auto run = [&](double truth_sigma) {
-    EkfOptions truth = o;
-    truth.model_error_roll_pitch_sigma_rad_s2 = truth_sigma;
-    test::SimConfig c;
-    c.duration_s = 90.0;
-    c.seed = 12;
-    c.disturbed = true;
-    const auto sim = test::simulate(truth, c);
-    Ekf f = start_filter(o, sim[0], 12);
-    double sum = 0.0, last = 0.0;
-    std::size_t n = 0;
-    for (std::size_t k = 1; k < sim.size(); ++k) {
-      test::feed(f, sim[k]);
-      if (sim[k].t_ns >= s_to_ns(30.0)) {
-        sum += f.wave_noise_scale();
-        ++n;
-      }
-      last = f.wave_noise_scale();
-    }
-    // Q follows the scale on exactly the wave-driven states.
-    const ProcessModel& pm = f.process_model();
-    const ProcessModel ref(vessel::falcon360t_defaults(), o);
-    for (int i = 0; i < kStateDim; ++i) {
-      const bool wave = (i >= S::kPos && i < S::kPos + 3) || (i >= S::kVel && i < S::kVel + 3) ||
-                        i == S::kAcc + 2 || i == S::kLinModelError + 2 || i == S::kAngModelError ||
-                        i == S::kAngModelError + 1;
-      EXPECT_DOUBLE_EQ(pm.Q_independent()(i), (wave ? last : 1.0) * ref.Q_independent()(i)) << i;
-    }
-    return std::pair{sum / static_cast<double>(n), last};
-  };
-  const auto [calm_mean, calm_last] = run(0.0);
-  EXPECT_EQ(calm_last, o.wave_noise_min_scale);
-  EXPECT_LT(calm_mean, 2.0 * o.wave_noise_min_scale);
-  const auto [rough_mean, rough_last] = run(o.model_error_roll_pitch_sigma_rad_s2);
-  EXPECT_GT(rough_mean, 0.75);
-  EXPECT_LE(rough_last, 1.0);
-  // Off: the configured noise throughout.
-  EkfOptions off = o;
-  off.adaptive_wave_noise = false;
-  test::SimConfig c;
-  c.duration_s = 20.0;
-  const auto sim = test::simulate(o, c);
-  Ekf f = start_filter(off, sim[0], 3);
-  for (std::size_t k = 1; k < sim.size(); ++k)
-    test::feed(f, sim[k]);
-  EXPECT_EQ(f.wave_noise_scale(), 1.0);
-}
-
 // A state at the Euler angles' singularity (pitch 90 deg) cannot be predicted: the EKF drops
 // the estimate, counts a restart and starts again from the next fix with a heading, as at
 // power-up, instead of stopping the system.

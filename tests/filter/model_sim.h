@@ -4,6 +4,7 @@
 // such data a correct EKF is consistent by construction, so NEES/NIS tests check the
 // implementation (not the model). Tests against the full 6-DOF truth simulator are separate.
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "asvnav/core/random.h"
@@ -140,6 +141,23 @@ inline StateVector draw_initial(const StateVector& truth, const StateCov& P0,
   StateVector x = truth + StateCov(llt.matrixL()) * n;
   x(StateID::kYaw) = core::wrap_angle(x(StateID::kYaw));
   return x;
+}
+
+/// An EKF started at the first epoch, its states drawn around the truth from its initial
+/// covariance and its biases at their configured initial estimates.
+inline Ekf start_ekf(const EkfOptions& o, const SimEpoch& e0, std::uint64_t seed) {
+  using S = StateID;
+  Ekf f(vessel::falcon360t_defaults(), o);
+  core::RandomStream rs(seed, 99);
+  const StateCov P0 = f.initial_covariance();
+  StateVector x0 = e0.x;
+  x0.segment<3>(S::kGyroBias) = o.initial_gyro_bias_rad_s;
+  x0.segment<3>(S::kAccelBias) = o.initial_accel_bias_m_s2;
+  // Truth biases lie inside P0, so draw the other states around the truth.
+  StateVector xd = draw_initial(e0.x, P0, rs);
+  xd.segment<6>(S::kGyroBias) = x0.segment<6>(S::kGyroBias);
+  f.initialise(e0.t_ns, xd, P0);
+  return f;
 }
 
 /// Feeds one epoch: the IMU sample advances the filter to t_k, then the epoch's other

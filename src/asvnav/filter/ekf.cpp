@@ -99,17 +99,25 @@ void Ekf::adapt_wave_noise(double dt_s) {
     return;
   const int a = S::kAngModelError;
   const double m = 0.5 * (x_(a) * x_(a) + x_(a + 1) * x_(a + 1) + P_(a, a) + P_(a + 1, a + 1));
-  wave_moment_ += std::min(1.0, dt_s / opt_.wave_noise_window_s) * (m - wave_moment_);
+  // The mean over the window; after a start, the mean since the start (the span is a sum of
+  // steps: half a step short counts as whole). Until it spans a whole window the sea counts as
+  // rough (scale 1): a shorter mean fluctuates too much in waves.
+  sea_.span_s += dt_s;
+  if (sea_.span_s > opt_.wave_noise_window_s - 0.5 * opt_.Ts_s)
+    sea_.span_s = opt_.wave_noise_window_s;
+  sea_.moment += std::min(1.0, dt_s / sea_.span_s) * (m - sea_.moment);
+  if (sea_.span_s < opt_.wave_noise_window_s)
+    return;
   // min/max rather than std::clamp: no undefined behaviour for options that skipped the
   // loader's checks (min_scale > 1 then gives 1).
-  const double r = wave_moment_ / (opt_.wave_noise_full_fraction * s2);
+  const double r = sea_.moment / (opt_.wave_noise_full_fraction * s2);
   model_.set_wave_scale(std::min(1.0, std::max(opt_.wave_noise_min_scale, r)));
 }
 
 void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0) {
-  // The sea state starts as rough water: the configured noise, until the data say otherwise.
-  wave_moment_ =
-      opt_.model_error_roll_pitch_sigma_rad_s2 * opt_.model_error_roll_pitch_sigma_rad_s2;
+  // The sea state starts as rough water: the configured noise, until a window of data says
+  // otherwise.
+  sea_ = {};
   model_.set_wave_scale(1.0);
   x_ = x0;
   x_(S::kYaw) = core::wrap_angle(x_(S::kYaw));
@@ -132,7 +140,7 @@ void Ekf::initialise(TimeNs t_ns, const StateVector& x0, const StateCov& P0) {
   prior_of(e) = {x_, P_};
   e.u = u_;
   e.nsteps = 0;
-  e.wave_moment = wave_moment_;
+  e.sea = sea_;
 }
 
 Ekf::Epoch& Ekf::push_epoch() {
@@ -376,7 +384,7 @@ Status Ekf::process(const ImuMeasurement& m) {
   }
   e.u = u_;
   e.nsteps = static_cast<int>(nsteps);
-  e.wave_moment = wave_moment_;
+  e.sea = sea_;
   e.has_imu = true;
   e.imu = m;
   const Status s = apply_imu(m, true);
@@ -555,7 +563,7 @@ void Ekf::replay_from(int i) {
     if (j == c) {
       x_ = prior_of(e).x;
       P_ = prior_of(e).P;
-      wave_moment_ = e.wave_moment;
+      sea_ = e.sea;
     } else {
       // The sea-state estimate as the on-time run had it: from the posterior of epoch j - 1.
       adapt_wave_noise(static_cast<double>(e.nsteps) * opt_.Ts_s);
@@ -564,7 +572,7 @@ void Ekf::replay_from(int i) {
       if (e.checkpoint) {
         prior_of(e) = {x_, P_};
       }
-      e.wave_moment = wave_moment_;
+      e.sea = sea_;
     }
     const bool here = j == i;
     if (e.has_imu)

@@ -77,6 +77,14 @@ public:
   static constexpr int kCheckpointEvery = 4;
 
 private:
+  // The sea-state estimate (EkfOptions::adaptive_wave_noise): the mean of e^2 + P_ee of the
+  // roll and pitch model error over the last `span_s` (the window; since the start until the
+  // window is full).
+  struct SeaState {
+    double moment = 0.0;
+    double span_s = 0.0;
+  };
+
   struct ChannelState {
     int consecutive_rejections = 0;
   };
@@ -86,10 +94,10 @@ private:
   // checkpoint at or before it.
   struct Epoch {
     TimeNs t = 0;
-    bool checkpoint = false;  // its prior is kept (prior_of)
-    vessel::ThrusterInput u;  // input of the prediction that led to this epoch
-    int nsteps = 0;           // prediction steps of Ts that led to it
-    double wave_moment = 0.0; // the wave-noise estimate that set this epoch's prediction
+    bool checkpoint = false; // its prior is kept (prior_of)
+    vessel::ThrusterInput u; // input of the prediction that led to this epoch
+    int nsteps = 0;          // prediction steps of Ts that led to it
+    SeaState sea;            // the sea-state estimate that set this epoch's prediction
     bool has_imu = false;
     ImuMeasurement imu;
     bool has_incl = false;
@@ -155,7 +163,7 @@ private:
   StateCov P_;
   vessel::ThrusterInput u_;
   Mode mode_ = Mode::kUninitialised;
-  double wave_moment_ = 0.0; // running mean of e^2 + P_ee, roll and pitch model error
+  SeaState sea_;
   TimeNs last_fix_t_ = 0;
   std::optional<TimeNs> last_gnss_t_;
   TimeNs last_thruster_t_ = 0;

@@ -66,11 +66,13 @@ struct EkfOptions {
   // a consistent filter) and scales the variances of the wave-driven noise (position, velocity,
   // the white heave acceleration, roll/pitch and heave model error) by that variance over
   // `wave_noise_full_fraction` times the configured one, between `wave_noise_min_scale` (calm
-  // water) and 1 (waves).
+  // water) and 1 (waves). Until one window of data has come after a start, the scale is 1.
+  // full_fraction is the 5 % quantile of chi-square(4) / 4, the spread of a 10 s estimate: in
+  // waves the scale stays at 1 in 95 % of the windows.
   bool adaptive_wave_noise = true;
   double wave_noise_window_s = 10.0;
   double wave_noise_min_scale = 2e-4;
-  double wave_noise_full_fraction = 0.5;
+  double wave_noise_full_fraction = 0.18;
   /// Gyro bias random walk (thesis eq. 5.21) [rad/s/sqrt(s)].
   double gyro_bias_rw_rad_s_per_sqrt_s = 5e-7;
   /// Accelerometer bias random walk (thesis eq. 5.21) [m/s^2/sqrt(s)].
