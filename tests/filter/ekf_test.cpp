@@ -681,13 +681,6 @@ TEST(Ekf, FixQualitySetsPositionNoise) {
   }
 }
 
-// The sea-state-adaptive wave noise (EkfOptions::adaptive_wave_noise). Its estimate rests on
-// E[e^2] = E[e_hat^2] + E[P_ee] for a consistent filter. Without roll/pitch model error in the
-// truth (calm water) the estimate falls and the wave-driven noise goes to its floor; with the
-// configured model error (sigma 1 rad/s^2, T = 10 s, as rough water) it stays near 1. There the
-// estimate, a 10 s mean of two Gauss-Markov axes with T = 10 s, has about 4 degrees of freedom:
-// below half its mean (the knee, where the scale leaves 1) with chi2_4 probability P(X < 2) =
-// 0.26, which gives a mean scale of about 0.9; 0.75 leaves room for the filter's own error.
 // A state at the Euler angles' singularity (pitch 90 deg) cannot be predicted: the EKF drops
 // the estimate, counts a restart and starts again from the next fix with a heading, as at
 // power-up, instead of stopping the system.

@@ -16,6 +16,13 @@ namespace {
 
 using S = StateID;
 
+// The estimate rests on E[e^2] = E[e_hat^2] + E[P_ee] for a consistent filter. Without roll/pitch
+// model error in the truth (calm water) the estimate falls and the wave-driven noise goes to its
+// floor; with the configured model error (sigma 1 rad/s^2, T = 10 s, as rough water) it stays
+// near 1. There the estimate, a 10 s mean of two Gauss-Markov axes with T = 10 s, has about 4
+// degrees of freedom: below full_fraction (0.18) of its mean, the knee where the scale leaves 1,
+// with chi2_4 probability P(X < 0.71) = 0.05, which gives a mean scale of about 0.99; 0.75
+// leaves room for the filter's own error.
 TEST(EkfWaveNoise, FallsInCalmWaterAndStaysInWaves) {
   // A floor at a moment of 0.025 sigma^2: in calm water the scale must fall to it. (The default
   // floor, 2e-4, is below what the filter's own model-error estimate reads in calm water, a
